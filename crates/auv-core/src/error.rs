@@ -1,0 +1,118 @@
+//! Errors of the crate.
+//!
+//! One umbrella [`Error`] wraps the error of each module. Every variant carries the data needed
+//! to say what went wrong and where (the offending quantity, its value, the time when known).
+
+use crate::integrate::IntegrationError;
+
+/// Any error of `auv-core`.
+///
+/// The enum is deliberately *not* `#[non_exhaustive]`: bindings match it exhaustively, so a new
+/// variant must be handled everywhere.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A state is at (or numerically at) a singularity of a map or a model.
+    #[error(transparent)]
+    Singularity(#[from] SingularityError),
+    /// A state lies outside the domain where a map is defined (but is not singular).
+    #[error(transparent)]
+    Domain(#[from] DomainError),
+    /// The integrator failed.
+    #[error(transparent)]
+    Integration(#[from] IntegrationError),
+    /// A parameter has an invalid value.
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Name of the parameter, as the user spells it.
+        name: &'static str,
+        /// The value that was given.
+        value: f64,
+        /// Why it is invalid.
+        reason: &'static str,
+    },
+}
+
+/// Which singularity was met; see [`SingularityError`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SingularityKind {
+    /// Pitch θ = ±π/2: the Euler-rate map J₂(η) of eq. (3.5) has `tan θ`, `sec θ` and is singular
+    /// (gimbal lock); ZYX Euler angles are not unique there.
+    PitchGimbalLock,
+    /// cos ψ · cos θ = 0: the chained form (3.23) and its input map (3.25) are not defined, since
+    /// `u₁ = cos ψ cos θ · v_x` can no longer produce motion along x.
+    CosPsiCosThetaZero,
+    /// 1 + tr R = 0 (a rotation by π): the chained coordinate
+    /// `x₆ = (r₃₂ − r₂₃)/(1 + tr R)` of eq. (3.23) is not defined.
+    RotationByPi,
+}
+
+impl SingularityKind {
+    /// A short human description of the condition.
+    #[must_use]
+    pub const fn describe(self) -> &'static str {
+        match self {
+            Self::PitchGimbalLock => "pitch θ = ±π/2 (gimbal lock of the ZYX Euler angles)",
+            Self::CosPsiCosThetaZero => "cos ψ · cos θ = 0 (chained form undefined)",
+            Self::RotationByPi => "1 + tr R = 0 (rotation by π; chained coordinate x₆ undefined)",
+        }
+    }
+}
+
+/// A state at a singularity.
+///
+/// `value` is the quantity that vanished (for example `cos θ`), `t` the time when known (during
+/// a simulation), `state` the state at which it happened.
+///
+/// # How to fix
+/// Keep the trajectory away from the singular set: |θ| < π/2 for the Euler-angle kinematics, and
+/// additionally |ψ| < π/2 for the chained and power forms.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: {quantity} = {value:e}{} at state {state:?}", .kind.describe(), fmt_time(*.t))]
+pub struct SingularityError {
+    /// Which singularity.
+    pub kind: SingularityKind,
+    /// Name of the vanishing quantity, e.g. `"cos θ"`.
+    pub quantity: &'static str,
+    /// Its value (|value| below the tolerance).
+    pub value: f64,
+    /// Time at which it happened, when known.
+    pub t: Option<f64>,
+    /// The state at which it happened.
+    pub state: Vec<f64>,
+}
+
+impl SingularityError {
+    /// A singularity met at `state`, with no time attached.
+    #[must_use]
+    pub fn new(kind: SingularityKind, quantity: &'static str, value: f64, state: &[f64]) -> Self {
+        Self { kind, quantity, value, t: None, state: state.to_vec() }
+    }
+
+    /// The same error with the time attached.
+    #[must_use]
+    pub fn at_time(mut self, t: f64) -> Self {
+        self.t = Some(t);
+        self
+    }
+}
+
+fn fmt_time(t: Option<f64>) -> String {
+    t.map_or_else(String::new, |t| format!(" at t = {t}"))
+}
+
+/// A state outside the domain of a map (not a singularity, but not covered by the map either).
+///
+/// For example the chained form is a diffeomorphism on |ψ| < π/2 only; a state with
+/// ψ = 2 is outside that domain.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{map} requires {condition}, but {quantity} = {value}")]
+pub struct DomainError {
+    /// The map whose domain was left, e.g. `"chained form (3.23)"`.
+    pub map: &'static str,
+    /// The violated condition, e.g. `"|ψ| < π/2"`.
+    pub condition: &'static str,
+    /// Name of the offending quantity, e.g. `"ψ"`.
+    pub quantity: &'static str,
+    /// Its value.
+    pub value: f64,
+}

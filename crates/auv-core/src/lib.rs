@@ -1,0 +1,41 @@
+//! # auv-core
+//!
+//! Modeling, control design and simulation of autonomous underwater vehicles, after
+//! *Autonomous Underwater Vehicles: Modeling, Control Design, and Simulation* (S. A. Wadoo and
+//! P. Kachroo). The book is a source of equations, not of truth: every formula here was derived
+//! again and checked by tests; the places where this crate departs from the printed text are
+//! listed in `docs/errata.md` of the repository, each with the test that shows it.
+//!
+//! ## Map from the book to the modules
+//!
+//! | book | topic | module |
+//! |------|-------|--------|
+//! | ch. 1 | SO(2), SO(3), SE(2), SE(3), skew/vee, exp/log | [`geometry`] |
+//! | ch. 1, eqs. 3.1–3.5 | ZYX Euler angles, Euler-rate map J₂(η) | [`geometry::euler`] |
+//! | §1.3.1 | Frenet–Serret frame, left-invariant systems ġ = g·X(u) | [`geometry::frenet`], [`geometry::lie_group`] |
+//! | ch. 2–3, eqs. 2.17, 2.19, 3.6–3.13 | driftless control-affine models q̇ = G(q)v, Pfaffian constraints A(q) | [`models`] |
+//! | §3.2, eqs. 3.14–3.18 | Lie brackets, Lie-algebra rank condition, linearization about a trajectory | [`analysis`] |
+//! | §3.3, eqs. 3.19–3.25 | chained form and its input map | [`transforms::chained_form`], [`transforms::chained_input`] |
+//! | §4.5.2, eqs. 4.35–4.38 | power form | [`transforms::power_form`] |
+//! | — | adaptive Dormand–Prince 5(4) integrator (scipy `RK45` / MATLAB `ode45` semantics) | [`integrate`] |
+//!
+//! ## Conventions
+//!
+//! * World frame: North–East–Down, z points down into the water (book §3.1.1).
+//! * Configuration of the AUV: `q = [x, y, z, φ, θ, ψ]` (roll, pitch, yaw), with
+//!   `R = Rz(ψ)·Ry(θ)·Rx(φ)` mapping body coordinates to world coordinates.
+//! * Kinematic inputs: `v = [v_x, ω_x, ω_y, ω_z]` (forward speed and body angular rates).
+//! * Every fallible function returns [`Result`] with a typed [`Error`]; nothing here panics on
+//!   bad input, and nothing returns a silent NaN.
+
+pub mod analysis;
+pub mod error;
+pub mod geometry;
+pub mod integrate;
+pub mod models;
+pub mod transforms;
+
+pub use error::{DomainError, Error, SingularityError, SingularityKind};
+
+/// The crate's result type.
+pub type Result<T, E = Error> = core::result::Result<T, E>;
