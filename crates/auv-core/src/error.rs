@@ -32,6 +32,14 @@ pub enum Error {
     },
 }
 
+/// Distance to a singular set below which a state counts as singular.
+///
+/// The quantities compared against it are dimensionless cosines (`cos θ`, `cos ψ · cos θ`,
+/// `cos φ`) and `(1 + tr R)/4`. At `1e-9` the maps near the singular set are still finite
+/// (entries up to ~1e18), so no NaN can leak out, while any state a simulation could
+/// meaningfully reach is accepted.
+pub const SINGULARITY_TOL: f64 = 1e-9;
+
 /// Which singularity was met; see [`SingularityError`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SingularityKind {
@@ -44,6 +52,9 @@ pub enum SingularityKind {
     /// 1 + tr R = 0 (a rotation by π): the chained coordinate
     /// `x₆ = (r₃₂ − r₂₃)/(1 + tr R)` of eq. (3.23) is not defined.
     RotationByPi,
+    /// Steering angle φ = ±π/2 of the car-like robot (eq. 2.19): `tan φ` is unbounded and the
+    /// front wheel is normal to the body axis ("jammed").
+    SteeringJammed,
 }
 
 impl SingularityKind {
@@ -54,6 +65,7 @@ impl SingularityKind {
             Self::PitchGimbalLock => "pitch θ = ±π/2 (gimbal lock of the ZYX Euler angles)",
             Self::CosPsiCosThetaZero => "cos ψ · cos θ = 0 (chained form undefined)",
             Self::RotationByPi => "1 + tr R = 0 (rotation by π; chained coordinate x₆ undefined)",
+            Self::SteeringJammed => "steering angle φ = ±π/2 (car jammed)",
         }
     }
 }
@@ -85,7 +97,13 @@ impl SingularityError {
     /// A singularity met at `state`, with no time attached.
     #[must_use]
     pub fn new(kind: SingularityKind, quantity: &'static str, value: f64, state: &[f64]) -> Self {
-        Self { kind, quantity, value, t: None, state: state.to_vec() }
+        Self {
+            kind,
+            quantity,
+            value,
+            t: None,
+            state: state.to_vec(),
+        }
     }
 
     /// The same error with the time attached.

@@ -33,9 +33,10 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod models;
+pub mod scalar;
 pub mod transforms;
 
-pub use error::{DomainError, Error, SingularityError, SingularityKind};
+pub use error::{DomainError, Error, SINGULARITY_TOL, SingularityError, SingularityKind};
 
 /// The crate's result type.
 pub type Result<T, E = Error> = core::result::Result<T, E>;

@@ -1,1 +1,17 @@
 //! Driftless control-affine models q̇ = G(q)v and their Pfaffian constraints (book ch. 2–3).
+//!
+//! One vehicle per file; the common interface is [`DriftlessSystem`] (input vector fields
+//! written once over a generic scalar, so they can be differentiated exactly) and
+//! [`Pfaffian`] (the constraint matrix A(q) with A(q)·G(q) = 0).
+
+mod auv_kinematic;
+mod car;
+mod system;
+mod unicycle;
+
+pub(crate) use system::check_finite;
+
+pub use auv_kinematic::AuvKinematic;
+pub use car::Car;
+pub use system::{DriftlessSystem, Pfaffian};
+pub use unicycle::Unicycle;

@@ -1,0 +1,206 @@
+//! The chained form of the AUV kinematics: state map q → x (book eq. 3.23), its exact inverse,
+//! and the chained system (3.24) itself.
+//!
+//! # The map
+//!
+//! ```text
+//! x₁ = x,  x₂ = tan ψ,  x₃ = y,  x₄ = −tan θ / cos ψ,  x₅ = z,  x₆ = (r₃₂ − r₂₃)/(1 + tr R)
+//! ```
+//!
+//! With `R = Rz(ψ)Ry(θ)Rx(φ)` and its unit quaternion `(q₀, q₁, q₂, q₃)`, `r₃₂ − r₂₃ = 4q₀q₁` and
+//! `1 + tr R = 4q₀²`, so `x₆ = q₁/q₀` is the first component of the Gibbs (Rodrigues) vector
+//! `tan(α/2)·n` of the rotation. Writing the quaternion as `qz(ψ)⊗qy(θ)⊗qx(φ)` gives the closed
+//! form used here:
+//!
+//! ```text
+//! x₆ = tan(φ/2 + β),   β = −atan(tan(ψ/2)·tan(θ/2))
+//! ```
+//!
+//! and hence the exact inverse `φ = 2·atan(x₆) − 2β` (wrapped to (−π, π]), `ψ = atan x₂`,
+//! `θ = atan(−x₄ cos ψ)`. The inverse is defined on all of ℝ⁶.
+//!
+//! # Domain
+//!
+//! The map is a diffeomorphism onto ℝ⁶ from `|θ| < π/2, |ψ| < π/2, 1 + tr R > 0` (for the roll
+//! angle only φ ≠ π − 2β mod 2π is excluded). Outside it [`to_chained`] returns a typed error
+//! naming the violated condition and the value.
+
+use nalgebra::{SVector, Vector6};
+
+use crate::Result;
+use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKind};
+use crate::models::{DriftlessSystem, check_finite};
+use crate::scalar::{Real, cst};
+
+const MAP: &str = "chained form (3.23)";
+
+/// Checks that `q = [x, y, z, φ, θ, ψ]` lies in the domain of the chained form.
+///
+/// # Errors
+/// In this order: [`crate::Error::InvalidParameter`] for a non-finite component;
+/// [`SingularityKind::PitchGimbalLock`] when |cos θ| < [`SINGULARITY_TOL`];
+/// [`SingularityKind::CosPsiCosThetaZero`] when |cos ψ cos θ| < tol;
+/// [`DomainError`] when |θ| ≥ π/2 or |ψ| ≥ π/2 (cos θ < 0 or cos ψ < 0);
+/// [`SingularityKind::RotationByPi`] when (1 + tr R)/4 < tol.
+pub fn check_domain(q: &Vector6<f64>) -> Result<()> {
+    check_finite("q", q.as_slice())?;
+    let (cth, cpsi) = (q[4].cos(), q[5].cos());
+    if cth.abs() < SINGULARITY_TOL {
+        return Err(singular(SingularityKind::PitchGimbalLock, "cos θ", cth, q));
+    }
+    if (cpsi * cth).abs() < SINGULARITY_TOL {
+        return Err(singular(
+            SingularityKind::CosPsiCosThetaZero,
+            "cos ψ cos θ",
+            cpsi * cth,
+            q,
+        ));
+    }
+    if cth < 0.0 {
+        return Err(outside("|θ| < π/2 (cos θ > 0)", "θ", q[4]));
+    }
+    if cpsi < 0.0 {
+        return Err(outside("|ψ| < π/2 (cos ψ > 0)", "ψ", q[5]));
+    }
+    let q0_sq = quaternion_w_squared(q);
+    if q0_sq < SINGULARITY_TOL {
+        return Err(singular(
+            SingularityKind::RotationByPi,
+            "(1 + tr R)/4",
+            q0_sq,
+            q,
+        ));
+    }
+    Ok(())
+}
+
+/// `(1 + tr R)/4 = q₀²` for `R = Rz(ψ)Ry(θ)Rx(φ)`.
+fn quaternion_w_squared(q: &Vector6<f64>) -> f64 {
+    let (h_phi, h_th, h_psi) = (0.5 * q[3], 0.5 * q[4], 0.5 * q[5]);
+    // q₀ = cψ₂cθ₂cφ₂ + sψ₂sθ₂sφ₂ (half angles)
+    let w = h_psi.cos() * h_th.cos() * h_phi.cos() + h_psi.sin() * h_th.sin() * h_phi.sin();
+    w * w
+}
+
+fn singular(
+    kind: SingularityKind,
+    quantity: &'static str,
+    value: f64,
+    q: &Vector6<f64>,
+) -> crate::Error {
+    SingularityError::new(kind, quantity, value, q.as_slice()).into()
+}
+
+fn outside(condition: &'static str, quantity: &'static str, value: f64) -> crate::Error {
+    DomainError {
+        map: MAP,
+        condition,
+        quantity,
+        value,
+    }
+    .into()
+}
+
+/// The chained coordinates `x = T(q)` of eq. (3.23), generic over the scalar (so the map can be
+/// differentiated exactly) and unchecked: the caller guarantees `q` is in the domain
+/// (see [`check_domain`]).
+#[must_use]
+pub fn to_chained_generic<T: Real>(q: &[T; 6]) -> [T; 6] {
+    let half = cst::<T>(0.5);
+    let psi = q[5];
+    let th = q[4];
+    let beta = -((psi * half).tan() * (th * half).tan()).atan();
+    [
+        q[0],
+        psi.tan(),
+        q[1],
+        -th.tan() / psi.cos(),
+        q[2],
+        (q[3] * half + beta).tan(),
+    ]
+}
+
+/// The chained coordinates `x = T(q)` of `q = [x, y, z, φ, θ, ψ]` (book eq. 3.23, with `x₆` in
+/// the closed form of the module documentation).
+///
+/// # Errors
+/// See [`check_domain`].
+///
+/// # Example
+/// ```
+/// use auv_core::transforms::{from_chained, to_chained};
+/// use nalgebra::Vector6;
+/// let q = Vector6::new(1.0, -2.0, 3.0, 0.3, -0.4, 0.5);
+/// let x = to_chained(&q)?;
+/// assert!((x[1] - 0.5f64.tan()).abs() < 1e-15);
+/// assert!((from_chained(&x)? - q).norm() < 1e-14);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
+    check_domain(q)?;
+    Ok(to_chained_unchecked(q))
+}
+
+/// [`to_chained`] without the domain check (hot path; the caller guarantees the domain).
+#[must_use]
+pub fn to_chained_unchecked(q: &Vector6<f64>) -> Vector6<f64> {
+    Vector6::from(to_chained_generic(&q.data.0[0]))
+}
+
+/// The exact inverse `q = T⁻¹(x)` of the chained form, with φ ∈ (−π, π], θ, ψ ∈ (−π/2, π/2).
+///
+/// Defined for every finite `x`:
+/// `ψ = atan x₂`, `θ = atan(−x₄ cos ψ)`, `φ = 2 atan x₆ + 2 atan(tan(ψ/2) tan(θ/2))`.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] for a non-finite component.
+pub fn from_chained(x: &Vector6<f64>) -> Result<Vector6<f64>> {
+    check_finite("x", x.as_slice())?;
+    Ok(from_chained_unchecked(x))
+}
+
+/// [`from_chained`] without the finiteness check.
+#[must_use]
+pub fn from_chained_unchecked(x: &Vector6<f64>) -> Vector6<f64> {
+    let psi = x[1].atan();
+    let th = (-x[3] * psi.cos()).atan();
+    let minus_beta = ((0.5 * psi).tan() * (0.5 * th).tan()).atan();
+    let phi = wrap_to_pi(2.0 * (x[5].atan() + minus_beta));
+    Vector6::new(x[0], x[2], x[4], phi, th, psi)
+}
+
+/// Wraps an angle to (−π, π].
+fn wrap_to_pi(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = a - TAU * ((a + PI) / TAU).floor();
+    if w <= -PI { w + TAU } else { w }
+}
+
+/// The chained system (3.24) with one generator and three chains:
+///
+/// ```text
+/// ẋ₁ = u₁,  ẋ₂ = u₂,  ẋ₃ = x₂u₁,  ẋ₄ = u₃,  ẋ₅ = x₄u₁,  ẋ₆ = u₄
+/// ```
+///
+/// as a [`DriftlessSystem`] with fields `g₁ = [1, 0, x₂, 0, x₄, 0]ᵀ`, `g₂ = e₂`, `g₃ = e₄`,
+/// `g₄ = e₆`. It has no singular set.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ChainedSystem;
+
+impl DriftlessSystem<6, 4> for ChainedSystem {
+    fn input_fields<T: Real>(&self, x: &[T; 6]) -> [[T; 6]; 4] {
+        let (o, l) = (cst::<T>(0.0), cst::<T>(1.0));
+        [
+            [l, o, x[1], o, x[3], o],
+            [o, l, o, o, o, o],
+            [o, o, o, l, o, o],
+            [o, o, o, o, o, l],
+        ]
+    }
+}
+
+/// The chained dynamics `ẋ` of (3.24) for chained inputs `u`.
+#[must_use]
+pub fn chained_dynamics(x: &SVector<f64, 6>, u: &SVector<f64, 4>) -> SVector<f64, 6> {
+    Vector6::new(u[0], u[1], x[1] * u[0], u[2], x[3] * u[0], u[3])
+}

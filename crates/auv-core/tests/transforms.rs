@@ -1,0 +1,226 @@
+//! Transforms: chained form (3.23), its input map (3.25), power form (4.37), with round trips
+//! and exact derivatives along the true kinematics.
+
+mod common;
+
+use auv_core::analysis::{InputCombination, VectorField, directional_derivative, jacobian};
+use auv_core::models::{AuvKinematic, DriftlessSystem};
+use auv_core::scalar::Real;
+use auv_core::transforms::chained_form::{check_domain, to_chained_generic};
+use auv_core::transforms::power_form::to_power_generic;
+use auv_core::transforms::{
+    ChainedSystem, PowerSystem, body_inputs, chained_dynamics, chained_inputs, from_chained,
+    from_power, input_matrix, inverse_input_matrix, power_dynamics, to_chained, to_power,
+};
+use auv_core::{Error, SingularityKind};
+use common::{body_input, chained_domain_state, rel_diff, rotation_zyx};
+use nalgebra::{Matrix4, Rotation3, Vector4, Vector6};
+use proptest::prelude::*;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The chained map T as a "vector field" so that `jacobian` differentiates it exactly.
+struct ChainedMap;
+impl VectorField<6> for ChainedMap {
+    fn eval<T: Real>(&self, q: &[T; 6]) -> [T; 6] {
+        to_chained_generic(q)
+    }
+    fn label(&self) -> String {
+        "T".into()
+    }
+}
+
+fn angle_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    d.min(2.0 * PI - d)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn chained_round_trip_q_x_q(q in chained_domain_state()) {
+        let back = from_chained(&to_chained(&q).unwrap()).unwrap();
+        for i in [0, 1, 2, 4, 5] {
+            prop_assert!((back[i] - q[i]).abs() < 1e-12 * (1.0 + q[i].abs()), "component {i}: {back} vs {q}");
+        }
+        prop_assert!(angle_diff(back[3], q[3]) < 1e-12, "roll {} vs {}", back[3], q[3]);
+        prop_assert!(back[3] > -PI && back[3] <= PI);
+    }
+
+    #[test]
+    fn chained_round_trip_x_q_x(x in prop::array::uniform6(-20.0..20.0f64)) {
+        let x = Vector6::from(x);
+        let q = from_chained(&x).unwrap();
+        let again = to_chained(&q).unwrap();
+        prop_assert!(rel_diff(again.as_slice(), x.as_slice()) < 1e-12, "{again} vs {x}");
+    }
+
+    /// x₆ = (r₃₂ − r₂₃)/(1 + tr R) (eq. 3.23) with R from nalgebra, and the closed form agree.
+    #[test]
+    fn x6_closed_form_matches_rotation_matrix(q in chained_domain_state()) {
+        let r = Rotation3::from_euler_angles(q[3], q[4], q[5]);
+        let m = r.matrix();
+        let x6 = (m[(2, 1)] - m[(1, 2)]) / (1.0 + m.trace());
+        let x = to_chained(&q).unwrap();
+        prop_assert!((x[5] - x6).abs() < 1e-12 * (1.0 + x6.abs()));
+    }
+
+    /// F(q) = rows 1, 2, 4, 6 of ∂T/∂q · G(q): the closed form of the input map against the exact Jacobian of T.
+    #[test]
+    fn input_matrix_is_jacobian_times_g(q in chained_domain_state()) {
+        let f = input_matrix(&q).unwrap();
+        let jt = jacobian(&ChainedMap, &q);
+        let xdot = jt * AuvKinematic.input_matrix(&q).unwrap();
+        // u = [ẋ₁, ẋ₂, ẋ₄, ẋ₆] (3.25); ẋ₃, ẋ₅ are the chains x₂u₁, x₄u₁.
+        let expect = Matrix4::from_fn(|i, j| xdot[([0, 1, 3, 5][i], j)]);
+        let scale = 1.0 + expect.norm();
+        prop_assert!((f - expect).norm() < 1e-12 * scale, "F = {f}, ∂T/∂q·G = {expect}");
+    }
+
+    #[test]
+    fn input_map_round_trips(q in chained_domain_state(), v in body_input()) {
+        let u = chained_inputs(&q, &v).unwrap();
+        let back = body_inputs(&q, &u).unwrap();
+        prop_assert!(rel_diff(back.as_slice(), v.as_slice()) < 1e-10, "{back} vs {v}");
+        let prod = input_matrix(&q).unwrap() * inverse_input_matrix(&q).unwrap();
+        prop_assert!((prod - Matrix4::identity()).norm() < 1e-9 * (1.0 + input_matrix(&q).unwrap().norm()));
+    }
+
+    /// d/dt of the chained coordinates along the TRUE kinematics q̇ = G(q)·F(q)⁻¹u equals the
+    /// chained dynamics (3.24), exactly (dual numbers) to ~1e-12 relative.
+    #[test]
+    fn chained_dynamics_hold_along_true_kinematics(q in chained_domain_state(), u in body_input()) {
+        let v = body_inputs(&q, &u).unwrap();
+        let qdot = AuvKinematic.velocity(&q, &v).unwrap();
+        let xdot = directional_derivative(&ChainedMap, &q.data.0[0], &qdot.data.0[0]);
+        let x = to_chained(&q).unwrap();
+        let expect = chained_dynamics(&x, &u);
+        prop_assert!(rel_diff(&xdot, expect.as_slice()) < 1e-12, "{xdot:?} vs {expect}");
+        // The same through the ChainedSystem model.
+        let model = ChainedSystem.velocity(&x, &u).unwrap();
+        prop_assert!((model - expect).norm() == 0.0);
+    }
+
+    /// The power form (4.38) holds along the chained dynamics.
+    #[test]
+    fn power_dynamics_hold_along_chained_dynamics(x in prop::array::uniform6(-5.0..5.0f64), u in body_input()) {
+        let x = Vector6::from(x);
+        let xdot = chained_dynamics(&x, &u);
+        struct PowerMap;
+        impl VectorField<6> for PowerMap {
+            fn eval<T: Real>(&self, x: &[T; 6]) -> [T; 6] { to_power_generic(x) }
+            fn label(&self) -> String { "P".into() }
+        }
+        let pdot = directional_derivative(&PowerMap, &x.data.0[0], &xdot.data.0[0]);
+        let p = to_power(&x).unwrap();
+        prop_assert!(rel_diff(&pdot, power_dynamics(&p, &u).as_slice()) < 1e-13);
+        prop_assert!((PowerSystem.velocity(&p, &u).unwrap() - power_dynamics(&p, &u)).norm() == 0.0);
+        prop_assert!(rel_diff(from_power(&p).unwrap().as_slice(), x.as_slice()) < 1e-14);
+    }
+
+    /// Every finite state either maps to finite chained coordinates or yields a typed error.
+    #[test]
+    fn chained_form_never_returns_nan(q in prop::array::uniform6(-7.0..7.0f64), v in body_input()) {
+        let q = Vector6::from(q);
+        match to_chained(&q) {
+            Ok(x) => {
+                prop_assert!(x.iter().all(|c| c.is_finite()));
+                prop_assert!(chained_inputs(&q, &v).unwrap().iter().all(|c| c.is_finite()));
+                prop_assert!(body_inputs(&q, &v).unwrap().iter().all(|c| c.is_finite()));
+            }
+            Err(e) => {
+                prop_assert!(matches!(e, Error::Singularity(_) | Error::Domain(_)), "{e}");
+                prop_assert!(chained_inputs(&q, &v).is_err() && body_inputs(&q, &v).is_err());
+            }
+        }
+    }
+
+    /// Near cos ψ cos θ = 0 the chained maps return the typed singularity, never NaN.
+    #[test]
+    fn cos_psi_cos_theta_zero_is_a_typed_error(off in -5e-10..5e-10f64, th in -1.4..1.4f64, sign in prop::bool::ANY) {
+        let psi = if sign { FRAC_PI_2 } else { -FRAC_PI_2 } + off;
+        let q = Vector6::new(0.0, 0.0, 0.0, 0.1, th, psi);
+        for r in [to_chained(&q).map(|_| ()), input_matrix(&q).map(|_| ()), body_inputs(&q, &Vector4::zeros()).map(|_| ())] {
+            match r {
+                Err(Error::Singularity(e)) => prop_assert_eq!(e.kind, SingularityKind::CosPsiCosThetaZero),
+                other => prop_assert!(false, "expected cos ψ cos θ = 0, got {other:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn domain_errors_name_the_condition_and_value() {
+    let q = Vector6::new(0.0, 0.0, 0.0, 0.0, FRAC_PI_2, 0.3);
+    let e = to_chained(&q).unwrap_err();
+    assert!(
+        matches!(&e, Error::Singularity(s) if s.kind == SingularityKind::PitchGimbalLock),
+        "{e}"
+    );
+    let q = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.2, 2.0);
+    match to_chained(&q).unwrap_err() {
+        Error::Domain(d) => {
+            assert_eq!((d.quantity, d.value), ("ψ", 2.0));
+            assert!(d.to_string().contains("|ψ| < π/2"), "{d}");
+        }
+        other => panic!("expected a domain error, got {other}"),
+    }
+    let q = Vector6::new(0.0, 0.0, 0.0, 0.0, -2.0, 0.2);
+    assert!(matches!(to_chained(&q), Err(Error::Domain(d)) if d.quantity == "θ"));
+    // Roll by π with θ = ψ = 0 is a rotation by π: x₆ = tan(π/2) is undefined.
+    let q = Vector6::new(0.0, 0.0, 0.0, PI, 0.0, 0.0);
+    assert!(
+        matches!(to_chained(&q), Err(Error::Singularity(s)) if s.kind == SingularityKind::RotationByPi)
+    );
+    assert!(matches!(
+        from_chained(&Vector6::repeat(f64::NAN)),
+        Err(Error::InvalidParameter { name: "x", .. })
+    ));
+    assert!(matches!(
+        to_power(&Vector6::repeat(f64::INFINITY)),
+        Err(Error::InvalidParameter { name: "x", .. })
+    ));
+    assert!(matches!(
+        from_power(&Vector6::repeat(f64::NAN)),
+        Err(Error::InvalidParameter { name: "p", .. })
+    ));
+    assert!(matches!(
+        chained_inputs(&Vector6::zeros(), &Vector4::repeat(f64::NAN)),
+        Err(Error::InvalidParameter { name: "v", .. })
+    ));
+    assert!(check_domain(&Vector6::zeros()).is_ok());
+}
+
+/// The rotation-by-π set is where x₆ blows up; the roll that produces it depends on θ and ψ:
+/// φ = π − 2β with β = −atan(tan(ψ/2) tan(θ/2)).
+#[test]
+fn rotation_by_pi_set_in_closed_form() {
+    for (th, psi) in [(0.3f64, -0.5f64), (-1.2, 1.0), (0.7, 0.7)] {
+        let beta = -((psi / 2.0).tan() * (th / 2.0).tan()).atan();
+        let phi = PI - 2.0 * beta;
+        let q = Vector6::new(0.0, 0.0, 0.0, phi, th, psi);
+        assert!(
+            matches!(to_chained(&q), Err(Error::Singularity(s)) if s.kind == SingularityKind::RotationByPi)
+        );
+        let r = rotation_zyx(phi, th, psi);
+        let trace = r[0][0] + r[1][1] + r[2][2];
+        assert!((1.0 + trace).abs() < 1e-12);
+    }
+}
+
+/// The chained form at the origin: T(0) = 0, F(0) = diag(1, 1, −1, ½) (up to zero entries).
+#[test]
+fn chained_form_at_the_origin() {
+    let q = Vector6::zeros();
+    assert_eq!(to_chained(&q).unwrap(), Vector6::zeros());
+    let f = input_matrix(&q).unwrap();
+    #[rustfmt::skip]
+    let expect = Matrix4::new(
+        1.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 1.0,
+        0.0, 0.0, -1.0, 0.0,
+        0.0, 0.5, 0.0, 0.0,
+    );
+    assert!((f - expect).norm() < 1e-15, "{f}");
+    let _ = InputCombination::new(&AuvKinematic, &Vector4::zeros());
+}
