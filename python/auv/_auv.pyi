@@ -1,0 +1,3 @@
+"""Type stub of the compiled extension module ``auv._auv``."""
+
+__version__: str
