@@ -47,6 +47,14 @@ proptest! {
         prop_assert!(back[3] > -PI && back[3] <= PI);
     }
 
+    /// The fast f64 evaluation (half angles, quaternion) and the generic one (tan, atan) agree.
+    #[test]
+    fn fast_and_generic_chained_maps_agree(q in chained_domain_state()) {
+        let fast = to_chained(&q).unwrap();
+        let generic = to_chained_generic(&q.data.0[0]);
+        prop_assert!(rel_diff(fast.as_slice(), &generic) < 1e-13, "{fast} vs {generic:?}");
+    }
+
     #[test]
     fn chained_round_trip_x_q_x(x in prop::array::uniform6(-20.0..20.0f64)) {
         let x = Vector6::from(x);

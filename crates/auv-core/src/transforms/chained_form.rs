@@ -44,7 +44,13 @@ const MAP: &str = "chained form (3.23)";
 /// [`SingularityKind::RotationByPi`] when (1 + tr R)/4 < tol.
 pub fn check_domain(q: &Vector6<f64>) -> Result<()> {
     check_finite("q", q.as_slice())?;
-    let (cth, cpsi) = (q[4].cos(), q[5].cos());
+    check_domain_with(q, &HalfAngles::new(q))
+}
+
+/// [`check_domain`] for a finite `q` whose half angles are already known.
+fn check_domain_with(q: &Vector6<f64>, h: &HalfAngles) -> Result<()> {
+    let (_, cth) = h.theta();
+    let (_, cpsi) = h.psi();
     if cth.abs() < SINGULARITY_TOL {
         return Err(singular(SingularityKind::PitchGimbalLock, "cos θ", cth, q));
     }
@@ -62,24 +68,16 @@ pub fn check_domain(q: &Vector6<f64>) -> Result<()> {
     if cpsi < 0.0 {
         return Err(outside("|ψ| < π/2 (cos ψ > 0)", "ψ", q[5]));
     }
-    let q0_sq = quaternion_w_squared(q);
-    if q0_sq < SINGULARITY_TOL {
+    let q0 = h.quaternion_w();
+    if q0 * q0 < SINGULARITY_TOL {
         return Err(singular(
             SingularityKind::RotationByPi,
             "(1 + tr R)/4",
-            q0_sq,
+            q0 * q0,
             q,
         ));
     }
     Ok(())
-}
-
-/// `(1 + tr R)/4 = q₀²` for `R = Rz(ψ)Ry(θ)Rx(φ)`.
-fn quaternion_w_squared(q: &Vector6<f64>) -> f64 {
-    let (h_phi, h_th, h_psi) = (0.5 * q[3], 0.5 * q[4], 0.5 * q[5]);
-    // q₀ = cψ₂cθ₂cφ₂ + sψ₂sθ₂sφ₂ (half angles)
-    let w = h_psi.cos() * h_th.cos() * h_phi.cos() + h_psi.sin() * h_th.sin() * h_phi.sin();
-    w * w
 }
 
 fn singular(
@@ -137,14 +135,98 @@ pub fn to_chained_generic<T: Real>(q: &[T; 6]) -> [T; 6] {
 /// # Ok::<(), auv_core::Error>(())
 /// ```
 pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
-    check_domain(q)?;
-    Ok(to_chained_unchecked(q))
+    check_finite("q", q.as_slice())?;
+    let h = HalfAngles::new(q);
+    check_domain_with(q, &h)?;
+    Ok(h.chained(q))
 }
 
 /// [`to_chained`] without the domain check (hot path; the caller guarantees the domain).
+///
+/// Evaluated from the three half-angle `sin_cos` only (x₆ = q₁/q₀ from the quaternion of R);
+/// it agrees with [`to_chained_generic`] to rounding (tested).
 #[must_use]
 pub fn to_chained_unchecked(q: &Vector6<f64>) -> Vector6<f64> {
-    Vector6::from(to_chained_generic(&q.data.0[0]))
+    HalfAngles::new(q).chained(q)
+}
+
+/// Sines and cosines of the half Euler angles, from which the chained form and its input map
+/// are evaluated with three `sin_cos` calls.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HalfAngles {
+    /// `(sin φ/2, cos φ/2)`
+    pub(crate) phi: (f64, f64),
+    /// `(sin θ/2, cos θ/2)`
+    pub(crate) th: (f64, f64),
+    /// `(sin ψ/2, cos ψ/2)`
+    pub(crate) psi: (f64, f64),
+}
+
+impl HalfAngles {
+    pub(crate) fn new(q: &Vector6<f64>) -> Self {
+        Self {
+            phi: (0.5 * q[3]).sin_cos(),
+            th: (0.5 * q[4]).sin_cos(),
+            psi: (0.5 * q[5]).sin_cos(),
+        }
+    }
+
+    fn double((s, c): (f64, f64)) -> (f64, f64) {
+        (2.0 * s * c, (c - s) * (c + s))
+    }
+
+    /// `(sin φ, cos φ)`
+    pub(crate) fn phi(&self) -> (f64, f64) {
+        Self::double(self.phi)
+    }
+
+    /// `(sin θ, cos θ)`
+    pub(crate) fn theta(&self) -> (f64, f64) {
+        Self::double(self.th)
+    }
+
+    /// `(sin ψ, cos ψ)`
+    pub(crate) fn psi(&self) -> (f64, f64) {
+        Self::double(self.psi)
+    }
+
+    /// `a·b = tan(ψ/2)·tan(θ/2)`
+    pub(crate) fn tan_half_psi_theta(&self) -> (f64, f64) {
+        (self.psi.0 / self.psi.1, self.th.0 / self.th.1)
+    }
+
+    /// `(q₀, q₁)` of the unit quaternion `qz(ψ)⊗qy(θ)⊗qx(φ)` of R.
+    fn quaternion_w_x(&self) -> (f64, f64) {
+        let (sf, cf) = self.phi;
+        let a0 = self.psi.1 * self.th.1;
+        let a1 = -self.psi.0 * self.th.0;
+        (a0 * cf - a1 * sf, a0 * sf + a1 * cf)
+    }
+
+    /// `q₀ = cos(α/2)` of R; `1 + tr R = 4q₀²`.
+    fn quaternion_w(&self) -> f64 {
+        self.quaternion_w_x().0
+    }
+
+    /// `x₆ = q₁/q₀`.
+    pub(crate) fn x6(&self) -> f64 {
+        let (w, x) = self.quaternion_w_x();
+        x / w
+    }
+
+    /// The chained coordinates of `q` (whose half angles these are).
+    fn chained(&self, q: &Vector6<f64>) -> Vector6<f64> {
+        let (spsi, cpsi) = self.psi();
+        let (sth, cth) = self.theta();
+        Vector6::new(
+            q[0],
+            spsi / cpsi,
+            q[1],
+            -sth / (cth * cpsi),
+            q[2],
+            self.x6(),
+        )
+    }
 }
 
 /// The exact inverse `q = T⁻¹(x)` of the chained form, with φ ∈ (−π, π], θ, ψ ∈ (−π/2, π/2).

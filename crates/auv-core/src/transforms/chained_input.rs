@@ -26,7 +26,7 @@
 
 use nalgebra::{Matrix4, Vector4, Vector6};
 
-use super::chained_form::check_domain;
+use super::chained_form::{HalfAngles, check_domain};
 use crate::Result;
 use crate::models::check_finite;
 
@@ -48,13 +48,13 @@ struct Trig {
 
 impl Trig {
     fn new(q: &Vector6<f64>) -> Self {
-        let (sphi, cphi) = q[3].sin_cos();
-        let (sth, cth) = q[4].sin_cos();
-        let (spsi, cpsi) = q[5].sin_cos();
-        let a = (0.5 * q[5]).tan();
-        let b = (0.5 * q[4]).tan();
+        let h = HalfAngles::new(q);
+        let (sphi, cphi) = h.phi();
+        let (sth, cth) = h.theta();
+        let (spsi, cpsi) = h.psi();
+        let (a, b) = h.tan_half_psi_theta();
         let w = 1.0 + a * a * b * b;
-        let x6 = (0.5 * q[3] - (a * b).atan()).tan();
+        let x6 = h.x6();
         Self {
             sphi,
             cphi,
