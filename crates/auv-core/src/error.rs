@@ -55,6 +55,9 @@ pub enum SingularityKind {
     /// Steering angle φ = ±π/2 of the car-like robot (eq. 2.19): `tan φ` is unbounded and the
     /// front wheel is normal to the body axis ("jammed").
     SteeringJammed,
+    /// The reference stops or turns through ±90° of yaw: `u_d1 = ẋ_d1 = 0`, and the chained
+    /// reference (4.2)–(4.3) divides by it.
+    StoppedReference,
 }
 
 impl SingularityKind {
@@ -66,6 +69,9 @@ impl SingularityKind {
             Self::CosPsiCosThetaZero => "cos ψ · cos θ = 0 (chained form undefined)",
             Self::RotationByPi => "1 + tr R = 0 (rotation by π; chained coordinate x₆ undefined)",
             Self::SteeringJammed => "steering angle φ = ±π/2 (car jammed)",
+            Self::StoppedReference => {
+                "the reference stops or turns through ±90° of yaw (u_d1 = ẋ_d1 = 0)"
+            }
         }
     }
 }

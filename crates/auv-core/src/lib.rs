@@ -17,6 +17,7 @@
 //! | §3.2, eqs. 3.14–3.18 | Lie brackets, Lie-algebra rank condition, linearization about a trajectory | [`analysis`] |
 //! | §3.3, eqs. 3.19–3.25 | chained form and its input map | [`transforms::chained_form`], [`transforms::chained_input`] |
 //! | §4.5.2, eqs. 4.35–4.38 | power form | [`transforms::power_form`] |
+//! | §4.2, eqs. 4.1–4.6 | references from flat outputs; sinusoid, line, helix | [`reference`] |
 //! | — | adaptive Dormand–Prince 5(4) integrator (scipy `RK45` / MATLAB `ode45` semantics) | [`integrate`] |
 //!
 //! ## Conventions
@@ -33,6 +34,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod models;
+pub mod reference;
 pub mod scalar;
 pub mod transforms;
 

@@ -1,0 +1,8 @@
+//! Reference trajectories for tracking (book §4.2): flat outputs, the chained and original
+//! references derived from them, and built-in trajectories.
+
+mod flat_output;
+mod trajectories;
+
+pub use flat_output::{FlatFn, FlatOutputs, FlatTrajectory, ReferencePoint};
+pub use trajectories::{Helix, Sinusoid, StraightLine};
