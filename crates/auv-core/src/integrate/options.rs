@@ -1,0 +1,334 @@
+//! Options of [`solve_ivp`](super::solve_ivp) and of the stepper [`Rk45`](super::Rk45).
+//!
+//! The names and defaults are scipy's (`rtol = 1e-3`, `atol = 1e-6`, `max_step = ∞`,
+//! `first_step = None`, `t_eval = None`, `dense_output = false`), plus a step limit
+//! [`SolveOptions::max_steps`] that scipy does not have.
+
+use nalgebra::SVector;
+
+use crate::Error;
+
+/// The default limit on the number of accepted steps, [`SolveOptions::max_steps`].
+///
+/// Ten million steps of Dormand–Prince cost 60 million evaluations of the right-hand side: far
+/// beyond any sensible use of a non-stiff explicit method, but reached in seconds by a stiff or
+/// chattering problem, which then fails with a typed error instead of running for hours.
+/// A collecting [`solve_ivp`](super::solve_ivp) without `t_eval` stores one point per step, so
+/// at the limit it holds `10⁷ · (N + 1)` floats; use the streaming driver for very long runs.
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+
+/// Absolute tolerance: one value for all components or one per component.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Atol {
+    /// The same absolute tolerance for every component.
+    Scalar(f64),
+    /// One absolute tolerance per state component (the length must equal the dimension).
+    PerComponent(Vec<f64>),
+}
+
+impl Default for Atol {
+    fn default() -> Self {
+        Self::Scalar(1e-6)
+    }
+}
+
+impl From<f64> for Atol {
+    fn from(v: f64) -> Self {
+        Self::Scalar(v)
+    }
+}
+
+impl From<Vec<f64>> for Atol {
+    fn from(v: Vec<f64>) -> Self {
+        Self::PerComponent(v)
+    }
+}
+
+impl From<&[f64]> for Atol {
+    fn from(v: &[f64]) -> Self {
+        Self::PerComponent(v.to_vec())
+    }
+}
+
+impl<const K: usize> From<[f64; K]> for Atol {
+    fn from(v: [f64; K]) -> Self {
+        Self::PerComponent(v.to_vec())
+    }
+}
+
+impl Atol {
+    /// The tolerance as a vector of dimension `N`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (`atol`) if a per-component tolerance has the wrong length.
+    pub fn to_vector<const N: usize>(&self) -> Result<SVector<f64, N>, Error> {
+        match self {
+            Self::Scalar(a) => Ok(SVector::from_element(*a)),
+            Self::PerComponent(v) if v.len() == N => Ok(SVector::from_column_slice(v)),
+            Self::PerComponent(v) => Err(Error::InvalidParameter {
+                name: "atol",
+                value: v.len() as f64,
+                reason: "a per-component atol must have one entry per state component \
+                         (value = its length)",
+            }),
+        }
+    }
+
+    fn values(&self) -> &[f64] {
+        match self {
+            Self::Scalar(a) => std::slice::from_ref(a),
+            Self::PerComponent(v) => v,
+        }
+    }
+}
+
+/// Options of the integrator, with scipy's names and defaults.
+///
+/// Build with [`SolveOptions::default`] and the builder methods, or with struct-update syntax:
+///
+/// ```
+/// use auv_core::integrate::SolveOptions;
+/// let opts = SolveOptions::default().rtol(1e-9).atol(1e-12).max_step(0.1);
+/// assert_eq!(opts.rtol, 1e-9);
+/// let opts = SolveOptions { dense_output: true, ..SolveOptions::default() };
+/// assert!(opts.dense_output);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveOptions {
+    /// Relative tolerance (default `1e-3`). Values below `100 ε` are raised to `100 ε`, as in
+    /// scipy.
+    pub rtol: f64,
+    /// Absolute tolerance, scalar or per component (default `1e-6`).
+    pub atol: Atol,
+    /// Largest allowed step (default `∞`).
+    pub max_step: f64,
+    /// First step to try; `None` (default) selects it automatically (Hairer's algorithm).
+    pub first_step: Option<f64>,
+    /// Times at which to report the solution (interpolated with the dense output); `None`
+    /// (default) reports every step. Must be sorted in the direction of integration and lie in
+    /// `t_span`.
+    pub t_eval: Option<Vec<f64>>,
+    /// Whether to build a continuous [`OdeSolution`](super::OdeSolution) (default `false`).
+    pub dense_output: bool,
+    /// Limit on the number of accepted steps (default [`DEFAULT_MAX_STEPS`]); reaching it is
+    /// the error [`IntegrationError::MaxSteps`](super::IntegrationError::MaxSteps).
+    pub max_steps: usize,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-3,
+            atol: Atol::default(),
+            max_step: f64::INFINITY,
+            first_step: None,
+            t_eval: None,
+            dense_output: false,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
+    }
+}
+
+fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
+    Error::InvalidParameter {
+        name,
+        value,
+        reason,
+    }
+}
+
+impl SolveOptions {
+    /// Sets [`rtol`](Self::rtol).
+    #[must_use]
+    pub fn rtol(mut self, rtol: f64) -> Self {
+        self.rtol = rtol;
+        self
+    }
+
+    /// Sets [`atol`](Self::atol) (a scalar, a `Vec<f64>` or an array).
+    #[must_use]
+    pub fn atol(mut self, atol: impl Into<Atol>) -> Self {
+        self.atol = atol.into();
+        self
+    }
+
+    /// Sets [`max_step`](Self::max_step).
+    #[must_use]
+    pub fn max_step(mut self, max_step: f64) -> Self {
+        self.max_step = max_step;
+        self
+    }
+
+    /// Sets [`first_step`](Self::first_step).
+    #[must_use]
+    pub fn first_step(mut self, first_step: f64) -> Self {
+        self.first_step = Some(first_step);
+        self
+    }
+
+    /// Sets [`t_eval`](Self::t_eval).
+    #[must_use]
+    pub fn t_eval(mut self, t_eval: Vec<f64>) -> Self {
+        self.t_eval = Some(t_eval);
+        self
+    }
+
+    /// Sets [`dense_output`](Self::dense_output).
+    #[must_use]
+    pub fn dense_output(mut self, dense_output: bool) -> Self {
+        self.dense_output = dense_output;
+        self
+    }
+
+    /// Sets [`max_steps`](Self::max_steps).
+    #[must_use]
+    pub fn max_steps(mut self, max_steps: usize) -> Self {
+        self.max_steps = max_steps;
+        self
+    }
+
+    /// `rtol` as used by the integrator: raised to `100 ε` if smaller (scipy's rule).
+    #[must_use]
+    pub fn effective_rtol(&self) -> f64 {
+        self.rtol.max(100.0 * f64::EPSILON)
+    }
+
+    /// Checks the options against a problem: time span `t_span = (t0, tf)` and initial state.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`], naming the offending option, when
+    /// * `t_span` has a non-finite end (`name = "t_span"`);
+    /// * `y0` has a non-finite component (`"y0"`, value = the component's index);
+    /// * `rtol` is not finite or `≤ 0`;
+    /// * `atol` has a negative or non-finite entry, or the wrong length;
+    /// * `max_step` is NaN or `≤ 0` (`∞` is allowed);
+    /// * `first_step` is not finite, `≤ 0`, or longer than `|tf − t0|`;
+    /// * `t_eval` has a non-finite value, a value outside `t_span`, or is not strictly
+    ///   monotone in the direction of integration;
+    /// * `max_steps` is 0.
+    pub fn validate<const N: usize>(
+        &self,
+        t_span: (f64, f64),
+        y0: &SVector<f64, N>,
+    ) -> Result<(), Error> {
+        let (t0, tf) = t_span;
+        if !t0.is_finite() {
+            return Err(invalid("t_span", t0, "the initial time must be finite"));
+        }
+        if !tf.is_finite() {
+            return Err(invalid("t_span", tf, "the final time must be finite"));
+        }
+        if let Some(i) = y0.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(
+                "y0",
+                i as f64,
+                "the initial state must be finite (value = index of the first bad component)",
+            ));
+        }
+        if !self.rtol.is_finite() || self.rtol <= 0.0 {
+            return Err(invalid("rtol", self.rtol, "must be finite and positive"));
+        }
+        self.atol.to_vector::<N>()?;
+        for &a in self.atol.values() {
+            if !a.is_finite() || a < 0.0 {
+                return Err(invalid("atol", a, "must be finite and non-negative"));
+            }
+        }
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
+            return Err(invalid("max_step", self.max_step, "must be positive"));
+        }
+        if let Some(h) = self.first_step {
+            if !h.is_finite() || h <= 0.0 {
+                return Err(invalid("first_step", h, "must be finite and positive"));
+            }
+            if h > (tf - t0).abs() {
+                return Err(invalid("first_step", h, "exceeds the length of t_span"));
+            }
+        }
+        if let Some(te) = &self.t_eval {
+            let (lo, hi) = if t0 <= tf { (t0, tf) } else { (tf, t0) };
+            for &t in te {
+                if !t.is_finite() {
+                    return Err(invalid("t_eval", t, "values must be finite"));
+                }
+                if t < lo || t > hi {
+                    return Err(invalid("t_eval", t, "values must lie within t_span"));
+                }
+            }
+            for w in te.windows(2) {
+                let d = w[1] - w[0];
+                if (tf > t0 && d <= 0.0) || (tf < t0 && d >= 0.0) {
+                    return Err(invalid(
+                        "t_eval",
+                        w[1],
+                        "values must be strictly monotone in the direction of integration",
+                    ));
+                }
+            }
+        }
+        if self.max_steps == 0 {
+            return Err(invalid("max_steps", 0.0, "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    fn name_of(r: Result<(), Error>) -> &'static str {
+        match r {
+            Err(Error::InvalidParameter { name, .. }) => name,
+            other => panic!("expected InvalidParameter, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn defaults_are_scipy() {
+        let o = SolveOptions::default();
+        assert_eq!(o.rtol, 1e-3);
+        assert_eq!(o.atol, Atol::Scalar(1e-6));
+        assert_eq!(o.max_step, f64::INFINITY);
+        assert_eq!(o.first_step, None);
+        assert!(o.validate((0.0, 1.0), &Vector2::new(1.0, 2.0)).is_ok());
+    }
+
+    #[test]
+    fn each_bad_option_is_named() {
+        let y = Vector2::new(1.0, 2.0);
+        let s = (0.0, 1.0);
+        let d = SolveOptions::default;
+        assert_eq!(name_of(d().rtol(0.0).validate(s, &y)), "rtol");
+        assert_eq!(name_of(d().rtol(f64::NAN).validate(s, &y)), "rtol");
+        assert_eq!(name_of(d().atol(-1.0).validate(s, &y)), "atol");
+        assert_eq!(name_of(d().atol(vec![1.0]).validate(s, &y)), "atol");
+        assert_eq!(name_of(d().atol([1e-6, -1.0]).validate(s, &y)), "atol");
+        assert_eq!(name_of(d().max_step(0.0).validate(s, &y)), "max_step");
+        assert_eq!(name_of(d().max_step(f64::NAN).validate(s, &y)), "max_step");
+        assert_eq!(name_of(d().first_step(0.0).validate(s, &y)), "first_step");
+        assert_eq!(name_of(d().first_step(2.0).validate(s, &y)), "first_step");
+        assert_eq!(
+            name_of(d().t_eval(vec![0.5, 0.2]).validate(s, &y)),
+            "t_eval"
+        );
+        assert_eq!(
+            name_of(d().t_eval(vec![0.5, 0.5]).validate(s, &y)),
+            "t_eval"
+        );
+        assert_eq!(
+            name_of(d().t_eval(vec![0.5, 1.5]).validate(s, &y)),
+            "t_eval"
+        );
+        assert_eq!(
+            name_of(d().t_eval(vec![0.2, 0.5]).validate((1.0, 0.0), &y)),
+            "t_eval"
+        );
+        assert_eq!(name_of(d().max_steps(0).validate(s, &y)), "max_steps");
+        assert_eq!(name_of(d().validate((0.0, f64::INFINITY), &y)), "t_span");
+        assert_eq!(name_of(d().validate(s, &Vector2::new(1.0, f64::NAN))), "y0");
+        assert!(d().t_eval(vec![0.5, 0.2]).validate((1.0, 0.0), &y).is_ok());
+        assert!(d().atol([1e-6, 0.0]).validate(s, &y).is_ok());
+    }
+}

@@ -1,0 +1,467 @@
+//! The driver: scipy's `solve_ivp(method="RK45")`, collecting or streaming.
+//!
+//! [`solve_ivp_observe`] is the one core loop: it steps [`Rk45`], handles events and `t_eval`,
+//! and hands every output point (and, with `dense_output`, every step interpolant) to an
+//! [`Observer`]. [`solve_ivp_streaming`] wraps a closure as the observer, so memory stays flat
+//! however long the run; [`solve_ivp`] collects everything into a [`Solution`].
+
+use nalgebra::SVector;
+
+use super::dense_output::{DenseSegment, OdeSolution};
+use super::error::IntegrationError;
+use super::events::{Event, brentq, is_active};
+use super::failed::Failed;
+use super::options::SolveOptions;
+use super::solver::{Rk45, Stats, StepStatus};
+use crate::Error;
+
+/// How an integration ended (scipy's `status` 0, 1, −1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Status {
+    /// The end of the time span was reached (scipy `status = 0`).
+    Finished,
+    /// A terminal event stopped the integration (scipy `status = 1`).
+    TerminalEvent,
+    /// The integration failed (scipy `status = −1`); only in [`Failed::partial`].
+    Failed,
+}
+
+/// scipy's message for a successful integration.
+pub const MESSAGE_FINISHED: &str =
+    "The solver successfully reached the end of the integration interval.";
+/// scipy's message for an integration stopped by a terminal event.
+pub const MESSAGE_TERMINAL_EVENT: &str = "A termination event occurred.";
+
+/// Receives the output of [`solve_ivp_observe`].
+pub trait Observer<const N: usize> {
+    /// An output point: the initial point and each step end (without `t_eval`, as scipy's
+    /// `sol.t`), or each `t_eval` time, in order; a terminal event gives a last point at the
+    /// event time (without `t_eval`).
+    fn point(&mut self, t: f64, y: &SVector<f64, N>);
+
+    /// The interpolant of an accepted step, valid up to `t_end` (the step end or the time of a
+    /// terminal event). Called only with `dense_output`, before the step's points.
+    fn segment(&mut self, segment: &DenseSegment<N>, t_end: f64) {
+        let _ = (segment, t_end);
+    }
+}
+
+/// Outcome of a streaming integration: everything but the output points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary<const N: usize> {
+    /// Time reached (`tf`, the terminal event time, or the last accepted step on failure).
+    pub t: f64,
+    /// State at `t`.
+    pub y: SVector<f64, N>,
+    /// Work counters.
+    pub stats: Stats,
+    /// How the integration ended.
+    pub status: Status,
+    /// scipy's message, or the error message on failure.
+    pub message: String,
+    /// Times of the occurrences of each event (one list per event, as scipy's `t_events`).
+    pub t_events: Vec<Vec<f64>>,
+    /// States at those times (as scipy's `y_events`).
+    pub y_events: Vec<Vec<SVector<f64, N>>>,
+}
+
+/// Result of [`solve_ivp`] (scipy's `OdeResult`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution<const N: usize> {
+    /// Output times: `t0` and every step end, or the `t_eval` times reached.
+    pub t: Vec<f64>,
+    /// States at those times.
+    pub y: Vec<SVector<f64, N>>,
+    /// Work counters (`nfev` as scipy's).
+    pub stats: Stats,
+    /// How the integration ended.
+    pub status: Status,
+    /// scipy's message, or the error message on failure.
+    pub message: String,
+    /// Times of the occurrences of each event.
+    pub t_events: Vec<Vec<f64>>,
+    /// States at those times.
+    pub y_events: Vec<Vec<SVector<f64, N>>>,
+    /// The continuous solution, when `dense_output` was requested (scipy's `sol`).
+    pub sol: Option<OdeSolution<N>>,
+}
+
+impl<const N: usize> Solution<N> {
+    /// `true` unless the integration failed (scipy's `success`).
+    #[must_use]
+    pub fn success(&self) -> bool {
+        self.status != Status::Failed
+    }
+}
+
+/// Wraps an infallible right-hand side `f(t, y) -> ẏ` into the fallible form the integrator
+/// takes.
+pub fn infallible<const N: usize>(
+    mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+) -> impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error> {
+    move |t, y| Ok(f(t, y))
+}
+
+struct Collector<const N: usize> {
+    t: Vec<f64>,
+    y: Vec<SVector<f64, N>>,
+    sol: Option<OdeSolution<N>>,
+}
+
+impl<const N: usize> Observer<N> for Collector<N> {
+    fn point(&mut self, t: f64, y: &SVector<f64, N>) {
+        self.t.push(t);
+        self.y.push(*y);
+    }
+
+    fn segment(&mut self, segment: &DenseSegment<N>, t_end: f64) {
+        if let Some(sol) = &mut self.sol {
+            sol.push(segment.clone(), t_end);
+        }
+    }
+}
+
+struct PointFn<G>(G);
+
+impl<const N: usize, G: FnMut(f64, &SVector<f64, N>)> Observer<N> for PointFn<G> {
+    fn point(&mut self, t: f64, y: &SVector<f64, N>) {
+        (self.0)(t, y);
+    }
+}
+
+/// Solves the initial value problem `y' = rhs(t, y)`, `y(t0) = y0` on `t_span = (t0, tf)`
+/// with the adaptive Dormand–Prince 5(4) method, as scipy's `solve_ivp(method="RK45")`.
+///
+/// `tf < t0` integrates backwards. `events` may be empty (`&mut []`). The step sequence,
+/// `nfev`, the events and the `t_eval` output follow scipy (see the module docs of
+/// [`integrate`](super) for the known differences).
+///
+/// # Errors
+/// `Err(Failed { error, partial })` with `partial` holding the output up to the last accepted
+/// step: [`Error::InvalidParameter`] for invalid options (empty partial), or
+/// [`Error::Integration`] with an [`IntegrationError`].
+///
+/// # Example
+/// ```
+/// use auv_core::integrate::{Event, SolveOptions, Status, solve_ivp};
+/// use nalgebra::Vector2;
+///
+/// // Harmonic oscillator x'' = -x, stopping when x crosses zero for the second time.
+/// let rhs = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(y[1], -y[0]));
+/// let opts = SolveOptions::default().rtol(1e-10).atol(1e-12);
+/// let mut events = [Event::new(|_t, y: &Vector2<f64>| y[0]).terminal_after(2)];
+/// let sol = solve_ivp(rhs, (0.0, 10.0), Vector2::new(1.0, 0.0), &opts, &mut events)?;
+/// assert_eq!(sol.status, Status::TerminalEvent);
+/// let t_end = *sol.t.last().unwrap();
+/// assert!((t_end - 1.5 * std::f64::consts::PI).abs() < 1e-9);
+/// assert_eq!(sol.t_events[0].len(), 2);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+// The failure path is cold and returns the partial solution by value (the API), so the large
+// `Err` variant is intended.
+#[allow(clippy::result_large_err)]
+pub fn solve_ivp<const N: usize, F>(
+    rhs: F,
+    t_span: (f64, f64),
+    y0: SVector<f64, N>,
+    options: &SolveOptions,
+    events: &mut [Event<'_, N>],
+) -> Result<Solution<N>, Failed<Solution<N>>>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+{
+    let capacity = options.t_eval.as_ref().map_or(64, |te| te.len());
+    let mut c = Collector {
+        t: Vec::with_capacity(capacity),
+        y: Vec::with_capacity(capacity),
+        sol: options.dense_output.then(|| OdeSolution::new(t_span.0)),
+    };
+    let result = solve_ivp_observe(rhs, t_span, y0, options, events, &mut c);
+    let assemble = |s: Summary<N>, c: Collector<N>| Solution {
+        t: c.t,
+        y: c.y,
+        stats: s.stats,
+        status: s.status,
+        message: s.message,
+        t_events: s.t_events,
+        y_events: s.y_events,
+        sol: c.sol,
+    };
+    match result {
+        Ok(s) => Ok(assemble(s, c)),
+        Err(Failed { error, partial }) => Err(Failed {
+            error,
+            partial: assemble(partial, c),
+        }),
+    }
+}
+
+/// Like [`solve_ivp`], but calls `on_point(t, y)` for each output point instead of storing
+/// it, so memory stays flat on arbitrarily long runs. `dense_output` has no effect here (use
+/// [`solve_ivp_observe`] to receive the interpolants).
+///
+/// # Errors
+/// As [`solve_ivp`], with the partial [`Summary`].
+#[allow(clippy::result_large_err)]
+pub fn solve_ivp_streaming<const N: usize, F, G>(
+    rhs: F,
+    t_span: (f64, f64),
+    y0: SVector<f64, N>,
+    options: &SolveOptions,
+    events: &mut [Event<'_, N>],
+    on_point: G,
+) -> Result<Summary<N>, Failed<Summary<N>>>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    G: FnMut(f64, &SVector<f64, N>),
+{
+    solve_ivp_observe(rhs, t_span, y0, options, events, &mut PointFn(on_point))
+}
+
+#[allow(clippy::result_large_err)]
+fn fail<const N: usize>(
+    mut summary: Summary<N>,
+    error: Error,
+) -> Result<Summary<N>, Failed<Summary<N>>> {
+    summary.status = Status::Failed;
+    summary.message = error.to_string();
+    Err(Failed {
+        error,
+        partial: summary,
+    })
+}
+
+fn event_value<const N: usize>(
+    event: &mut Event<'_, N>,
+    index: usize,
+    t: f64,
+    y: &SVector<f64, N>,
+) -> Result<f64, Error> {
+    let g = event.value(t, y);
+    if g.is_finite() {
+        Ok(g)
+    } else {
+        Err(IntegrationError::NonFinite {
+            t,
+            what: "event function",
+            component: index,
+        }
+        .into())
+    }
+}
+
+/// The core driver: [`solve_ivp`] with the output handed to `observer`.
+///
+/// # Errors
+/// As [`solve_ivp`], with the partial [`Summary`].
+#[allow(clippy::result_large_err)]
+pub fn solve_ivp_observe<const N: usize, F, O>(
+    rhs: F,
+    t_span: (f64, f64),
+    y0: SVector<f64, N>,
+    options: &SolveOptions,
+    events: &mut [Event<'_, N>],
+    observer: &mut O,
+) -> Result<Summary<N>, Failed<Summary<N>>>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    O: Observer<N> + ?Sized,
+{
+    let (t0, tf) = t_span;
+    let n_events = events.len();
+    let mut summary = Summary {
+        t: t0,
+        y: y0,
+        stats: Stats::default(),
+        status: Status::Failed,
+        message: String::new(),
+        t_events: vec![Vec::new(); n_events],
+        y_events: vec![Vec::new(); n_events],
+    };
+    if let Err(e) = options.validate(t_span, &y0) {
+        return fail(summary, e);
+    }
+    let t_eval = options.t_eval.as_deref();
+    let dense = options.dense_output;
+
+    // Event values at the start (before the solver, as scipy evaluates them after it; the
+    // order does not matter, both only read (t0, y0)).
+    let mut g = Vec::with_capacity(n_events);
+    for (i, ev) in events.iter_mut().enumerate() {
+        match event_value(ev, i, t0, &y0) {
+            Ok(v) => g.push(v),
+            Err(e) => return fail(summary, e),
+        }
+    }
+    let mut g_new = g.clone();
+    let mut event_count = vec![0_usize; n_events];
+    let mut active: Vec<(usize, f64)> = Vec::with_capacity(n_events);
+
+    if t_eval.is_none() {
+        observer.point(t0, &y0);
+    }
+    let mut solver = match Rk45::new_counted(rhs, t0, y0, tf, options) {
+        Ok(s) => s,
+        Err((e, stats)) => {
+            summary.stats = stats;
+            return fail(summary, e);
+        }
+    };
+    let direction = solver.direction();
+    let mut points = usize::from(t_eval.is_none());
+    let mut last_point_t = t0;
+    let mut last_segment_end: Option<f64> = None;
+    let mut te_i = 0_usize;
+
+    let status = loop {
+        let step_status = match solver.step() {
+            Ok(s) => s,
+            Err(e) => {
+                summary.t = solver.t();
+                summary.y = *solver.y();
+                summary.stats = solver.stats();
+                return fail(summary, e.into());
+            }
+        };
+        let (t_step, y_step) = (solver.t(), *solver.y());
+        let t_old = solver.t_old().unwrap_or(t0);
+        let mut segment = if dense { solver.dense_output() } else { None };
+        let (mut t, mut y) = (t_step, y_step);
+        let mut terminate = false;
+
+        if n_events > 0 {
+            for (i, ev) in events.iter_mut().enumerate() {
+                match event_value(ev, i, t_step, &y_step) {
+                    Ok(v) => g_new[i] = v,
+                    Err(e) => {
+                        summary.t = t_step;
+                        summary.y = y_step;
+                        summary.stats = solver.stats();
+                        return fail(summary, e);
+                    }
+                }
+            }
+            active.clear();
+            for (i, ev) in events.iter().enumerate() {
+                if is_active(g[i], g_new[i], ev.crossing_direction()) {
+                    active.push((i, f64::NAN));
+                }
+            }
+            if !active.is_empty() {
+                if segment.is_none() {
+                    segment = solver.dense_output();
+                }
+                let Some(seg) = segment.as_ref() else {
+                    unreachable!("a step was made, so its dense output exists")
+                };
+                let mut any_limit = false;
+                for (i, root) in active.iter_mut() {
+                    event_count[*i] += 1;
+                    let ev = &mut events[*i];
+                    let mut bad = false;
+                    let r = brentq(
+                        |tt| {
+                            let v = ev.value(tt, &seg.evaluate(tt));
+                            bad |= !v.is_finite();
+                            v
+                        },
+                        t_old,
+                        t_step,
+                        4.0 * f64::EPSILON,
+                        4.0 * f64::EPSILON,
+                        100,
+                    );
+                    if bad || !r.x.is_finite() {
+                        summary.t = t_step;
+                        summary.y = y_step;
+                        summary.stats = solver.stats();
+                        let e = IntegrationError::NonFinite {
+                            t: t_old,
+                            what: "event function",
+                            component: *i,
+                        };
+                        return fail(summary, e.into());
+                    }
+                    *root = r.x;
+                    if ev.max_events().is_some_and(|m| event_count[*i] >= m) {
+                        any_limit = true;
+                    }
+                }
+                if any_limit {
+                    // Order the roots along the direction of integration and stop at the first
+                    // event that reached its count.
+                    if t_step > t_old {
+                        active.sort_by(|a, b| a.1.total_cmp(&b.1));
+                    } else {
+                        active.sort_by(|a, b| b.1.total_cmp(&a.1));
+                    }
+                    if let Some(p) = active.iter().position(|&(i, _)| {
+                        events[i].max_events().is_some_and(|m| event_count[i] >= m)
+                    }) {
+                        active.truncate(p + 1);
+                    }
+                    terminate = true;
+                }
+                for &(i, r) in &active {
+                    summary.t_events[i].push(r);
+                    summary.y_events[i].push(seg.evaluate(r));
+                }
+                if terminate && let Some(&(_, r)) = active.last() {
+                    t = r;
+                    y = seg.evaluate(r);
+                }
+            }
+            std::mem::swap(&mut g, &mut g_new);
+        }
+
+        match t_eval {
+            None => {
+                let skip = dense && points > 1 && last_point_t == t;
+                if !skip {
+                    if let Some(seg) = segment.as_ref().filter(|_| dense) {
+                        observer.segment(seg, t);
+                    }
+                    observer.point(t, &y);
+                    points += 1;
+                    last_point_t = t;
+                }
+            }
+            Some(te) => {
+                if dense && last_segment_end != Some(t) {
+                    if let Some(seg) = segment.as_ref() {
+                        observer.segment(seg, t);
+                    }
+                    last_segment_end = Some(t);
+                }
+                while te_i < te.len() && direction * (te[te_i] - t) <= 0.0 {
+                    if segment.is_none() {
+                        segment = solver.dense_output();
+                    }
+                    if let Some(seg) = segment.as_ref() {
+                        observer.point(te[te_i], &seg.evaluate(te[te_i]));
+                    }
+                    te_i += 1;
+                }
+            }
+        }
+
+        if terminate {
+            summary.t = t;
+            summary.y = y;
+            break Status::TerminalEvent;
+        }
+        if step_status == StepStatus::Finished {
+            summary.t = t;
+            summary.y = y;
+            break Status::Finished;
+        }
+    };
+    summary.stats = solver.stats();
+    summary.status = status;
+    summary.message = match status {
+        Status::TerminalEvent => MESSAGE_TERMINAL_EVENT,
+        _ => MESSAGE_FINISHED,
+    }
+    .to_string();
+    Ok(summary)
+}

@@ -1,0 +1,401 @@
+//! The adaptive Dormand–Prince 5(4) stepper, a port of scipy's `RungeKutta._step_impl`.
+//!
+//! Each call of [`Rk45::step`] makes one accepted step (retrying with smaller steps after
+//! rejections). The state lives in fixed-size `SVector`s and the seven stages in an array
+//! allocated with the stepper, so a step allocates nothing on the heap.
+
+use nalgebra::SVector;
+
+use super::dense_output::DenseSegment;
+use super::error::IntegrationError;
+use super::options::SolveOptions;
+use super::step_control::{error_scale, rms_norm, select_initial_step, step_factor};
+use super::tableau::{DormandPrince54 as Dp, Tableau};
+use crate::Error;
+
+/// Status of the stepper after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StepStatus {
+    /// `t_bound` not yet reached: call [`Rk45::step`] again.
+    Running,
+    /// `t_bound` reached.
+    Finished,
+}
+
+/// Counters of the work done, with scipy's meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Stats {
+    /// Number of evaluations of the right-hand side, including `f(t0, y0)` and the one made
+    /// by the initial-step selection (as scipy's `nfev`).
+    pub nfev: usize,
+    /// Number of accepted steps.
+    pub naccept: usize,
+    /// Number of rejected step attempts.
+    pub nreject: usize,
+}
+
+/// Index of the first non-finite component, if any.
+pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
+    v.iter().position(|x| !x.is_finite())
+}
+
+/// Evaluates the right-hand side, counting the call and checking the result.
+fn eval<const N: usize, F>(
+    rhs: &mut F,
+    nfev: &mut usize,
+    t: f64,
+    y: &SVector<f64, N>,
+) -> Result<SVector<f64, N>, IntegrationError>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+{
+    *nfev += 1;
+    let f = rhs(t, y).map_err(|e| IntegrationError::Rhs {
+        t,
+        source: Box::new(e),
+    })?;
+    if let Some(component) = first_non_finite(&f) {
+        return Err(IntegrationError::NonFinite {
+            t,
+            what: "derivative",
+            component,
+        });
+    }
+    Ok(f)
+}
+
+/// The adaptive Dormand–Prince 5(4) stepper (scipy's `RK45` solver object).
+///
+/// `F` is the right-hand side `f(t, y) -> Result<ẏ, Error>`. Use [`solve_ivp`](super::solve_ivp)
+/// for a whole integration; use the stepper directly to drive the integration step by step.
+///
+/// ```
+/// use auv_core::integrate::{Rk45, SolveOptions, StepStatus};
+/// use nalgebra::Vector1;
+/// let opts = SolveOptions::default().rtol(1e-8).atol(1e-10);
+/// let mut s = Rk45::new(|_t, y: &Vector1<f64>| Ok(-y), 0.0, Vector1::new(1.0), 1.0, &opts)?;
+/// while s.step()? == StepStatus::Running {}
+/// assert!((s.y()[0] - (-1.0f64).exp()).abs() < 1e-8);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Rk45<const N: usize, F> {
+    rhs: F,
+    t: f64,
+    y: SVector<f64, N>,
+    f: SVector<f64, N>,
+    t_old: Option<f64>,
+    y_old: SVector<f64, N>,
+    t_bound: f64,
+    direction: f64,
+    h_abs: f64,
+    rtol: f64,
+    atol: SVector<f64, N>,
+    max_step: f64,
+    max_steps: usize,
+    k: [SVector<f64, N>; 7],
+    stats: Stats,
+    status: Option<StepStatus>,
+    failure: Option<IntegrationError>,
+    /// Whether the last step was the degenerate step of an empty span (constant dense output).
+    degenerate: bool,
+}
+
+impl<const N: usize, F> Rk45<N, F>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+{
+    /// Prepares the integration of `y' = rhs(t, y)` from `(t0, y0)` towards `t_bound`.
+    ///
+    /// Evaluates `f(t0, y0)` and, unless `options.first_step` is set, once more to select the
+    /// first step. `options.t_eval` and `options.dense_output` are ignored here (they are
+    /// handled by the driver).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for invalid options (see [`SolveOptions::validate`]);
+    /// [`Error::Integration`] if the right-hand side fails or is non-finite at the start.
+    pub fn new(
+        rhs: F,
+        t0: f64,
+        y0: SVector<f64, N>,
+        t_bound: f64,
+        options: &SolveOptions,
+    ) -> Result<Self, Error> {
+        Self::new_counted(rhs, t0, y0, t_bound, options).map_err(|(e, _)| e)
+    }
+
+    /// [`Rk45::new`], returning with an error the evaluations made before it.
+    pub(crate) fn new_counted(
+        rhs: F,
+        t0: f64,
+        y0: SVector<f64, N>,
+        t_bound: f64,
+        options: &SolveOptions,
+    ) -> Result<Self, (Error, Stats)> {
+        let none = Stats::default();
+        options
+            .validate((t0, t_bound), &y0)
+            .map_err(|e| (e, none))?;
+        let atol = options.atol.to_vector::<N>().map_err(|e| (e, none))?;
+        let mut s = Self {
+            rhs,
+            t: t0,
+            y: y0,
+            f: SVector::zeros(),
+            t_old: None,
+            y_old: y0,
+            t_bound,
+            direction: if t_bound != t0 {
+                (t_bound - t0).signum()
+            } else {
+                1.0
+            },
+            h_abs: 0.0,
+            rtol: options.effective_rtol(),
+            atol,
+            max_step: options.max_step,
+            max_steps: options.max_steps,
+            k: [SVector::zeros(); 7],
+            stats: Stats::default(),
+            status: Some(StepStatus::Running),
+            failure: None,
+            degenerate: false,
+        };
+        s.f = eval(&mut s.rhs, &mut s.stats.nfev, t0, &y0).map_err(|e| (e.into(), s.stats))?;
+        s.h_abs = match options.first_step {
+            Some(h) => h,
+            None => {
+                let (rhs, nfev) = (&mut s.rhs, &mut s.stats.nfev);
+                select_initial_step(
+                    |t, y| eval(rhs, nfev, t, y),
+                    t0,
+                    &y0,
+                    t_bound,
+                    s.max_step,
+                    &s.f,
+                    s.direction,
+                    Dp::ERROR_ORDER,
+                    s.rtol,
+                    &s.atol,
+                )
+                .map_err(|e| (e.into(), s.stats))?
+            }
+        };
+        Ok(s)
+    }
+
+    /// Current time.
+    #[must_use]
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    #[must_use]
+    pub fn y(&self) -> &SVector<f64, N> {
+        &self.y
+    }
+
+    /// Derivative at the current point (the FSAL stage).
+    #[must_use]
+    pub fn f(&self) -> &SVector<f64, N> {
+        &self.f
+    }
+
+    /// Start of the last accepted step (`None` before the first step).
+    #[must_use]
+    pub fn t_old(&self) -> Option<f64> {
+        self.t_old
+    }
+
+    /// The end of the integration.
+    #[must_use]
+    pub fn t_bound(&self) -> f64 {
+        self.t_bound
+    }
+
+    /// `+1` forwards, `−1` backwards in time.
+    #[must_use]
+    pub fn direction(&self) -> f64 {
+        self.direction
+    }
+
+    /// The step size the next step will try first (absolute value).
+    #[must_use]
+    pub fn h_abs(&self) -> f64 {
+        self.h_abs
+    }
+
+    /// Work counters.
+    #[must_use]
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// The right-hand side (for instance to recover state kept in a closure).
+    pub fn rhs_mut(&mut self) -> &mut F {
+        &mut self.rhs
+    }
+
+    /// Makes one accepted step and returns the status after it.
+    ///
+    /// After [`StepStatus::Finished`] further calls do nothing and return `Finished`; after an
+    /// error they return the same error again.
+    ///
+    /// # Errors
+    /// * [`IntegrationError::StepSizeTooSmall`] when the step would have to fall below
+    ///   `10 · |nextafter(t) − t|` (as scipy);
+    /// * [`IntegrationError::NonFinite`] when the right-hand side returns a NaN or an infinity
+    ///   (even at a trial stage: scipy would reject such a step and retry, this stepper
+    ///   reports it), or the new state is not finite;
+    /// * [`IntegrationError::Rhs`] when the right-hand side returns an error;
+    /// * [`IntegrationError::MaxSteps`] when `max_steps` steps have already been accepted.
+    ///
+    /// The state is left at the last accepted step.
+    pub fn step(&mut self) -> Result<StepStatus, IntegrationError> {
+        if let Some(e) = &self.failure {
+            return Err(e.clone());
+        }
+        if self.status == Some(StepStatus::Finished) {
+            return Ok(StepStatus::Finished);
+        }
+        if N == 0 || self.t == self.t_bound {
+            // scipy's corner case: empty system or empty span.
+            self.t_old = Some(self.t);
+            self.t = self.t_bound;
+            self.y_old = self.y;
+            self.degenerate = true;
+            self.status = Some(StepStatus::Finished);
+            return Ok(StepStatus::Finished);
+        }
+        if self.stats.naccept >= self.max_steps {
+            let e = IntegrationError::MaxSteps {
+                t: self.t,
+                steps: self.max_steps,
+            };
+            self.failure = Some(e.clone());
+            return Err(e);
+        }
+        match self.step_impl() {
+            Ok(()) => {
+                let finished = self.direction * (self.t - self.t_bound) >= 0.0;
+                let status = if finished {
+                    StepStatus::Finished
+                } else {
+                    StepStatus::Running
+                };
+                self.status = Some(status);
+                Ok(status)
+            }
+            Err(e) => {
+                self.failure = Some(e.clone());
+                Err(e)
+            }
+        }
+    }
+
+    fn step_impl(&mut self) -> Result<(), IntegrationError> {
+        let t = self.t;
+        let y = self.y;
+        let exponent = -1.0 / (Dp::ERROR_ORDER as f64 + 1.0);
+        let next = if self.direction > 0.0 {
+            t.next_up()
+        } else {
+            t.next_down()
+        };
+        let min_step = 10.0 * (next - t).abs();
+
+        let mut h_abs = if self.h_abs > self.max_step {
+            self.max_step
+        } else if self.h_abs < min_step {
+            min_step
+        } else {
+            self.h_abs
+        };
+
+        let mut step_rejected = false;
+        loop {
+            if h_abs < min_step {
+                return Err(IntegrationError::StepSizeTooSmall { t, h: h_abs });
+            }
+            let mut h = h_abs * self.direction;
+            let mut t_new = t + h;
+            if self.direction * (t_new - self.t_bound) > 0.0 {
+                t_new = self.t_bound;
+            }
+            h = t_new - t;
+            h_abs = h.abs();
+
+            let (y_new, f_new) = self.rk_step(t, &y, h)?;
+            let scale = error_scale(&y, &y_new, self.rtol, &self.atol);
+            let mut err = self.k[0] * Dp::E[0];
+            for (kj, ej) in self.k.iter().zip(Dp::E).skip(1) {
+                err += kj * ej;
+            }
+            let error_norm = rms_norm(&(err * h).component_div(&scale));
+
+            let factor = step_factor(error_norm, exponent, step_rejected);
+            h_abs *= factor;
+            if error_norm < 1.0 {
+                self.stats.naccept += 1;
+                self.t_old = Some(t);
+                self.y_old = y;
+                self.t = t_new;
+                self.y = y_new;
+                self.h_abs = h_abs;
+                self.f = f_new;
+                self.degenerate = false;
+                return Ok(());
+            }
+            self.stats.nreject += 1;
+            step_rejected = true;
+        }
+    }
+
+    /// One Runge–Kutta step of size `h` from `(t, y)` (scipy's `rk_step`); fills the stages.
+    fn rk_step(
+        &mut self,
+        t: f64,
+        y: &SVector<f64, N>,
+        h: f64,
+    ) -> Result<(SVector<f64, N>, SVector<f64, N>), IntegrationError> {
+        self.k[0] = self.f;
+        for s in 1..Dp::N_STAGES {
+            let a = &Dp::A[s];
+            let mut dy = self.k[0] * a[0];
+            for (kj, aj) in self.k.iter().zip(a).take(s).skip(1) {
+                dy += kj * *aj;
+            }
+            let ys = y + dy * h;
+            self.k[s] = eval(&mut self.rhs, &mut self.stats.nfev, t + Dp::C[s] * h, &ys)?;
+        }
+        let mut acc = self.k[0] * Dp::B[0];
+        for j in 1..Dp::N_STAGES {
+            acc += self.k[j] * Dp::B[j];
+        }
+        let y_new = y + acc * h;
+        if let Some(component) = first_non_finite(&y_new) {
+            return Err(IntegrationError::NonFinite {
+                t: t + h,
+                what: "state",
+                component,
+            });
+        }
+        let f_new = eval(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new)?;
+        self.k[Dp::N_STAGES] = f_new;
+        Ok((y_new, f_new))
+    }
+
+    /// The interpolant over the last accepted step (`None` before the first step).
+    #[must_use]
+    pub fn dense_output(&self) -> Option<DenseSegment<N>> {
+        let t_old = self.t_old?;
+        if self.degenerate || self.t == t_old {
+            Some(DenseSegment::constant(t_old, self.t, self.y))
+        } else {
+            Some(DenseSegment::from_stages(
+                t_old, self.t, self.y_old, &self.k,
+            ))
+        }
+    }
+}
