@@ -145,7 +145,10 @@ const T_EVAL_BACK_Y: [f64; 11] = [
 ];
 
 const MU: f64 = 0.012277471;
+// The literature values (Hairer, Nørsett & Wanner, §II.0), digits as published.
+#[allow(clippy::excessive_precision)]
 const ARENSTORF_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_522_405_378_622_24];
+#[allow(clippy::excessive_precision)]
 const ARENSTORF_T: f64 = 17.065_216_560_157_962_558_891_720_624_9;
 
 type R<const N: usize> = Result<SVector<f64, N>, auv_core::Error>;
