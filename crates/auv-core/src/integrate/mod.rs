@@ -25,7 +25,7 @@
 //! * [`solver`]: the stepper [`Rk45`];
 //! * [`dense_output`]: [`DenseSegment`], [`OdeSolution`];
 //! * [`events`]: [`Event`], [`Direction`], [`brentq`](events::brentq);
-//! * [`solve_ivp()`]: the drivers [`solve_ivp()`], [`solve_ivp_streaming`],
+//! * [`solve_ivp`](mod@solve_ivp): the drivers [`solve_ivp()`], [`solve_ivp_streaming`],
 //!   [`solve_ivp_observe`].
 //!
 //! # Differences from scipy

@@ -1,4 +1,4 @@
-//! Options of [`solve_ivp`](super::solve_ivp) and of the stepper [`Rk45`](super::Rk45).
+//! Options of [`solve_ivp`](super::solve_ivp()) and of the stepper [`Rk45`](super::Rk45).
 //!
 //! The names and defaults are scipy's (`rtol = 1e-3`, `atol = 1e-6`, `max_step = ∞`,
 //! `first_step = None`, `t_eval = None`, `dense_output = false`), plus a step limit
@@ -13,7 +13,7 @@ use crate::Error;
 /// Ten million steps of Dormand–Prince cost 60 million evaluations of the right-hand side: far
 /// beyond any sensible use of a non-stiff explicit method, but reached in seconds by a stiff or
 /// chattering problem, which then fails with a typed error instead of running for hours.
-/// A collecting [`solve_ivp`](super::solve_ivp) without `t_eval` stores one point per step, so
+/// A collecting [`solve_ivp`](super::solve_ivp()) without `t_eval` stores one point per step, so
 /// at the limit it holds `10⁷ · (N + 1)` floats; use the streaming driver for very long runs.
 pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
 

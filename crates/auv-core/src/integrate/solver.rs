@@ -66,7 +66,7 @@ where
 
 /// The adaptive Dormand–Prince 5(4) stepper (scipy's `RK45` solver object).
 ///
-/// `F` is the right-hand side `f(t, y) -> Result<ẏ, Error>`. Use [`solve_ivp`](super::solve_ivp)
+/// `F` is the right-hand side `f(t, y) -> Result<ẏ, Error>`. Use [`solve_ivp`](super::solve_ivp())
 /// for a whole integration; use the stepper directly to drive the integration step by step.
 ///
 /// ```
