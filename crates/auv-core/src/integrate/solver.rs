@@ -399,3 +399,94 @@ where
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector1;
+
+    fn growth(_t: f64, y: &Vector1<f64>) -> Result<Vector1<f64>, Error> {
+        Ok(*y)
+    }
+
+    #[test]
+    fn error_estimate_bounds_the_true_error() {
+        // As scipy's test_rk.py::test_error_estimation: y' = y, one step of 0.2.
+        let h = 0.2;
+        let o = SolveOptions::default().first_step(h);
+        let mut s = Rk45::new(growth, 0.0, Vector1::new(1.0), 1.0, &o).unwrap();
+        s.step().unwrap();
+        assert_eq!(s.t(), h);
+        let mut est = 0.0;
+        for (k, e) in s.k.iter().zip(Dp::E) {
+            est += k[0] * e * h;
+        }
+        let error = s.y()[0] - h.exp();
+        assert!(error.abs() < est.abs(), "{error:e} vs estimate {est:e}");
+        assert!(est.abs() < 1e-4);
+    }
+
+    #[test]
+    fn fsal_stage_is_the_derivative_at_the_new_point() {
+        let o = SolveOptions::default().rtol(1e-6).atol(1e-9);
+        let mut s = Rk45::new(growth, 0.0, Vector1::new(1.0), 1.0, &o).unwrap();
+        assert_eq!(s.stats().nfev, 2);
+        s.step().unwrap();
+        // f is the last stage and equals f(t, y) at the accepted point, bit for bit.
+        assert_eq!(*s.f(), s.k[6]);
+        assert_eq!(*s.f(), growth(s.t(), s.y()).unwrap());
+        let st = s.stats();
+        assert_eq!(st.nfev, 2 + 6 * (st.naccept + st.nreject));
+        // The next step starts from it: its first stage is the stored f.
+        let f = *s.f();
+        s.step().unwrap();
+        assert_eq!(s.k[0], f);
+    }
+
+    #[test]
+    fn no_growth_right_after_a_rejection() {
+        // A first step far too large is rejected; the accepted retry may not grow the step.
+        let o = SolveOptions::default()
+            .rtol(1e-10)
+            .atol(1e-12)
+            .first_step(0.9);
+        let mut s = Rk45::new(growth, 0.0, Vector1::new(1.0), 1.0, &o).unwrap();
+        s.step().unwrap();
+        assert!(s.stats().nreject > 0);
+        let taken = s.t();
+        assert!(
+            s.h_abs() <= taken * (1.0 + 1e-15),
+            "{} vs {taken}",
+            s.h_abs()
+        );
+    }
+
+    #[test]
+    fn step_size_too_small_is_reported() {
+        // A derivative jumping from 0 to 1e300 at t = 0.5, with a tolerance the controller cannot
+        // meet across the jump.
+        let f = |t: f64, _y: &Vector1<f64>| {
+            Ok(Vector1::new(if t < 0.5 {
+                0.0
+            } else {
+                1e300 * (t - 0.5).signum()
+            }))
+        };
+        let o = SolveOptions::default().rtol(1e-12).atol(1e-300);
+        let mut s = Rk45::new(f, 0.0, Vector1::new(0.0), 1.0, &o).unwrap();
+        let r = loop {
+            match s.step() {
+                Ok(StepStatus::Running) => {}
+                other => break other,
+            }
+        };
+        match r {
+            Err(IntegrationError::StepSizeTooSmall { t, h }) => {
+                assert!((t - 0.5).abs() < 1e-10 && h > 0.0, "t = {t}, h = {h}");
+            }
+            other => panic!("unexpected {other:?}"),
+        }
+        // The stepper stays failed.
+        assert!(s.step().is_err());
+    }
+}
