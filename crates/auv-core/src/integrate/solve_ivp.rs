@@ -250,6 +250,16 @@ fn event_value<const N: usize>(
     }
 }
 
+/// The interpolant of the step just made (a constant one if, impossibly, there is none).
+fn step_segment<const N: usize, F>(solver: &Rk45<N, F>, t_old: f64) -> DenseSegment<N>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+{
+    solver
+        .dense_output()
+        .unwrap_or_else(|| DenseSegment::constant(t_old, solver.t(), *solver.y()))
+}
+
 /// The core driver: [`solve_ivp`] with the output handed to `observer`.
 ///
 /// # Errors
@@ -325,7 +335,11 @@ where
         };
         let (t_step, y_step) = (solver.t(), *solver.y());
         let t_old = solver.t_old().unwrap_or(t0);
-        let mut segment = if dense { solver.dense_output() } else { None };
+        let mut segment = if dense {
+            Some(step_segment(&solver, t_old))
+        } else {
+            None
+        };
         let (mut t, mut y) = (t_step, y_step);
         let mut terminate = false;
 
@@ -348,12 +362,7 @@ where
                 }
             }
             if !active.is_empty() {
-                if segment.is_none() {
-                    segment = solver.dense_output();
-                }
-                let Some(seg) = segment.as_ref() else {
-                    unreachable!("a step was made, so its dense output exists")
-                };
+                let seg = &*segment.get_or_insert_with(|| step_segment(&solver, t_old));
                 let mut any_limit = false;
                 for (i, root) in active.iter_mut() {
                     event_count[*i] += 1;
@@ -434,12 +443,8 @@ where
                     last_segment_end = Some(t);
                 }
                 while te_i < te.len() && direction * (te[te_i] - t) <= 0.0 {
-                    if segment.is_none() {
-                        segment = solver.dense_output();
-                    }
-                    if let Some(seg) = segment.as_ref() {
-                        observer.point(te[te_i], &seg.evaluate(te[te_i]));
-                    }
+                    let seg = segment.get_or_insert_with(|| step_segment(&solver, t_old));
+                    observer.point(te[te_i], &seg.evaluate(te[te_i]));
                     te_i += 1;
                 }
             }
