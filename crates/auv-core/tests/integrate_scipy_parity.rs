@@ -8,7 +8,10 @@
 //! The script counts accepted and rejected steps by instrumenting `RK45` and checks the relation
 //! `nfev = 2 + 6 (naccept + nreject)` (`1 + …` when `first_step` is given).
 
-use auv_core::integrate::{Direction, Event, Solution, SolveOptions, Status, solve_ivp};
+use auv_core::Error;
+use auv_core::integrate::{
+    Direction, Event, IntegrationError, Solution, SolveOptions, Status, solve_ivp,
+};
 use nalgebra::SVector;
 
 struct Reference<const N: usize> {
@@ -87,6 +90,13 @@ const DECAY_FIRST_STEP: Reference<1> = Reference {
     t_final: 10.0,
     y_final: [4.5400211250564526e-05],
 };
+const DECAY_TINY_RTOL: Reference<1> = Reference {
+    nfev: 872,
+    naccept: 145,
+    nreject: 0,
+    t_final: 1.0,
+    y_final: [0.3678794411714439],
+};
 const ARENSTORF_ATOL_VEC: Reference<4> = Reference {
     nfev: 1688,
     naccept: 229,
@@ -143,6 +153,12 @@ const T_EVAL_BACK_Y: [f64; 11] = [
     90.01720553487836,
     148.41328861293314,
 ];
+// blow-up: Required step size is less than spacing between numbers.
+const BLOWUP_NFEV: usize = 632;
+const BLOWUP_NACCEPT: usize = 66;
+const BLOWUP_NREJECT: usize = 39;
+const BLOWUP_T_FAIL: f64 = 0.9999286400563745;
+const BLOWUP_Y_FAIL: f64 = 491075941256903.06;
 
 const MU: f64 = 0.012277471;
 // The literature values (Hairer, Nørsett & Wanner, §II.0), digits as published.
@@ -404,4 +420,46 @@ fn arenstorf_amplifies_one_ulp() {
     assert_eq!(a.stats, b.stats);
     let d = (a.y.last().unwrap() - b.y.last().unwrap()).amax();
     assert!(d > 10.0 * Y_TOL && d < Y_TOL_ARENSTORF, "{d:e}");
+}
+
+#[test]
+fn decay_tiny_rtol_is_raised_to_100_eps() {
+    let sol = solve_ivp(
+        decay,
+        (0.0, 1.0),
+        [1.0].into(),
+        &opts(1e-16, 1e-20),
+        &mut [],
+    )
+    .unwrap();
+    check("DECAY_TINY_RTOL", &sol, &DECAY_TINY_RTOL, Y_TOL);
+}
+
+#[test]
+fn blow_up_fails_where_scipy_fails() {
+    let rhs = |_t: f64, y: &SVector<f64, 1>| Ok(SVector::<f64, 1>::new(y[0] * y[0]));
+    let f = solve_ivp(
+        rhs,
+        (0.0, 2.0),
+        [1.0].into(),
+        &SolveOptions::default(),
+        &mut [],
+    )
+    .unwrap_err();
+    match f.error {
+        Error::Integration(IntegrationError::StepSizeTooSmall { t, .. }) => {
+            assert_eq!(t, BLOWUP_T_FAIL);
+        }
+        e => panic!("unexpected {e:?}"),
+    }
+    let p = &f.partial;
+    assert_eq!(p.stats.nfev, BLOWUP_NFEV);
+    assert_eq!(p.stats.naccept, BLOWUP_NACCEPT);
+    assert_eq!(p.stats.nreject, BLOWUP_NREJECT);
+    assert_eq!(*p.t.last().unwrap(), BLOWUP_T_FAIL);
+    let y = p.y.last().unwrap()[0];
+    assert!(
+        (y - BLOWUP_Y_FAIL).abs() < 1e-9 * BLOWUP_Y_FAIL,
+        "{y} vs {BLOWUP_Y_FAIL}"
+    );
 }
