@@ -1,15 +1,16 @@
 //! Cost of the Dormand–Prince integrator on the Arenstorf orbit (one period, rtol = 1e-9,
 //! atol = 1e-12): time per accepted step and per evaluation of the right-hand side.
 //!
-//! Run with `cargo bench -p auv-core --bench integrate` (about half a minute). Criterion reports
-//! the throughput in steps/s (`per_step`) and evaluations/s (`per_rhs_eval`); the bench also
-//! prints ns/step and ns/evaluation directly, and the cost of the right-hand side alone, so
-//! the integrator's own overhead can be read off.
+//! Run with `cargo bench -p auv-core --bench integrate` (about 15 s after the build).
+//! Criterion reports the throughput in steps/s (`per_step`) and evaluations/s
+//! (`per_rhs_eval`); the bench also prints ns/step and ns/evaluation directly, and the cost of
+//! the right-hand side alone, so the integrator's own overhead can be read off. `cargo test`
+//! runs this target once in criterion's test mode (a single iteration of each benchmark).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use auv_core::integrate::{SolveOptions, solve_ivp, solve_ivp_streaming};
+use auv_core::integrate::{SolveOptions, Stats, solve_ivp, solve_ivp_streaming};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector4;
 
@@ -33,37 +34,36 @@ fn options() -> SolveOptions {
     SolveOptions::default().rtol(1e-9).atol(1e-12)
 }
 
-fn bench(c: &mut Criterion) {
-    let o = options();
-    let y0 = Vector4::from(Y0);
-    let Ok(reference) = solve_ivp(arenstorf, (0.0, T), y0, &o, &mut []) else {
-        panic!("the Arenstorf orbit integrates");
-    };
-    let stats = reference.stats;
+/// One streaming solve of the orbit; returns the final time.
+fn solve_streaming(o: &SolveOptions, y0: Vector4<f64>) -> Option<f64> {
+    solve_ivp_streaming(arenstorf, (0.0, T), y0, o, &mut [], |t, y| {
+        black_box((t, y));
+    })
+    .map(|s| s.t)
+    .ok()
+}
 
-    // Plain timing, printed as ns/step and ns/evaluation.
+/// Plain wall-clock timing, printed as µs/solve, ns/step, ns/evaluation.
+fn plain_timing(o: &SolveOptions, y0: Vector4<f64>, stats: Stats) {
     let runs = 200;
     let start = Instant::now();
     for _ in 0..runs {
-        let r = solve_ivp_streaming(arenstorf, (0.0, T), black_box(y0), &o, &mut [], |t, y| {
-            black_box((t, y));
-        });
-        black_box(r.is_ok());
+        black_box(solve_streaming(o, black_box(y0)));
     }
     let per_run = start.elapsed().as_secs_f64() / f64::from(runs);
+
     let n_rhs = 1_000_000;
     let start = Instant::now();
     let mut acc = Vector4::zeros();
     for i in 0..n_rhs {
-        if let Ok(f) = arenstorf(
-            0.0,
-            black_box(&(y0 + Vector4::repeat(f64::from(i) * 1e-12))),
-        ) {
+        let y = black_box(y0 + Vector4::repeat(f64::from(i) * 1e-12));
+        if let Ok(f) = arenstorf(0.0, &y) {
             acc += f;
         }
     }
     black_box(acc);
     let per_rhs = start.elapsed().as_secs_f64() / f64::from(n_rhs);
+
     println!(
         "arenstorf rtol 1e-9 atol 1e-12: {} steps ({} rejected), nfev {}; {:.1} µs/solve, \
          {:.1} ns/step, {:.1} ns/rhs-eval (rhs alone {:.1} ns)",
@@ -75,6 +75,20 @@ fn bench(c: &mut Criterion) {
         per_run * 1e9 / stats.nfev as f64,
         per_rhs * 1e9,
     );
+}
+
+fn bench(c: &mut Criterion) {
+    let o = options();
+    let y0 = Vector4::from(Y0);
+    let Ok(reference) = solve_ivp(arenstorf, (0.0, T), y0, &o, &mut []) else {
+        panic!("the Arenstorf orbit integrates");
+    };
+    let stats = reference.stats;
+
+    // Only under `cargo bench`, not in criterion's test mode.
+    if std::env::args().any(|a| a == "--bench") {
+        plain_timing(&o, y0, stats);
+    }
 
     let mut g = c.benchmark_group("arenstorf_rk45");
     g.sample_size(20)
@@ -89,23 +103,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.bench_function("per_step/stream", |b| {
-        b.iter(|| {
-            solve_ivp_streaming(arenstorf, (0.0, T), black_box(y0), &o, &mut [], |t, y| {
-                black_box((t, y));
-            })
-            .map(|s| s.t)
-            .ok()
-        })
+        b.iter(|| solve_streaming(&o, black_box(y0)))
     });
     g.throughput(Throughput::Elements(stats.nfev as u64));
     g.bench_function("per_rhs_eval/stream", |b| {
-        b.iter(|| {
-            solve_ivp_streaming(arenstorf, (0.0, T), black_box(y0), &o, &mut [], |t, y| {
-                black_box((t, y));
-            })
-            .map(|s| s.t)
-            .ok()
-        })
+        b.iter(|| solve_streaming(&o, black_box(y0)))
     });
     g.finish();
 }
