@@ -6,8 +6,8 @@ use std::f64::consts::PI;
 
 use auv_core::Error;
 use auv_core::integrate::{
-    Direction, Event, IntegrationError, Rk45, SolveOptions, Status, StepStatus, infallible,
-    solve_ivp, solve_ivp_streaming,
+    DenseSegment, Direction, Event, IntegrationError, Observer, Rk45, SolveOptions, Status,
+    StepStatus, infallible, solve_ivp, solve_ivp_observe, solve_ivp_streaming,
 };
 use nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector4};
 use proptest::prelude::*;
@@ -718,6 +718,77 @@ fn streaming_long_run_keeps_only_a_counter() {
     assert_eq!(n, s.stats.naccept + 1);
     assert_eq!(last, 2.0e4);
     assert!(n > 10_000);
+}
+
+#[test]
+fn observer_receives_segments_with_dense_output() {
+    struct Probe {
+        points: usize,
+        segments: usize,
+        max_gap: f64,
+        last_end: f64,
+    }
+    impl Observer<2> for Probe {
+        fn point(&mut self, _t: f64, _y: &Vector2<f64>) {
+            self.points += 1;
+        }
+        fn segment(&mut self, s: &DenseSegment<2>, t_end: f64) {
+            self.segments += 1;
+            // Segments are contiguous.
+            self.max_gap = self.max_gap.max((s.t_old() - self.last_end).abs());
+            self.last_end = t_end;
+        }
+    }
+    let mut p = Probe {
+        points: 0,
+        segments: 0,
+        max_gap: 0.0,
+        last_end: 0.0,
+    };
+    let o = opts(1e-6, 1e-9).dense_output(true);
+    let s = solve_ivp_observe(
+        oscillator,
+        (0.0, 10.0),
+        Vector2::new(1.0, 0.0),
+        &o,
+        &mut [],
+        &mut p,
+    )
+    .unwrap();
+    assert_eq!(p.segments, s.stats.naccept);
+    assert_eq!(p.points, s.stats.naccept + 1);
+    assert_eq!(p.max_gap, 0.0);
+    assert_eq!(p.last_end, 10.0);
+    // Without dense_output no segment is handed out.
+    let mut q = Probe {
+        points: 0,
+        segments: 0,
+        max_gap: 0.0,
+        last_end: 0.0,
+    };
+    solve_ivp_observe(
+        oscillator,
+        (0.0, 10.0),
+        Vector2::new(1.0, 0.0),
+        &opts(1e-6, 1e-9),
+        &mut [],
+        &mut q,
+    )
+    .unwrap();
+    assert_eq!(q.segments, 0);
+}
+
+#[test]
+fn dense_output_ends_at_a_terminal_event() {
+    let o = opts(1e-9, 1e-12).dense_output(true);
+    let mut ev = [Event::new(|_t, y: &Vector2<f64>| y[0]).terminal()];
+    let sol = solve_ivp(oscillator, (0.0, 10.0), Vector2::new(1.0, 0.0), &o, &mut ev).unwrap();
+    let t_event = sol.t_events[0][0];
+    let dense = sol.sol.as_ref().unwrap();
+    assert_eq!(dense.t_max(), t_event);
+    assert_eq!(*sol.t.last().unwrap(), t_event);
+    assert!((dense.evaluate(t_event).unwrap() - sol.y_events[0][0]).amax() < 1e-15);
+    assert!(dense.evaluate(t_event + 1e-3).is_err());
 }
 
 #[test]
