@@ -3,7 +3,7 @@
 /// Why an integration stopped before reaching the end of its time span.
 ///
 /// Every variant carries the time `t` that was reached; the solution computed up to `t` is
-/// returned beside the error (see `Failed`).
+/// returned beside the error (see [`Failed`](super::Failed)).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IntegrationError {
     /// The step size fell below the resolution of floating-point time near `t`.
@@ -19,9 +19,10 @@ pub enum IntegrationError {
     NonFinite {
         /// Time reached.
         t: f64,
-        /// `"state"` or `"derivative"`.
+        /// `"state"`, `"derivative"` or `"event function"`.
         what: &'static str,
-        /// Index of the first non-finite component.
+        /// Index of the first non-finite component (for an event function: the index of the
+        /// event).
         component: usize,
     },
     /// The step limit was reached.
