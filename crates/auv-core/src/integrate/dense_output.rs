@@ -178,8 +178,8 @@ impl<const N: usize> OdeSolution<N> {
     }
 
     /// Evaluates the solution at `t` without checking the span: outside it the first or last
-    /// interpolant is extrapolated (no accuracy guarantee, as in scipy). Returns the initial
-    /// value of the first segment… or zeros if there is no segment.
+    /// interpolant is extrapolated (no accuracy guarantee, as in scipy). Returns zeros if there
+    /// is no segment.
     #[must_use]
     pub fn evaluate_unchecked(&self, t: f64) -> SVector<f64, N> {
         let n = self.segments.len();
