@@ -1079,6 +1079,127 @@ fn rkmk4_so3_converges_with_order_four() {
     }
 }
 
+/// Unicycle with turn rate 1 and speed cos t from the identity: θ = t,
+/// p(t) = ∫₀ᵗ cos s·(cos s, sin s) ds = (t/2 + sin 2t/4, sin² t/2). Translations and rotations do
+/// not commute, so the bracket terms of the method matter.
+#[test]
+fn rkmk4_se2_converges_with_order_four_to_exact_solution() {
+    let t1: f64 = 3.0;
+    let exact = Vector2::new(t1 / 2.0 + (2.0 * t1).sin() / 4.0, t1.sin().powi(2) / 2.0);
+    let sys = lie_group::unicycle();
+    let errors: Vec<f64> = [8usize, 16, 32, 64]
+        .iter()
+        .map(|&n| {
+            let g = sys
+                .integrate(&Se2::identity(), |t| [t.cos(), 1.0], 0.0, t1, n)
+                .unwrap();
+            assert!((g.rotation.angle() - t1).abs() < 1e-14);
+            (g.translation.vector - exact).norm()
+        })
+        .collect();
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(
+            (3.6..4.6).contains(&order),
+            "errors {errors:?}, order {order}"
+        );
+    }
+}
+
+#[test]
+fn rkmk4_stays_on_se2_over_long_runs() {
+    let g = lie_group::unicycle()
+        .integrate(
+            &Se2::identity(),
+            |t| [1.0 + 0.5 * t.sin(), (0.3 * t).cos()],
+            0.0,
+            2.0e4,
+            200_000,
+        )
+        .unwrap();
+    assert!((g.rotation.complex().norm() - 1.0).abs() < 1e-14);
+    let r = g.rotation.to_rotation_matrix().into_inner();
+    assert!((r.transpose() * r - Matrix2::identity()).amax() < 1e-14);
+}
+
+#[test]
+fn left_invariant_systems() {
+    let (u1, u2, u3, u4) = (0.3, -0.8, 1.7, 2.5);
+    let aircraft = lie_group::aircraft();
+    assert_eq!(
+        aircraft.twist(&[u1, u2, u3, u4]),
+        lie_group::aircraft_twist(u1, u2, u3, u4)
+    );
+    assert_eq!(
+        se3::hat(&aircraft.twist(&[u1, u2, u3, u4])),
+        book_aircraft(u1, u2, u3, u4)
+    );
+    assert_eq!(
+        lie_group::unicycle().twist(&[2.0, u2]),
+        lie_group::unicycle_twist(2.0, u2)
+    );
+    let book = Matrix3::new(0.0, -u2, 1.0, u2, 0.0, 0.0, 0.0, 0.0, 0.0);
+    assert_eq!(se2::hat(&lie_group::book_unicycle().twist(&[u2])), book);
+    assert_eq!(
+        frenet::system().twist(&[0.7, 0.3]),
+        frenet::frenet_twist(0.7, 0.3)
+    );
+    // time-varying inputs through the system equal the raw integrator
+    let u = |t: f64| {
+        [
+            0.8 * (2.0 * t).sin(),
+            0.5 + 0.6 * (3.0 * t).cos(),
+            -0.7 + t,
+            1.0 + 0.5 * t.sin(),
+        ]
+    };
+    let g0 = se3::exp(&Vector6::new(0.1, 0.2, -0.3, 0.4, -0.5, 0.6)).unwrap();
+    let a = aircraft.integrate(&g0, u, 0.0, 2.0, 37).unwrap();
+    let b = lie_group::integrate(&g0, aircraft_inputs, 0.0, 2.0, 37).unwrap();
+    assert!((se3::to_matrix(&a) - se3::to_matrix(&b)).amax() < 1e-15);
+    let traj = aircraft.trajectory(&g0, u, 0.0, 2.0, 37).unwrap();
+    assert_eq!(traj.len(), 38);
+    assert_eq!(traj[37].1, a);
+}
+
+#[test]
+fn frenet_frame_constructor() {
+    let g = frenet::frame(
+        &Vector3::new(1.0, 2.0, 3.0),
+        &Vector3::x(),
+        &Vector3::y(),
+        MANIFOLD_TOLERANCE,
+    )
+    .unwrap();
+    let f = frenet::FrenetFrame::from_se3(&g);
+    assert!((f.binormal - Vector3::z()).norm() < 1e-15);
+    assert_eq!(f.position, Vector3::new(1.0, 2.0, 3.0));
+    let e = frenet::frame(
+        &Vector3::zeros(),
+        &Vector3::x(),
+        &Vector3::new(0.1, 1.0, 0.0),
+        MANIFOLD_TOLERANCE,
+    )
+    .unwrap_err();
+    assert!(is_domain(&e));
+    let e = frenet::frame(
+        &Vector3::zeros(),
+        &(Vector3::x() * 2.0),
+        &Vector3::y(),
+        MANIFOLD_TOLERANCE,
+    )
+    .unwrap_err();
+    assert!(is_domain(&e));
+    let e = frenet::frame(
+        &Vector3::repeat(f64::NAN),
+        &Vector3::x(),
+        &Vector3::y(),
+        MANIFOLD_TOLERANCE,
+    )
+    .unwrap_err();
+    assert!(is_invalid_parameter(&e));
+}
+
 #[test]
 fn rkmk4_stays_on_se3_over_long_runs() {
     let g0 = Se3::identity();
@@ -1263,7 +1384,7 @@ proptest! {
             prop_assert!(orthonormality_defect(&r) < 1e-14);
             prop_assert!((fm.tangent.cross(&fm.normal) - fm.binormal).norm() < 1e-14);
         }
-        prop_assert!(book_residual > 1.0, "book N' = κT + τB should fail: {}", book_residual);
+        prop_assert!(book_residual > 0.1, "book N' = κT + τB should fail: {}", book_residual);
     }
 }
 

@@ -26,11 +26,12 @@
 //! Constant κ, τ give a circular helix of radius `κ/(κ² + τ²)` and pitch (rise per turn)
 //! `2πτ/(κ² + τ²)`, right-handed for τ > 0; κ = τ = 0 gives a straight line.
 
-use nalgebra::{Matrix4, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3, Matrix4, Translation3, UnitQuaternion, Vector3, Vector6};
 
 use super::check::finite;
-use super::lie_group;
+use super::lie_group::{self, LeftInvariantSystem};
 use super::se3::{self, Se3};
+use super::so3;
 use crate::{DomainError, Result};
 
 /// The Frenet twist `[1, 0, 0, τ, 0, κ]` (unit speed, angular velocity `(τ, 0, κ)` in the
@@ -44,6 +45,47 @@ pub fn frenet_twist(kappa: f64, tau: f64) -> Vector6<f64> {
 #[must_use]
 pub fn frenet_generator(kappa: f64, tau: f64) -> Matrix4<f64> {
     se3::hat(&frenet_twist(kappa, tau))
+}
+
+/// The Frenet–Serret equations as a left-invariant control system on SE(3) with arc length
+/// as time: drift `X₀ = e₁` (unit speed along T) and inputs `u = [κ, τ]` on the fields
+/// `e₆` (rotation about B) and `e₄` (rotation about T).
+#[must_use]
+pub fn system() -> LeftInvariantSystem<Se3, 2> {
+    let e = lie_group::se3_basis();
+    LeftInvariantSystem::new(e[0], [e[5], e[3]])
+}
+
+/// The frame `[[T, N, B, x], [0, 1]]` with `B = T × N`, after checking that `T`, `N` are
+/// orthonormal within `tol`.
+///
+/// # Errors
+/// `InvalidParameter` for non-finite input or tolerance; [`Error::Domain`](crate::Error::Domain)
+/// if `T`, `N` are not orthonormal within `tol`.
+///
+/// # Example
+/// ```
+/// use auv_core::geometry::{frenet, MANIFOLD_TOLERANCE};
+/// use nalgebra::Vector3;
+/// let g = frenet::frame(&Vector3::zeros(), &Vector3::y(), &Vector3::z(), MANIFOLD_TOLERANCE)?;
+/// let f = frenet::FrenetFrame::from_se3(&g);
+/// assert!((f.binormal - Vector3::x()).norm() < 1e-15);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+pub fn frame(
+    position: &Vector3<f64>,
+    tangent: &Vector3<f64>,
+    normal: &Vector3<f64>,
+    tol: f64,
+) -> Result<Se3> {
+    finite("position", position.as_slice())?;
+    let b = tangent.cross(normal);
+    let m = Matrix3::from_columns(&[*tangent, *normal, b]);
+    let r = so3::from_matrix(&m, tol)?;
+    Ok(Isometry3::from_parts(
+        Translation3::from(*position),
+        UnitQuaternion::from_rotation_matrix(&r),
+    ))
 }
 
 /// The moving frame and position stored in an SE(3) element `[[T, N, B, x], [0, 1]]`.

@@ -48,7 +48,11 @@ use crate::{Error, Result};
 /// (algebra `[v; ω]`).
 pub trait LieGroup: Copy {
     /// The Lie algebra in coordinates.
-    type Algebra: Copy + Add<Output = Self::Algebra> + Mul<f64, Output = Self::Algebra>;
+    type Algebra: Copy
+        + core::fmt::Debug
+        + PartialEq
+        + Add<Output = Self::Algebra>
+        + Mul<f64, Output = Self::Algebra>;
     /// The exponential map, without validation of the argument.
     fn exp_algebra(xi: &Self::Algebra) -> Self;
     /// The group product `self · other`.
@@ -263,6 +267,96 @@ where
     let mut out = Vec::with_capacity(steps.saturating_add(1));
     integrate_with(g0, x, t0, t1, steps, |t, g| out.push((t, *g)))?;
     Ok(out)
+}
+
+/// A left-invariant control system `ġ = g·X(u)`, `X(u) = X₀ + Σᵢ uᵢ·Xᵢ`, with drift `X₀`
+/// (zero for a driftless system) and `M` input fields `Xᵢ`, all in algebra coordinates.
+///
+/// # Example
+/// The book's aircraft with constant inputs is `g(t) = exp(t·X(u))`:
+/// ```
+/// use auv_core::geometry::{lie_group, se3, Se3};
+/// let aircraft = lie_group::aircraft();
+/// let u = [0.1, -0.2, 0.3, 2.0]; // roll, pitch, yaw rates, forward speed
+/// let g = aircraft.integrate(&Se3::identity(), |_| u, 0.0, 1.0, 10)?;
+/// let exact = se3::exp(&aircraft.twist(&u))?;
+/// assert!((se3::to_matrix(&g) - se3::to_matrix(&exact)).amax() < 1e-14);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeftInvariantSystem<G: LieGroup, const M: usize> {
+    /// The drift `X₀`.
+    pub drift: G::Algebra,
+    /// The input fields `X₁ … X_M`.
+    pub fields: [G::Algebra; M],
+}
+
+impl<G: LieGroup, const M: usize> LeftInvariantSystem<G, M> {
+    /// The system with drift `drift` and input fields `fields`.
+    #[must_use]
+    pub const fn new(drift: G::Algebra, fields: [G::Algebra; M]) -> Self {
+        Self { drift, fields }
+    }
+
+    /// `X(u) = X₀ + Σᵢ uᵢ·Xᵢ`.
+    #[must_use]
+    pub fn twist(&self, u: &[f64; M]) -> G::Algebra {
+        self.fields
+            .iter()
+            .zip(u)
+            .fold(self.drift, |acc, (x, &ui)| acc + *x * ui)
+    }
+
+    /// Integrates `ġ = g·X(u(t))` from `g(t0) = g0` to `t1` with `steps` RKMK4 steps.
+    ///
+    /// # Errors
+    /// As [`integrate_with`].
+    pub fn integrate<U>(&self, g0: &G, mut u: U, t0: f64, t1: f64, steps: usize) -> Result<G>
+    where
+        U: FnMut(f64) -> [f64; M],
+    {
+        integrate(g0, |t| self.twist(&u(t)), t0, t1, steps)
+    }
+
+    /// As [`integrate`](Self::integrate), returning the `steps + 1` pairs `(t, g(t))`.
+    ///
+    /// # Errors
+    /// As [`integrate_with`].
+    pub fn trajectory<U>(
+        &self,
+        g0: &G,
+        mut u: U,
+        t0: f64,
+        t1: f64,
+        steps: usize,
+    ) -> Result<Vec<(f64, G)>>
+    where
+        U: FnMut(f64) -> [f64; M],
+    {
+        trajectory(g0, |t| self.twist(&u(t)), t0, t1, steps)
+    }
+}
+
+/// The unicycle on SE(2), driftless, inputs `u = [v, ω]` (forward speed, turn rate):
+/// fields `X₁` (translation along body x) and `X₃` (rotation).
+#[must_use]
+pub fn unicycle() -> LeftInvariantSystem<Isometry2<f64>, 2> {
+    LeftInvariantSystem::new(Vector3::zeros(), [Vector3::x(), Vector3::z()])
+}
+
+/// The book's unicycle (§1.3.1), `ġ = g·[[0, −u₂, 1], [u₂, 0, 0], [0, 0, 0]]`: unit forward
+/// speed as drift `X₁` and the single input `u₂` (turn rate) on `X₃`.
+#[must_use]
+pub fn book_unicycle() -> LeftInvariantSystem<Isometry2<f64>, 1> {
+    LeftInvariantSystem::new(Vector3::x(), [Vector3::z()])
+}
+
+/// The book's aircraft (§1.3.1) on SE(3), driftless, inputs `u = [u₁, u₂, u₃, u₄]`: roll,
+/// pitch and yaw rates (rotations about body x, y, z) and forward speed along body x.
+#[must_use]
+pub fn aircraft() -> LeftInvariantSystem<Isometry3<f64>, 4> {
+    let e = se3_basis();
+    LeftInvariantSystem::new(Vector6::zeros(), [e[3], e[4], e[5], e[0]])
 }
 
 /// The unicycle twist `X = v·X₁ + ω·X₃ = [v, 0, ω]` on SE(2): forward speed `v` along the body
