@@ -616,6 +616,13 @@ fn euler_eq_3_2_r13_is_misprinted() {
             }
         }
     }
+    // the expanded second constraint after eq. (3.9) prints the ẋ coefficient as
+    // sψ sθ cφ − sψ sφ; it must be r13 = cψ sθ cφ + sψ sφ (the ẏ, ż coefficients are right)
+    let printed_x_coeff = p.sin() * t.sin() * f.cos() - p.sin() * f.sin();
+    assert!((printed_x_coeff - m[(0, 2)]).abs() > 1e-2);
+    let printed_y_coeff = p.sin() * t.sin() * f.cos() - p.cos() * f.sin();
+    assert!((printed_y_coeff - m[(1, 2)]).abs() < 1e-15);
+    assert!((t.cos() * f.cos() - m[(2, 2)]).abs() < 1e-15);
     // with the printed r13 the first row is not a unit vector
     let row = Vector3::new(book[0], book[1], book[2]);
     assert!((row.norm() - 1.0).abs() > 1e-2);
