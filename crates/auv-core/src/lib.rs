@@ -30,6 +30,7 @@
 //!   bad input, and nothing returns a silent NaN.
 
 pub mod analysis;
+pub mod controllers;
 pub mod error;
 pub mod geometry;
 pub mod integrate;
@@ -39,6 +40,7 @@ pub mod scalar;
 pub mod transforms;
 
 pub use error::{DomainError, Error, SINGULARITY_TOL, SingularityError, SingularityKind};
+pub use integrate::Failed;
 
 /// The crate's result type.
 pub type Result<T, E = Error> = core::result::Result<T, E>;

@@ -7,7 +7,8 @@ use pyo3::prelude::*;
 
 /// The compiled extension module `auv._auv`.
 #[pymodule]
-mod _auv {
+#[pyo3(name = "_auv")]
+mod extension {
     use pyo3::prelude::*;
 
     #[pymodule_init]
@@ -16,6 +17,3 @@ mod _auv {
         Ok(())
     }
 }
-
-#[allow(unused_imports)]
-pub(crate) use _auv as module;
