@@ -58,6 +58,9 @@ pub enum SingularityKind {
     /// The reference stops or turns through ±90° of yaw: `u_d1 = ẋ_d1 = 0`, and the chained
     /// reference (4.2)–(4.3) divides by it.
     StoppedReference,
+    /// The dynamic compensator of the feedback-linearizing controller (eq. 4.27–4.29) is
+    /// singular: its decoupling matrix has determinant ζ₁², and ζ₁ = u₁ = 0.
+    Zeta1Zero,
 }
 
 impl SingularityKind {
@@ -72,6 +75,7 @@ impl SingularityKind {
             Self::StoppedReference => {
                 "the reference stops or turns through ±90° of yaw (u_d1 = ẋ_d1 = 0)"
             }
+            Self::Zeta1Zero => "compensator state ζ₁ = u₁ = 0 (decoupling matrix singular)",
         }
     }
 }

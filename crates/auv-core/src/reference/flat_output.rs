@@ -85,7 +85,14 @@ impl FlatOutputs {
         let (x, u) = self.chained().map_err(with_t)?;
         let q = from_chained(&x)?;
         let v = body_inputs(&q, &u).map_err(with_t)?;
-        Ok(ReferencePoint { t, x, u, q, v })
+        Ok(ReferencePoint {
+            t,
+            flat: *self,
+            x,
+            u,
+            q,
+            v,
+        })
     }
 }
 
@@ -114,6 +121,8 @@ pub trait FlatTrajectory: Send + Sync {
 pub struct ReferencePoint {
     /// Time.
     pub t: f64,
+    /// The flat outputs `z_d = (x_d1, x_d3, x_d5, x_d6)` and their derivatives.
+    pub flat: FlatOutputs,
     /// Chained reference state `x_d` (eq. 4.2).
     pub x: Vector6<f64>,
     /// Chained reference input `u_d` (eq. 4.3).

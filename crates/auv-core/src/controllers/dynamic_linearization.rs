@@ -1,0 +1,150 @@
+//! Trajectory tracking by dynamic feedback linearization (book §4.4.2, eqs. 4.20–4.32).
+
+use nalgebra::{SVector, Vector2, Vector4, Vector6};
+
+use super::{Controller, require_reference};
+use crate::error::{SINGULARITY_TOL, SingularityError, SingularityKind};
+use crate::reference::ReferencePoint;
+use crate::{Error, Result};
+
+/// PD gains `k_v`, `k_p` of the four output chains (eq. 4.30), validated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PdGains {
+    kv: [f64; 4],
+    kp: [f64; 4],
+}
+
+impl PdGains {
+    /// Gains per output `z = (x₁, x₃, x₅, x₆)`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] unless all are finite and positive (so every
+    /// `s² + k_v s + k_p` is Hurwitz, eq. 4.31).
+    pub fn new(kv: [f64; 4], kp: [f64; 4]) -> Result<Self> {
+        for (name, gains) in [("kv", &kv), ("kp", &kp)] {
+            for &value in gains {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(Error::InvalidParameter {
+                        name,
+                        value,
+                        reason: "PD gains must be finite and positive (eq. 4.31)",
+                    });
+                }
+            }
+        }
+        Ok(Self { kv, kp })
+    }
+
+    /// The same `k_v`, `k_p` on every chain; the book uses `k_v = k_p = 4` (§4.4.3), poles at −2.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn uniform(kv: f64, kp: f64) -> Result<Self> {
+        Self::new([kv; 4], [kp; 4])
+    }
+
+    /// `k_v` per chain.
+    #[must_use]
+    pub const fn kv(&self) -> [f64; 4] {
+        self.kv
+    }
+
+    /// `k_p` per chain.
+    #[must_use]
+    pub const fn kp(&self) -> [f64; 4] {
+        self.kp
+    }
+}
+
+/// Tracking by dynamic feedback linearization (eqs. 4.24–4.30).
+///
+/// Outputs `z = (x₁, x₃, x₅, x₆)`; two integrators on u₁ and u₄ (compensator
+/// `ζ = (ζ₁, ζ₂) = (u₁, u₄)`) make the decoupling matrix of `z̈` nonsingular (determinant ζ₁²),
+/// and the loop becomes four double integrators `z̈ = r`:
+///
+/// ```text
+/// ż = (ζ₁, x₂ζ₁, x₄ζ₁, ζ₂)
+/// rᵢ = z̈_dᵢ + k_vᵢ (ż_dᵢ − żᵢ) + k_pᵢ (z_dᵢ − zᵢ)
+/// u = (ζ₁, (r₂ − x₂r₁)/ζ₁, (r₃ − x₄r₁)/ζ₁, ζ₂),   ζ̇ = (r₁, r₄)
+/// ```
+///
+/// The compensator starts at `ζ(t₀) = (ż_d1(t₀), ż_d4(t₀))` (eq. 4.32). It is singular where
+/// `ζ₁ = 0` ([`SingularityKind::Zeta1Zero`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicLinearization {
+    gains: PdGains,
+}
+
+impl DynamicLinearization {
+    /// The controller with the given PD gains.
+    #[must_use]
+    pub const fn new(gains: PdGains) -> Self {
+        Self { gains }
+    }
+
+    /// The gains.
+    #[must_use]
+    pub const fn gains(&self) -> &PdGains {
+        &self.gains
+    }
+}
+
+impl Controller<2> for DynamicLinearization {
+    fn name(&self) -> &'static str {
+        "dynamic-feedback-linearization"
+    }
+
+    fn tracks_reference(&self) -> bool {
+        true
+    }
+
+    fn initial_compensator(
+        &self,
+        t0: f64,
+        x0: &Vector6<f64>,
+        r0: Option<&ReferencePoint>,
+    ) -> Result<SVector<f64, 2>> {
+        let r0 = require_reference(r0)?;
+        let zeta = Vector2::new(r0.flat.rate[0], r0.flat.rate[3]);
+        check_zeta1(t0, x0, &zeta)?;
+        Ok(zeta)
+    }
+
+    fn control(
+        &self,
+        t: f64,
+        x: &Vector6<f64>,
+        zeta: &SVector<f64, 2>,
+        r: Option<&ReferencePoint>,
+    ) -> Result<(Vector4<f64>, SVector<f64, 2>)> {
+        let r = require_reference(r)?;
+        check_zeta1(t, x, zeta)?;
+        let (z1, z4) = (zeta[0], zeta[1]);
+        let z = Vector4::new(x[0], x[2], x[4], x[5]);
+        let zdot = Vector4::new(z1, x[1] * z1, x[3] * z1, z4);
+        let (kv, kp) = (&self.gains.kv, &self.gains.kp);
+        let f = &r.flat;
+        let rr = Vector4::from_fn(|i, _| {
+            f.accel[i] + kv[i] * (f.rate[i] - zdot[i]) + kp[i] * (f.value[i] - z[i])
+        });
+        let u = Vector4::new(
+            z1,
+            (rr[1] - x[1] * rr[0]) / z1,
+            (rr[2] - x[3] * rr[0]) / z1,
+            z4,
+        );
+        Ok((u, Vector2::new(rr[0], rr[3])))
+    }
+}
+
+fn check_zeta1(t: f64, x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> Result<()> {
+    if zeta[0].abs() < SINGULARITY_TOL || !zeta[0].is_finite() {
+        let state = [x.as_slice(), zeta.as_slice()].concat();
+        return Err(
+            SingularityError::new(SingularityKind::Zeta1Zero, "ζ₁", zeta[0], &state)
+                .at_time(t)
+                .into(),
+        );
+    }
+    Ok(())
+}

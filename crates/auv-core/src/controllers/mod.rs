@@ -1,0 +1,68 @@
+//! Feedback controllers for the AUV kinematics (book ch. 4), each in its own file, behind the
+//! common [`Controller`] trait.
+//!
+//! Every controller computes the *chained* inputs `u`; the closed loop applies them to the
+//! nonlinear vehicle through the exact inverse input map `v = F(q)⁻¹u`
+//! ([`crate::transforms::body_inputs`]).
+
+mod approx_linearization;
+mod dynamic_linearization;
+mod place;
+mod saturation;
+mod time_varying;
+
+pub use approx_linearization::{ApproxLinearization, ApproxLinearizationGains};
+pub use dynamic_linearization::{DynamicLinearization, PdGains};
+pub use place::{Pole, place_chained};
+pub use saturation::Saturation;
+pub use time_varying::{StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams};
+
+use nalgebra::{SVector, Vector4, Vector6};
+
+use crate::Result;
+use crate::reference::ReferencePoint;
+
+/// A kinematic controller with `NC` compensator states (0 for static feedback).
+///
+/// The closed loop integrates the vehicle configuration q (6 states) together with the
+/// compensator state ζ (`NC` states); the controller sees the chained coordinates `x = T(q)`.
+pub trait Controller<const NC: usize> {
+    /// A short name, e.g. `"approximate-linearization"`.
+    fn name(&self) -> &'static str;
+
+    /// Whether the controller tracks a reference (`false` for point stabilization).
+    fn tracks_reference(&self) -> bool;
+
+    /// The compensator state at the start of a run, for the vehicle at chained coordinates
+    /// `x0` and the reference `r0` at `t0`.
+    ///
+    /// # Errors
+    /// When the initial compensator would be singular.
+    fn initial_compensator(
+        &self,
+        t0: f64,
+        x0: &Vector6<f64>,
+        r0: Option<&ReferencePoint>,
+    ) -> Result<SVector<f64, NC>>;
+
+    /// The chained inputs `u` and the compensator rates `ζ̇` at time `t`.
+    ///
+    /// # Errors
+    /// A missing reference for a tracking controller, or the controller's singularity.
+    fn control(
+        &self,
+        t: f64,
+        x: &Vector6<f64>,
+        zeta: &SVector<f64, NC>,
+        r: Option<&ReferencePoint>,
+    ) -> Result<(Vector4<f64>, SVector<f64, NC>)>;
+}
+
+/// The reference a tracking controller needs, or a typed error.
+pub(crate) fn require_reference(r: Option<&ReferencePoint>) -> Result<&ReferencePoint> {
+    r.ok_or(crate::Error::InvalidParameter {
+        name: "reference",
+        value: f64::NAN,
+        reason: "a tracking controller needs a reference trajectory",
+    })
+}
