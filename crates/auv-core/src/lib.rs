@@ -37,6 +37,7 @@ pub mod integrate;
 pub mod models;
 pub mod reference;
 pub mod scalar;
+pub mod simulate;
 pub mod transforms;
 
 pub use error::{DomainError, Error, SINGULARITY_TOL, SingularityError, SingularityKind};

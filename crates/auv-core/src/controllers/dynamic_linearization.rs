@@ -98,6 +98,14 @@ impl Controller<2> for DynamicLinearization {
         true
     }
 
+    fn singularity(&self) -> Option<SingularityKind> {
+        Some(SingularityKind::Zeta1Zero)
+    }
+
+    fn singularity_indicator(&self, zeta: &SVector<f64, 2>) -> f64 {
+        zeta[0]
+    }
+
     fn initial_compensator(
         &self,
         t0: f64,

@@ -20,6 +20,7 @@ pub use time_varying::{StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabili
 use nalgebra::{SVector, Vector4, Vector6};
 
 use crate::Result;
+use crate::error::SingularityKind;
 use crate::reference::ReferencePoint;
 
 /// A kinematic controller with `NC` compensator states (0 for static feedback).
@@ -44,6 +45,18 @@ pub trait Controller<const NC: usize> {
         x0: &Vector6<f64>,
         r0: Option<&ReferencePoint>,
     ) -> Result<SVector<f64, NC>>;
+
+    /// The controller's own singular set, if it has one (e.g. ζ₁ = 0).
+    fn singularity(&self) -> Option<SingularityKind> {
+        None
+    }
+
+    /// A smooth indicator of the controller's singular set: zero on it (e.g. ζ₁). The closed
+    /// loop stops when its magnitude falls to the singularity margin.
+    fn singularity_indicator(&self, zeta: &SVector<f64, NC>) -> f64 {
+        let _ = zeta;
+        1.0
+    }
 
     /// The chained inputs `u` and the compensator rates `ζ̇` at time `t`.
     ///

@@ -17,6 +17,29 @@ use crate::Result;
 /// SO(2), as nalgebra's rotation matrix.
 pub type So2 = Rotation2<f64>;
 
+/// Wraps an angle to the principal range (−π, π].
+///
+/// Exact for angles already in range; NaN and infinities pass through (they are rejected
+/// where angles are validated).
+///
+/// # Example
+/// ```
+/// use auv_core::geometry::so2::wrap_angle;
+/// use std::f64::consts::PI;
+/// assert_eq!(wrap_angle(0.5), 0.5);
+/// assert_eq!(wrap_angle(-PI), PI);
+/// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let w = a - TAU * ((a + PI) / TAU).floor();
+    if w <= -PI { w + TAU } else { w }
+}
+
 /// The rotation by `angle` radians (counter-clockwise), `R_θ` of §1.3.2.1.
 ///
 /// # Errors

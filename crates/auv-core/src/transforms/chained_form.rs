@@ -29,6 +29,7 @@ use nalgebra::{SVector, Vector6};
 
 use crate::Result;
 use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKind};
+use crate::geometry::so2::wrap_angle;
 use crate::models::{DriftlessSystem, check_finite};
 use crate::scalar::{Real, cst};
 
@@ -247,15 +248,8 @@ pub fn from_chained_unchecked(x: &Vector6<f64>) -> Vector6<f64> {
     let psi = x[1].atan();
     let th = (-x[3] * psi.cos()).atan();
     let minus_beta = ((0.5 * psi).tan() * (0.5 * th).tan()).atan();
-    let phi = wrap_to_pi(2.0 * (x[5].atan() + minus_beta));
+    let phi = wrap_angle(2.0 * (x[5].atan() + minus_beta));
     Vector6::new(x[0], x[2], x[4], phi, th, psi)
-}
-
-/// Wraps an angle to (−π, π].
-fn wrap_to_pi(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let w = a - TAU * ((a + PI) / TAU).floor();
-    if w <= -PI { w + TAU } else { w }
 }
 
 /// The chained system (3.24) with one generator and three chains:

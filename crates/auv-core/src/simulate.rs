@@ -1,0 +1,450 @@
+//! The closed loop on the nonlinear vehicle: kinematic controller + AUV kinematics + RK45.
+//!
+//! The integrated state is `s = [q; ζ]`: the configuration `q = [x, y, z, φ, θ, ψ]` of the
+//! real vehicle and the controller's compensator `ζ` (`NC` states). At every evaluation the
+//! controller sees the chained coordinates `x = T(q)` (3.23) and returns chained inputs `u`;
+//! the vehicle is driven by the body inputs `v = F(q)⁻¹u` (inverse of 3.25) through
+//! `q̇ = G(q)v` (3.13). Nothing is linearized or decoupled: this is the system the book's
+//! MATLAB listings approximate.
+//!
+//! Terminal events stop a run before a singularity — `cos ψ cos θ` or `(1 + tr R)/4` falling
+//! to the margin, a controller's own singular set (ζ₁ → 0), or the reference stopping
+//! (`|u_d1|` → margin) — and the run returns a typed [`SingularityError`] naming it, with every
+//! sample computed up to that moment ([`Failed::partial`]).
+
+use nalgebra::{SVector, Vector4, Vector6};
+
+use crate::controllers::Controller;
+use crate::error::{SingularityError, SingularityKind};
+use crate::geometry::so2::wrap_angle;
+use crate::integrate::{
+    Direction, Event, IntegrationError, SolveOptions, Stats, Status, solve_ivp_streaming,
+};
+use crate::models::{AuvKinematic, DriftlessSystem};
+use crate::reference::{FlatTrajectory, ReferencePoint};
+use crate::transforms::chained_input::body_inputs_unchecked;
+use crate::transforms::to_chained;
+use crate::{Error, Failed, Result};
+
+/// Options of a closed-loop run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOptions {
+    /// Integrator settings (`rtol`, `atol`, `t_eval` = the output grid, `max_step`, …).
+    pub solve: SolveOptions,
+    /// Distance to a singular set at which a run stops (default `1e-6`): the terminal events
+    /// fire when `cos ψ cos θ`, `(1 + tr R)/4`, `|u_d1|` or a controller's singularity
+    /// indicator (e.g. `|ζ₁|`) fall to it.
+    pub singularity_margin: f64,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        Self {
+            solve: SolveOptions::default(),
+            singularity_margin: 1e-6,
+        }
+    }
+}
+
+/// The closed loop at one output time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample<const NC: usize> {
+    /// Time.
+    pub t: f64,
+    /// Vehicle configuration `q`.
+    pub q: Vector6<f64>,
+    /// Body inputs `v = F(q)⁻¹u` applied to the vehicle.
+    pub v: Vector4<f64>,
+    /// Chained coordinates `x = T(q)`.
+    pub x: Vector6<f64>,
+    /// Chained inputs `u` from the controller.
+    pub u: Vector4<f64>,
+    /// Compensator state ζ.
+    pub zeta: SVector<f64, NC>,
+    /// The reference at `t` (tracking controllers).
+    pub reference: Option<ReferencePoint>,
+}
+
+impl<const NC: usize> Sample<NC> {
+    /// `q − q_d`, with the angle errors wrapped to (−π, π].
+    #[must_use]
+    pub fn q_error(&self) -> Option<Vector6<f64>> {
+        self.reference.map(|r| {
+            let mut e = self.q - r.q;
+            for i in 3..6 {
+                e[i] = wrap_angle(e[i]);
+            }
+            e
+        })
+    }
+
+    /// `x − x_d` in chained coordinates.
+    #[must_use]
+    pub fn x_error(&self) -> Option<Vector6<f64>> {
+        self.reference.map(|r| self.x - r.x)
+    }
+
+    /// `u − u_d` in chained inputs.
+    #[must_use]
+    pub fn u_error(&self) -> Option<Vector4<f64>> {
+        self.reference.map(|r| self.u - r.u)
+    }
+}
+
+/// How a run went, without its samples (the streaming result).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Time reached.
+    pub t: f64,
+    /// Number of samples delivered.
+    pub samples: usize,
+    /// Integrator work counters.
+    pub stats: Stats,
+    /// How the integration ended.
+    pub status: Status,
+    /// A human-readable message.
+    pub message: String,
+}
+
+/// A run with all its samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run<const NC: usize> {
+    /// The samples at the output grid (or at every step without `t_eval`).
+    pub samples: Vec<Sample<NC>>,
+    /// Integrator work counters.
+    pub stats: Stats,
+    /// How the integration ended.
+    pub status: Status,
+    /// A human-readable message.
+    pub message: String,
+}
+
+/// The closed loop: a controller, an optional reference, the AUV kinematics.
+///
+/// `N` is the dimension of the integrated state, `N = 6 + NC` (checked at compile time).
+pub struct ClosedLoop<'a, C, const N: usize, const NC: usize> {
+    controller: &'a C,
+    reference: Option<&'a dyn FlatTrajectory>,
+}
+
+impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N, NC> {
+    const DIMENSIONS_MATCH: () = assert!(N == 6 + NC, "closed-loop state must be [q; ζ]");
+
+    /// The closed loop of `controller` tracking `reference` (or stabilizing, with `None`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when a tracking controller gets no reference.
+    pub fn new(controller: &'a C, reference: Option<&'a dyn FlatTrajectory>) -> Result<Self> {
+        let () = Self::DIMENSIONS_MATCH;
+        if controller.tracks_reference() && reference.is_none() {
+            return Err(Error::InvalidParameter {
+                name: "reference",
+                value: f64::NAN,
+                reason: "this controller tracks a reference trajectory; none was given",
+            });
+        }
+        Ok(Self {
+            controller,
+            reference,
+        })
+    }
+
+    fn split(s: &SVector<f64, N>) -> (Vector6<f64>, SVector<f64, NC>) {
+        (
+            s.fixed_rows::<6>(0).into_owned(),
+            SVector::from_fn(|i, _| s[6 + i]),
+        )
+    }
+
+    fn reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
+        self.reference.map(|r| r.reference_point(t)).transpose()
+    }
+
+    /// The initial closed-loop state `[q₀; ζ₀]` at `t0`.
+    ///
+    /// # Errors
+    /// A singular `q₀`, reference or compensator at `t0`.
+    pub fn initial_state(&self, t0: f64, q0: &Vector6<f64>) -> Result<SVector<f64, N>> {
+        let x0 = to_chained(q0)?;
+        let r0 = self.reference_at(t0)?;
+        let zeta0 = self.controller.initial_compensator(t0, &x0, r0.as_ref())?;
+        Ok(SVector::from_fn(
+            |i, _| if i < 6 { q0[i] } else { zeta0[i - 6] },
+        ))
+    }
+
+    /// The closed loop at `(t, s)`: every recorded quantity.
+    ///
+    /// # Errors
+    /// A singular state, reference or controller.
+    pub fn sample(&self, t: f64, s: &SVector<f64, N>) -> Result<Sample<NC>> {
+        let (q, zeta) = Self::split(s);
+        let x = to_chained(&q)?;
+        let reference = self.reference_at(t)?;
+        let (u, _) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
+        let v = body_inputs_unchecked(&q, &u);
+        Ok(Sample {
+            t,
+            q,
+            v,
+            x,
+            u,
+            zeta,
+            reference,
+        })
+    }
+
+    /// The right-hand side `ṡ = [G(q)F(q)⁻¹u; ζ̇]`.
+    ///
+    /// # Errors
+    /// A singular state, reference or controller.
+    pub fn rhs(&self, t: f64, s: &SVector<f64, N>) -> Result<SVector<f64, N>> {
+        let (q, zeta) = Self::split(s);
+        let x = to_chained(&q)?;
+        let reference = self.reference_at(t)?;
+        let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
+        let qdot = AuvKinematic.input_matrix_unchecked(&q) * body_inputs_unchecked(&q, &u);
+        Ok(SVector::from_fn(|i, _| {
+            if i < 6 { qdot[i] } else { zeta_dot[i - 6] }
+        }))
+    }
+
+    /// Runs the closed loop from `q0` over `t_span`, handing each sample to `on_sample` as it
+    /// is computed (memory stays flat however long the run).
+    ///
+    /// # Errors
+    /// On a singularity or an integrator failure, the error with the partial summary; every
+    /// sample up to the failure has been delivered.
+    #[allow(clippy::result_large_err)]
+    pub fn run_streaming(
+        &self,
+        t_span: (f64, f64),
+        q0: &Vector6<f64>,
+        options: &SimulationOptions,
+        mut on_sample: impl FnMut(&Sample<NC>),
+    ) -> Result<RunSummary, Failed<RunSummary>> {
+        let mut summary = RunSummary {
+            t: t_span.0,
+            samples: 0,
+            stats: Stats::default(),
+            status: Status::Failed,
+            message: String::new(),
+        };
+        let fail = |mut summary: RunSummary, error: Error| {
+            summary.status = Status::Failed;
+            summary.message = error.to_string();
+            Err(Failed {
+                error,
+                partial: summary,
+            })
+        };
+        let margin = options.singularity_margin;
+        if !(margin.is_finite() && margin > 0.0 && margin < 0.5) {
+            let e = Error::InvalidParameter {
+                name: "singularity_margin",
+                value: margin,
+                reason: "must be in (0, 0.5)",
+            };
+            return fail(summary, e);
+        }
+        let s0 = match self.initial_state(t_span.0, q0) {
+            Ok(s0) => s0,
+            Err(e) => return fail(summary, with_time(e, t_span.0)),
+        };
+
+        let kinds = self.event_kinds();
+        let mut events = self.events(t_span.0, &s0, margin);
+        let mut sample_error: Option<Error> = None;
+        let mut count = 0usize;
+        let result = solve_ivp_streaming(
+            |t, s| self.rhs(t, s),
+            t_span,
+            s0,
+            &options.solve,
+            &mut events,
+            |t, s| {
+                if sample_error.is_some() {
+                    return;
+                }
+                match self.sample(t, s) {
+                    Ok(sample) => {
+                        count += 1;
+                        on_sample(&sample);
+                    }
+                    Err(e) => sample_error = Some(with_time(e, t)),
+                }
+            },
+        );
+        drop(events);
+        summary.samples = count;
+        match result {
+            Ok(end) => {
+                summary.t = end.t;
+                summary.stats = end.stats;
+                summary.status = end.status;
+                summary.message = end.message;
+                if let Some(e) = sample_error {
+                    return fail(summary, e);
+                }
+                if end.status == Status::TerminalEvent {
+                    let fired = end
+                        .t_events
+                        .iter()
+                        .position(|ts| !ts.is_empty())
+                        .unwrap_or(0);
+                    let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
+                    let (quantity, value) = self.indicator(kind, end.t, &end.y);
+                    let e = SingularityError::new(kind, quantity, value, end.y.as_slice())
+                        .at_time(end.t);
+                    return fail(summary, e.into());
+                }
+                Ok(summary)
+            }
+            Err(failed) => {
+                summary.t = failed.partial.t;
+                summary.stats = failed.partial.stats;
+                fail(summary, unwrap_rhs(failed.error))
+            }
+        }
+    }
+
+    /// Runs the closed loop and collects every sample.
+    ///
+    /// # Errors
+    /// As [`run_streaming`](Self::run_streaming), with the partial [`Run`].
+    #[allow(clippy::result_large_err)]
+    pub fn run(
+        &self,
+        t_span: (f64, f64),
+        q0: &Vector6<f64>,
+        options: &SimulationOptions,
+    ) -> Result<Run<NC>, Failed<Run<NC>>> {
+        let mut samples = Vec::with_capacity(options.solve.t_eval.as_ref().map_or(256, Vec::len));
+        let result = self.run_streaming(t_span, q0, options, |s| samples.push(*s));
+        match result {
+            Ok(s) => Ok(Run {
+                samples,
+                stats: s.stats,
+                status: s.status,
+                message: s.message,
+            }),
+            Err(Failed { error, partial }) => Err(Failed {
+                error,
+                partial: Run {
+                    samples,
+                    stats: partial.stats,
+                    status: partial.status,
+                    message: partial.message,
+                },
+            }),
+        }
+    }
+
+    /// Kind of each event (`None`: the attitude event, classified when it fires).
+    fn event_kinds(&self) -> Vec<Option<SingularityKind>> {
+        let mut kinds = vec![None, Some(SingularityKind::RotationByPi)];
+        if let Some(kind) = self.controller.singularity() {
+            kinds.push(Some(kind));
+        }
+        if self.reference.is_some() {
+            kinds.push(Some(SingularityKind::StoppedReference));
+        }
+        kinds
+    }
+
+    /// The terminal events. Indicators that may change sign (ζ₁, u_d1) are oriented by their
+    /// sign at the start, so a step that jumps across zero is still detected.
+    fn events(&self, t0: f64, s0: &SVector<f64, N>, margin: f64) -> Vec<Event<'_, N>> {
+        let attitude = Event::new(move |_t, s: &SVector<f64, N>| s[4].cos() * s[5].cos() - margin);
+        let by_pi = Event::new(move |_t, s: &SVector<f64, N>| quaternion_w2(s) - margin);
+        let mut events = vec![attitude, by_pi];
+        if self.controller.singularity().is_some() {
+            let sign = self
+                .controller
+                .singularity_indicator(&Self::split(s0).1)
+                .signum();
+            events.push(Event::new(move |_t, s: &SVector<f64, N>| {
+                sign * self.controller.singularity_indicator(&Self::split(s).1) - margin
+            }));
+        }
+        if let Some(r) = self.reference {
+            let sign = r.flat_outputs(t0).map_or(1.0, |f| f.rate[0].signum());
+            events.push(Event::new(move |t, _s: &SVector<f64, N>| {
+                r.flat_outputs(t)
+                    .map_or(f64::NAN, |f| sign * f.rate[0] - margin)
+            }));
+        }
+        events
+            .into_iter()
+            .map(|e| e.terminal().direction(Direction::Decreasing))
+            .collect()
+    }
+
+    fn indicator(&self, kind: SingularityKind, t: f64, s: &SVector<f64, N>) -> (&'static str, f64) {
+        match kind {
+            SingularityKind::PitchGimbalLock => ("cos θ", s[4].cos()),
+            SingularityKind::CosPsiCosThetaZero => ("cos ψ cos θ", s[4].cos() * s[5].cos()),
+            SingularityKind::RotationByPi => ("(1 + tr R)/4", quaternion_w2(s)),
+            SingularityKind::StoppedReference => (
+                "u_d1 = ẋ_d",
+                self.reference
+                    .and_then(|r| r.flat_outputs(t).ok())
+                    .map_or(f64::NAN, |f| f.rate[0]),
+            ),
+            SingularityKind::Zeta1Zero | SingularityKind::SteeringJammed => {
+                let (_, zeta) = Self::split(s);
+                ("ζ₁", self.controller.singularity_indicator(&zeta))
+            }
+        }
+    }
+}
+
+/// `(1 + tr R)/4 = q₀²` of the attitude in `s[3..6]`.
+fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
+    let (h_phi, h_th, h_psi) = (0.5 * s[3], 0.5 * s[4], 0.5 * s[5]);
+    let w = h_psi.cos() * h_th.cos() * h_phi.cos() + h_psi.sin() * h_th.sin() * h_phi.sin();
+    w * w
+}
+
+/// Which factor of `cos ψ cos θ` vanished.
+fn classify_attitude<const N: usize>(s: &SVector<f64, N>) -> SingularityKind {
+    if s[4].cos().abs() <= s[5].cos().abs() {
+        SingularityKind::PitchGimbalLock
+    } else {
+        SingularityKind::CosPsiCosThetaZero
+    }
+}
+
+fn with_time(e: Error, t: f64) -> Error {
+    match e {
+        Error::Singularity(s) if s.t.is_none() => s.at_time(t).into(),
+        other => other,
+    }
+}
+
+/// A right-hand-side failure that is a singularity is reported as the singularity itself; a
+/// trial stage that stepped across a singular surface (out of the chained form's domain, θ or ψ
+/// past ±π/2) is reported as that singularity.
+fn unwrap_rhs(e: Error) -> Error {
+    match e {
+        Error::Integration(IntegrationError::Rhs { t, source }) => match *source {
+            Error::Domain(d) if d.quantity == "θ" || d.quantity == "ψ" => {
+                let kind = if d.quantity == "θ" {
+                    SingularityKind::PitchGimbalLock
+                } else {
+                    SingularityKind::CosPsiCosThetaZero
+                };
+                let quantity = if d.quantity == "θ" {
+                    "cos θ"
+                } else {
+                    "cos ψ"
+                };
+                SingularityError::new(kind, quantity, d.value.cos(), &[])
+                    .at_time(t)
+                    .into()
+            }
+            other => with_time(other, t),
+        },
+        other => other,
+    }
+}
