@@ -20,6 +20,9 @@ pub enum Error {
     /// The integrator failed.
     #[error(transparent)]
     Integration(#[from] IntegrationError),
+    /// A scenario could not be read or is invalid.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
     /// A parameter has an invalid value.
     #[error("invalid parameter `{name}` = {value}: {reason}")]
     InvalidParameter {

@@ -31,12 +31,14 @@
 
 pub mod analysis;
 pub mod controllers;
+pub mod disturbance;
 pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod models;
 pub mod reference;
 pub mod scalar;
+pub mod scenario;
 pub mod simulate;
 pub mod transforms;
 

@@ -15,6 +15,7 @@
 use nalgebra::{SVector, Vector4, Vector6};
 
 use crate::controllers::Controller;
+use crate::disturbance::InputDisturbance;
 use crate::error::{SingularityError, SingularityKind};
 use crate::geometry::so2::wrap_angle;
 use crate::integrate::{
@@ -125,6 +126,7 @@ pub struct Run<const NC: usize> {
 pub struct ClosedLoop<'a, C, const N: usize, const NC: usize> {
     controller: &'a C,
     reference: Option<&'a dyn FlatTrajectory>,
+    disturbance: Option<InputDisturbance>,
 }
 
 impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N, NC> {
@@ -146,7 +148,16 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         Ok(Self {
             controller,
             reference,
+            disturbance: None,
         })
+    }
+
+    /// The same loop with an additive disturbance on the body inputs: the vehicle moves with
+    /// `q̇ = G(q)(v + d(t))` while the controller commands `v` (recorded in [`Sample::v`]).
+    #[must_use]
+    pub fn with_disturbance(mut self, disturbance: Option<InputDisturbance>) -> Self {
+        self.disturbance = disturbance;
+        self
     }
 
     fn split(s: &SVector<f64, N>) -> (Vector6<f64>, SVector<f64, NC>) {
@@ -203,7 +214,11 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         let x = to_chained(&q)?;
         let reference = self.reference_at(t)?;
         let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
-        let qdot = AuvKinematic.input_matrix_unchecked(&q) * body_inputs_unchecked(&q, &u);
+        let mut v = body_inputs_unchecked(&q, &u);
+        if let Some(d) = &self.disturbance {
+            v += d.at(t);
+        }
+        let qdot = AuvKinematic.input_matrix_unchecked(&q) * v;
         Ok(SVector::from_fn(|i, _| {
             if i < 6 { qdot[i] } else { zeta_dot[i - 6] }
         }))

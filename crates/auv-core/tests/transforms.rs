@@ -240,28 +240,52 @@ fn chained_form_at_the_origin() {
 fn chained_form_holds_along_integrated_trajectories() {
     use auv_core::integrate::{SolveOptions, infallible, solve_ivp};
     use auv_core::transforms::chained_input::body_inputs_unchecked;
-    let u = |t: f64| Vector4::new(1.0 + 0.3 * t.sin(), 0.4 * (0.7 * t).cos(), -0.3 * (1.3 * t).sin(), 0.5 * t.cos());
+    let u = |t: f64| {
+        Vector4::new(
+            1.0 + 0.3 * t.sin(),
+            0.4 * (0.7 * t).cos(),
+            -0.3 * (1.3 * t).sin(),
+            0.5 * t.cos(),
+        )
+    };
     let q0 = Vector6::new(0.5, -1.0, 2.0, 0.3, -0.2, 0.4);
     let x0 = to_chained(&q0).unwrap();
     let t_eval: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
-    let opts = SolveOptions::default().rtol(1e-11).atol(1e-12).t_eval(t_eval);
+    let opts = SolveOptions::default()
+        .rtol(1e-11)
+        .atol(1e-12)
+        .t_eval(t_eval);
     let vehicle = solve_ivp(
-        infallible(|t, q: &Vector6<f64>| AuvKinematic.input_matrix_unchecked(q) * body_inputs_unchecked(q, &u(t))),
+        infallible(|t, q: &Vector6<f64>| {
+            AuvKinematic.input_matrix_unchecked(q) * body_inputs_unchecked(q, &u(t))
+        }),
         (0.0, 4.0),
         q0,
         &opts,
         &mut [],
     )
     .unwrap();
-    let chained = solve_ivp(infallible(|t, x: &Vector6<f64>| chained_dynamics(x, &u(t))), (0.0, 4.0), x0, &opts, &mut []).unwrap();
+    let chained = solve_ivp(
+        infallible(|t, x: &Vector6<f64>| chained_dynamics(x, &u(t))),
+        (0.0, 4.0),
+        x0,
+        &opts,
+        &mut [],
+    )
+    .unwrap();
     assert_eq!(vehicle.t.len(), 41);
     for (q, x) in vehicle.y.iter().zip(&chained.y) {
         let tq = to_chained(q).unwrap();
-        assert!(rel_diff(tq.as_slice(), x.as_slice()) < 1e-8, "T(q) = {tq}, x = {x}");
+        assert!(
+            rel_diff(tq.as_slice(), x.as_slice()) < 1e-8,
+            "T(q) = {tq}, x = {x}"
+        );
         let back = from_chained(x).unwrap();
         assert!((back - q).norm() < 1e-8 * (1.0 + q.norm()));
     }
     // The motion is not trivial: the attitude moved by more than a radian in total.
     let last = vehicle.y.last().unwrap();
-    assert!((last - q0).fixed_rows::<3>(3).norm() > 0.3 && (last - q0).fixed_rows::<3>(0).norm() > 3.0);
+    assert!(
+        (last - q0).fixed_rows::<3>(3).norm() > 0.3 && (last - q0).fixed_rows::<3>(0).norm() > 3.0
+    );
 }

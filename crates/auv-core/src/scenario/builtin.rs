@@ -1,0 +1,63 @@
+//! The book's scenarios, shipped with the library (the files of `examples/scenarios/`).
+
+use super::{Scenario, ScenarioError};
+
+/// `(name, TOML text)` of each built-in scenario.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "book-4.3-approximate-linearization",
+        include_str!("../../../../examples/scenarios/book-4.3-approximate-linearization.toml"),
+    ),
+    (
+        "book-4.4-dynamic-feedback",
+        include_str!("../../../../examples/scenarios/book-4.4-dynamic-feedback.toml"),
+    ),
+    (
+        "book-4.5-point-stabilization",
+        include_str!("../../../../examples/scenarios/book-4.5-point-stabilization.toml"),
+    ),
+    (
+        "book-4.5-point-stabilization-as-printed",
+        include_str!("../../../../examples/scenarios/book-4.5-point-stabilization-as-printed.toml"),
+    ),
+];
+
+impl Scenario {
+    /// A built-in scenario by its name, or by a prefix that names exactly one
+    /// (`"book-4.3"`).
+    ///
+    /// # Errors
+    /// [`ScenarioError`] listing the names when none or several match.
+    ///
+    /// # Example
+    /// ```
+    /// use auv_core::scenario::Scenario;
+    /// let s = Scenario::builtin("book-4.3")?;
+    /// assert_eq!(s.name(), "book-4.3-approximate-linearization");
+    /// # Ok::<(), auv_core::scenario::ScenarioError>(())
+    /// ```
+    pub fn builtin(name: &str) -> Result<Self, ScenarioError> {
+        let exact = BUILTIN.iter().find(|(n, _)| *n == name);
+        let matches: Vec<_> = BUILTIN
+            .iter()
+            .filter(|(n, _)| n.starts_with(name))
+            .collect();
+        let (_, text) = match (exact, matches.as_slice()) {
+            (Some(found), _) | (None, &[found]) => *found,
+            _ => {
+                let names: Vec<_> = BUILTIN.iter().map(|(n, _)| *n).collect();
+                return Err(ScenarioError {
+                    path: None,
+                    line: None,
+                    key: None,
+                    message: format!(
+                        "`{name}` names {} built-in scenarios; the built-ins are: {}",
+                        if matches.is_empty() { "no" } else { "several" },
+                        names.join(", ")
+                    ),
+                });
+            }
+        };
+        Self::from_toml_str(text)
+    }
+}

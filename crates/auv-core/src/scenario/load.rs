@@ -1,0 +1,348 @@
+//! Reading, validating and building scenarios.
+
+use std::path::Path;
+
+use nalgebra::{Vector3, Vector4, Vector6};
+
+use super::Scenario;
+use super::error::{ScenarioError, find_key_line, table_at_line};
+use super::schema::{ControllerSpec, FormSpec, InitialSpec, ReferenceSpec, ScenarioSpec};
+use crate::Error;
+use crate::controllers::{
+    ApproxLinearization, ApproxLinearizationGains, DynamicLinearization, PdGains, Pole, Saturation,
+    StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams, place_chained,
+};
+use crate::disturbance::InputDisturbance;
+use crate::integrate::SolveOptions;
+use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine};
+use crate::simulate::SimulationOptions;
+use crate::transforms::{from_chained, from_power, to_chained};
+
+/// A controller built from its spec.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum BuiltController {
+    Approx(ApproxLinearization),
+    Dynamic(DynamicLinearization),
+    TimeVarying(TimeVaryingStabilizer),
+}
+
+/// Everything a run needs, validated.
+pub(crate) struct Built {
+    pub(crate) controller: BuiltController,
+    pub(crate) reference: Option<Box<dyn FlatTrajectory>>,
+    pub(crate) q0: Vector6<f64>,
+    pub(crate) t_span: (f64, f64),
+    pub(crate) options: SimulationOptions,
+    pub(crate) disturbance: Option<InputDisturbance>,
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from TOML text.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the line and key of a syntax error, an unknown key, a missing
+    /// key or an invalid value.
+    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
+        let spec: ScenarioSpec = toml::from_str(text).map_err(|e| toml_error(&e, text))?;
+        let scenario = Self {
+            spec,
+            source: Some(text.to_owned()),
+        };
+        scenario.build()?;
+        Ok(scenario)
+    }
+
+    /// Reads, parses and validates a scenario file.
+    ///
+    /// # Errors
+    /// As [`from_toml_str`](Self::from_toml_str), with the path; or an I/O error.
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let with_path = |mut e: ScenarioError| {
+            e.path = Some(path.to_owned());
+            e
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            with_path(ScenarioError {
+                path: None,
+                line: None,
+                key: None,
+                message: format!("cannot read the scenario: {e}"),
+            })
+        })?;
+        Self::from_toml_str(&text).map_err(with_path)
+    }
+
+    /// A validated scenario from its spec (for programs that build scenarios in code).
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the key of an invalid value.
+    pub fn from_spec(spec: ScenarioSpec) -> Result<Self, ScenarioError> {
+        let scenario = Self { spec, source: None };
+        scenario.build()?;
+        Ok(scenario)
+    }
+
+    /// The scenario as TOML text (the source text if it was read from one).
+    #[must_use]
+    pub fn to_toml(&self) -> String {
+        self.source.clone().unwrap_or_else(|| {
+            toml::to_string_pretty(&self.spec)
+                .unwrap_or_else(|e| format!("# cannot serialize: {e}\n"))
+        })
+    }
+
+    fn key_error(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+        ScenarioError::at_key(key, message, self.source.as_deref())
+    }
+
+    /// A core error while building the part at `table`, as a scenario error naming its key.
+    fn core_error(&self, table: &str, e: Error) -> ScenarioError {
+        match e {
+            Error::InvalidParameter {
+                name,
+                value,
+                reason,
+            } => {
+                let field = name.split('.').next_back().unwrap_or(name);
+                self.key_error(
+                    &format!("{table}.{field}"),
+                    format!("{value} is invalid: {reason}"),
+                )
+            }
+            other => self.key_error(table, other.to_string()),
+        }
+    }
+
+    pub(crate) fn build(&self) -> Result<Built, ScenarioError> {
+        let s = &self.spec;
+        if s.name.trim().is_empty() {
+            return Err(self.key_error("name", "the scenario needs a non-empty name"));
+        }
+        let controller = self.build_controller(&s.controller)?;
+        let tracks = !matches!(controller, BuiltController::TimeVarying(_));
+        let reference = match (&s.reference, tracks) {
+            (Some(r), true) => Some(self.build_reference(r)?),
+            (None, true) => {
+                return Err(self.key_error(
+                    "reference",
+                    "this controller tracks a reference: add a [reference] table",
+                ));
+            }
+            (Some(_), false) => {
+                return Err(self.key_error(
+                    "reference",
+                    "a point stabilizer has no reference: remove the [reference] table",
+                ));
+            }
+            (None, false) => None,
+        };
+        let q0 = self.build_initial(&s.initial)?;
+        let t = &s.time;
+        for (key, v) in [("time.start", t.start), ("time.end", t.end)] {
+            if !v.is_finite() {
+                return Err(self.key_error(key, format!("{v} is invalid: must be finite")));
+            }
+        }
+        if t.end <= t.start {
+            return Err(self.key_error(
+                "time.end",
+                format!("must be after time.start = {}", t.start),
+            ));
+        }
+        let mut solve = SolveOptions::default()
+            .rtol(s.solver.rtol)
+            .atol(s.solver.atol);
+        if let Some(step) = t.step {
+            if !(step.is_finite() && step > 0.0) {
+                return Err(self.key_error(
+                    "time.step",
+                    format!("{step} is invalid: must be finite and positive"),
+                ));
+            }
+            let n = ((t.end - t.start) / step).round();
+            if n > 1e8 {
+                return Err(self.key_error(
+                    "time.step",
+                    format!("{step} gives {n} output points; at most 1e8"),
+                ));
+            }
+            let n = n as usize;
+            let mut grid: Vec<f64> = (0..=n)
+                .map(|i| (t.start + i as f64 * step).min(t.end))
+                .collect();
+            if grid.last().is_some_and(|&l| l < t.end - 1e-12 * step) {
+                grid.push(t.end);
+            }
+            solve = solve.t_eval(grid);
+        }
+        if let Some(m) = s.solver.max_step {
+            solve = solve.max_step(m);
+        }
+        if let Some(f) = s.solver.first_step {
+            solve = solve.first_step(f);
+        }
+        if let Some(n) = s.solver.max_steps {
+            solve = solve.max_steps(usize::try_from(n).unwrap_or(usize::MAX));
+        }
+        solve
+            .validate((t.start, t.end), &Vector6::<f64>::zeros())
+            .map_err(|e| self.core_error("solver", e))?;
+        let margin = s.solver.singularity_margin;
+        if !(margin.is_finite() && margin > 0.0 && margin < 0.5) {
+            return Err(self.key_error(
+                "solver.singularity_margin",
+                format!("{margin} is invalid: must be in (0, 0.5)"),
+            ));
+        }
+        let disturbance = s
+            .disturbance
+            .map(|d| {
+                InputDisturbance::new(
+                    Vector4::from(d.bias),
+                    Vector4::from(d.amplitude),
+                    d.omega,
+                    Vector4::from(d.phase),
+                )
+                .map_err(|e| self.core_error("disturbance", e))
+            })
+            .transpose()?;
+        Ok(Built {
+            controller,
+            reference,
+            q0,
+            t_span: (t.start, t.end),
+            options: SimulationOptions {
+                solve,
+                singularity_margin: margin,
+            },
+            disturbance,
+        })
+    }
+
+    fn build_controller(&self, c: &ControllerSpec) -> Result<BuiltController, ScenarioError> {
+        let err = |e| self.core_error("controller", e);
+        Ok(match c {
+            ControllerSpec::ApproximateLinearization { poles, gains } => {
+                let k = match (poles, gains) {
+                    (Some(p), None) => place_chained(
+                        p[0],
+                        &[Pole::Real(p[1]), Pole::Real(p[2])],
+                        &[Pole::Real(p[3]), Pole::Real(p[4])],
+                        p[5],
+                    )
+                    .map_err(|e| match e {
+                        Error::InvalidParameter { reason, .. } => {
+                            self.key_error("controller.poles", reason)
+                        }
+                        other => err(other),
+                    })?,
+                    (None, Some(k)) => *k,
+                    _ => {
+                        return Err(
+                            self.key_error("controller", "give exactly one of `poles` and `gains`")
+                        );
+                    }
+                };
+                let gains = ApproxLinearizationGains::new(k).map_err(|e| match e {
+                    Error::InvalidParameter {
+                        name,
+                        value,
+                        reason,
+                    } => self.key_error("controller.gains", format!("{name} = {value}: {reason}")),
+                    other => err(other),
+                })?;
+                BuiltController::Approx(ApproxLinearization::new(gains))
+            }
+            ControllerSpec::DynamicFeedbackLinearization { kv, kp } => {
+                let gains = PdGains::new(kv.expand(), kp.expand()).map_err(err)?;
+                BuiltController::Dynamic(DynamicLinearization::new(gains))
+            }
+            ControllerSpec::TimeVaryingPointStabilization {
+                c1,
+                c2,
+                epsilon,
+                delta,
+                form,
+            } => {
+                let sat = Saturation::new(*epsilon, *delta).map_err(err)?;
+                let form = match form {
+                    FormSpec::Corrected => StabilizerForm::Corrected,
+                    FormSpec::Printed => StabilizerForm::Printed,
+                };
+                let params = TimeVaryingStabilizerParams::new(*c1, *c2, sat, form).map_err(err)?;
+                BuiltController::TimeVarying(TimeVaryingStabilizer::new(params))
+            }
+        })
+    }
+
+    fn build_reference(&self, r: &ReferenceSpec) -> Result<Box<dyn FlatTrajectory>, ScenarioError> {
+        let err = |e| self.core_error("reference", e);
+        Ok(match *r {
+            ReferenceSpec::Sinusoid {
+                amplitude,
+                omega,
+                speed,
+                origin,
+            } => Box::new(
+                Sinusoid::new(amplitude, omega, speed, Vector3::from(origin)).map_err(err)?,
+            ),
+            ReferenceSpec::Line { start, velocity } => Box::new(
+                StraightLine::new(Vector3::from(start), Vector3::from(velocity)).map_err(err)?,
+            ),
+            ReferenceSpec::Helix {
+                radius,
+                omega,
+                speed,
+                origin,
+            } => Box::new(Helix::new(radius, omega, speed, Vector3::from(origin)).map_err(err)?),
+        })
+    }
+
+    fn build_initial(&self, i: &InitialSpec) -> Result<Vector6<f64>, ScenarioError> {
+        let q = match (i.q, i.chained, i.power) {
+            (Some(q), None, None) => {
+                let q = Vector6::from(q);
+                to_chained(&q).map_err(|e| self.core_error("initial.q", e))?;
+                q
+            }
+            (None, Some(x), None) => from_chained(&Vector6::from(x))
+                .map_err(|e| self.core_error("initial.chained", e))?,
+            (None, None, Some(p)) => {
+                let x = from_power(&Vector6::from(p))
+                    .map_err(|e| self.core_error("initial.power", e))?;
+                from_chained(&x).map_err(|e| self.core_error("initial.power", e))?
+            }
+            _ => {
+                return Err(
+                    self.key_error("initial", "give exactly one of `q`, `chained` and `power`")
+                );
+            }
+        };
+        Ok(q)
+    }
+}
+
+/// A TOML or schema error, located.
+fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    let message = e.message().trim().to_owned();
+    let field = message.split('`').nth(1).map(str::to_owned);
+    let table = line.and_then(|l| table_at_line(text, l)).map(str::to_owned);
+    let key = match (table, field) {
+        (Some(t), Some(f)) if !message.starts_with("unknown variant") => Some(format!("{t}.{f}")),
+        (Some(t), _) => Some(t),
+        (None, f) => f,
+    };
+    // Tagged tables are parsed as a whole, so the span points at the table; find the key's own
+    // line when it is there.
+    let line = key.as_deref().and_then(|k| find_key_line(text, k)).or(line);
+    ScenarioError {
+        path: None,
+        line,
+        key,
+        message,
+    }
+}

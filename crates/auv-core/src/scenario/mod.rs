@@ -1,0 +1,62 @@
+//! Scenarios: a complete, validated description of one closed-loop run, read from TOML.
+//!
+//! A scenario names the model, the reference trajectory, the controller and its gains, the
+//! initial state, the time span and output grid, the integrator tolerances and an optional
+//! disturbance. The book's simulations ship as scenario files in `examples/scenarios/`;
+//! the CLI and the Python module read the same files.
+//!
+//! ```toml
+//! name = "book-4.3-approximate-linearization"
+//!
+//! [reference]
+//! kind = "sinusoid"
+//! amplitude = 1.0
+//! omega = 3.141592653589793
+//! origin = [0.0, 0.0, 1.0]
+//!
+//! [controller]
+//! kind = "approximate-linearization"
+//! poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]
+//!
+//! [initial]
+//! chained = [1.0, 3.141592653589793, 2.0, 0.0, 3.0, 0.0]
+//!
+//! [time]
+//! end = 10.0
+//! step = 0.01
+//! ```
+//!
+//! Unknown keys, missing keys and invalid values are rejected with a [`ScenarioError`] naming
+//! the file, line and key.
+
+mod builtin;
+mod error;
+mod load;
+mod run;
+pub mod schema;
+
+pub use builtin::BUILTIN;
+pub use error::ScenarioError;
+pub use run::{MAX_COMPENSATOR, ScenarioRun, ScenarioSample};
+pub use schema::ScenarioSpec;
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    spec: ScenarioSpec,
+    source: Option<String>,
+}
+
+impl Scenario {
+    /// The scenario's description.
+    #[must_use]
+    pub const fn spec(&self) -> &ScenarioSpec {
+        &self.spec
+    }
+
+    /// The scenario's name.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+}

@@ -1,0 +1,194 @@
+//! Running a scenario: dispatch to the closed loop of its controller.
+
+use nalgebra::SVector;
+
+use super::Scenario;
+use super::load::{Built, BuiltController};
+use crate::controllers::Controller;
+use crate::integrate::{Stats, Status};
+use crate::simulate::{ClosedLoop, RunSummary, Sample};
+use crate::{Error, Failed};
+
+/// The largest compensator of the built-in controllers (dynamic feedback linearization: ζ₁, ζ₂).
+pub const MAX_COMPENSATOR: usize = 2;
+
+/// A sample of a scenario run: the compensator padded with zeros to [`MAX_COMPENSATOR`]
+/// (see [`ScenarioRun::compensator_dim`]).
+pub type ScenarioSample = Sample<MAX_COMPENSATOR>;
+
+/// The result of a scenario run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioRun {
+    /// The samples at the output grid.
+    pub samples: Vec<ScenarioSample>,
+    /// How many entries of each sample's `zeta` are the controller's compensator.
+    pub compensator_dim: usize,
+    /// Integrator work counters.
+    pub stats: Stats,
+    /// How the integration ended.
+    pub status: Status,
+    /// A human-readable message.
+    pub message: String,
+}
+
+fn pad<const NC: usize>(s: &Sample<NC>) -> ScenarioSample {
+    Sample {
+        t: s.t,
+        q: s.q,
+        v: s.v,
+        x: s.x,
+        u: s.u,
+        zeta: SVector::from_fn(|i, _| if i < NC { s.zeta[i] } else { 0.0 }),
+        reference: s.reference,
+    }
+}
+
+impl Scenario {
+    /// The size of the controller's compensator state.
+    #[must_use]
+    pub fn compensator_dim(&self) -> usize {
+        match self.build().map(|b| b.controller) {
+            Ok(BuiltController::Dynamic(_)) => 2,
+            _ => 0,
+        }
+    }
+
+    /// Runs the scenario, handing each sample to `on_sample` as it is computed (memory stays
+    /// flat however long the run).
+    ///
+    /// # Errors
+    /// A singularity or integrator failure, with the partial summary (every sample up to the
+    /// failure has been delivered); a [`ScenarioError`](super::ScenarioError) cannot occur here,
+    /// as the scenario was validated when it was made.
+    #[allow(clippy::result_large_err)]
+    pub fn run_streaming(
+        &self,
+        mut on_sample: impl FnMut(&ScenarioSample),
+    ) -> Result<RunSummary, Failed<RunSummary>> {
+        let built = match self.build() {
+            Ok(b) => b,
+            Err(e) => {
+                let summary = RunSummary {
+                    t: self.spec.time.start,
+                    samples: 0,
+                    stats: Stats::default(),
+                    status: Status::Failed,
+                    message: e.to_string(),
+                };
+                return Err(Failed {
+                    error: Error::Scenario(e),
+                    partial: summary,
+                });
+            }
+        };
+        match built.controller {
+            BuiltController::Approx(c) => run_with::<_, 6, 0>(&c, &built, &mut on_sample),
+            BuiltController::Dynamic(c) => run_with::<_, 8, 2>(&c, &built, &mut on_sample),
+            BuiltController::TimeVarying(c) => run_with::<_, 6, 0>(&c, &built, &mut on_sample),
+        }
+    }
+
+    /// Runs the scenario and collects every sample.
+    ///
+    /// # Errors
+    /// As [`run_streaming`](Self::run_streaming), with the partial [`ScenarioRun`].
+    #[allow(clippy::result_large_err)]
+    pub fn run(&self) -> Result<ScenarioRun, Failed<ScenarioRun>> {
+        let mut samples = Vec::new();
+        let compensator_dim = self.compensator_dim();
+        let into_run = |s: RunSummary, samples: Vec<ScenarioSample>| ScenarioRun {
+            samples,
+            compensator_dim,
+            stats: s.stats,
+            status: s.status,
+            message: s.message,
+        };
+        match self.run_streaming(|s| samples.push(*s)) {
+            Ok(s) => Ok(into_run(s, samples)),
+            Err(Failed { error, partial }) => Err(Failed {
+                error,
+                partial: into_run(partial, samples),
+            }),
+        }
+    }
+}
+
+#[allow(clippy::result_large_err)]
+fn run_with<C: Controller<NC>, const N: usize, const NC: usize>(
+    controller: &C,
+    built: &Built,
+    on_sample: &mut impl FnMut(&ScenarioSample),
+) -> Result<RunSummary, Failed<RunSummary>> {
+    let summary = |e: Error| RunSummary {
+        t: built.t_span.0,
+        samples: 0,
+        stats: Stats::default(),
+        status: Status::Failed,
+        message: e.to_string(),
+    };
+    let cl = match ClosedLoop::<C, N, NC>::new(controller, built.reference.as_deref()) {
+        Ok(cl) => cl.with_disturbance(built.disturbance),
+        Err(e) => {
+            return Err(Failed {
+                partial: summary(e.clone()),
+                error: e,
+            });
+        }
+    };
+    cl.run_streaming(built.t_span, &built.q0, &built.options, |s| {
+        on_sample(&pad(s))
+    })
+}
+
+impl ScenarioRun {
+    /// The sample nearest to time `t`.
+    #[must_use]
+    pub fn sample_near(&self, t: f64) -> Option<&ScenarioSample> {
+        self.samples
+            .iter()
+            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+    }
+
+    /// A plain-text table of the tracking errors (or, without a reference, of the distance to
+    /// the origin in power form) at the samples nearest to `times`.
+    #[must_use]
+    pub fn error_table(&self, times: &[f64]) -> String {
+        use std::fmt::Write;
+        let tracking = self.samples.first().is_some_and(|s| s.reference.is_some());
+        let mut out = String::new();
+        if tracking {
+            out.push_str("      t    |x − x_d|    |q − q_d|    |u − u_d|\n");
+        } else {
+            out.push_str("      t    |p| (power form)    |q|\n");
+        }
+        for &t in times {
+            let Some(s) = self.sample_near(t) else {
+                continue;
+            };
+            let _ = match (s.x_error(), s.q_error(), s.u_error()) {
+                (Some(ex), Some(eq), Some(eu)) => writeln!(
+                    out,
+                    "{:7.2}  {:11.3e}  {:11.3e}  {:11.3e}",
+                    s.t,
+                    ex.norm(),
+                    eq.norm(),
+                    eu.norm()
+                ),
+                _ => {
+                    let p = crate::transforms::to_power(&s.x).map_or(f64::NAN, |p| p.norm());
+                    writeln!(out, "{:7.2}  {:18.4e}  {:11.4e}", s.t, p, s.q.norm())
+                }
+            };
+        }
+        let _ = writeln!(
+            out,
+            "{} samples, nfev = {}, {} accepted / {} rejected steps: {}",
+            self.samples.len(),
+            self.stats.nfev,
+            self.stats.naccept,
+            self.stats.nreject,
+            self.message
+        );
+        out
+    }
+}

@@ -1,0 +1,253 @@
+//! The scenario file format: serde types mirroring the TOML tables.
+//!
+//! Every table rejects unknown keys. Values are validated when the scenario is built
+//! ([`Scenario::validate`](super::Scenario::validate)), with errors naming the key.
+
+use serde::{Deserialize, Serialize};
+
+/// A complete description of one closed-loop run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Name of the scenario (also the default name of its recording).
+    pub name: String,
+    /// One line on what it shows.
+    #[serde(default)]
+    pub description: String,
+    /// The vehicle model.
+    #[serde(default)]
+    pub model: ModelSpec,
+    /// The reference trajectory (absent for point stabilization).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceSpec>,
+    /// The controller and its gains.
+    pub controller: ControllerSpec,
+    /// The initial state of the vehicle.
+    pub initial: InitialSpec,
+    /// Time span and output grid.
+    pub time: TimeSpec,
+    /// Integrator settings.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// An optional disturbance on the body inputs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disturbance: Option<DisturbanceSpec>,
+}
+
+/// `[model]`: the vehicle model.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
+pub enum ModelSpec {
+    /// The kinematic model q̇ = G(q)v (eqs. 3.6–3.13).
+    #[default]
+    Kinematic,
+}
+
+/// `[reference]`: a built-in reference trajectory (§4.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
+pub enum ReferenceSpec {
+    /// `x = x₀ + s·t, y = y₀ + a sin ωt, z = z₀` (eq. 4.7).
+    Sinusoid {
+        /// `a` (m).
+        amplitude: f64,
+        /// `ω` (rad/s).
+        omega: f64,
+        /// `s` (m/s), default 1.
+        #[serde(default = "one")]
+        speed: f64,
+        /// `(x₀, y₀, z₀)` (m), default `[0, 0, 0]`.
+        #[serde(default)]
+        origin: [f64; 3],
+    },
+    /// `p(t) = start + velocity·t`.
+    Line {
+        /// Start point (m).
+        start: [f64; 3],
+        /// Constant velocity (m/s), with a nonzero x component.
+        velocity: [f64; 3],
+    },
+    /// A helix about an axis parallel to x.
+    Helix {
+        /// Radius (m).
+        radius: f64,
+        /// Turn rate (rad/s).
+        omega: f64,
+        /// Advance along x (m/s).
+        speed: f64,
+        /// Origin (m), default `[0, 0, 0]`.
+        #[serde(default)]
+        origin: [f64; 3],
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[controller]`: the control law and its gains.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
+pub enum ControllerSpec {
+    /// Approximate linearization (§4.3): exactly one of `poles` (six real closed-loop poles,
+    /// ordered x₁, (x₂, x₃), (x₄, x₅), x₆) or `gains` (k₁ … k₆).
+    ApproximateLinearization {
+        /// Closed-loop poles.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        poles: Option<[f64; 6]>,
+        /// Gains k₁ … k₆.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gains: Option<[f64; 6]>,
+    },
+    /// Dynamic feedback linearization (§4.4): PD gains, one number for all four chains or one
+    /// per chain.
+    DynamicFeedbackLinearization {
+        /// Derivative gains `k_v`.
+        kv: Gains4,
+        /// Proportional gains `k_p`.
+        kp: Gains4,
+    },
+    /// Time-varying point stabilization (§4.5).
+    TimeVaryingPointStabilization {
+        /// `c₁ > 0`.
+        c1: f64,
+        /// `c₂ > 0`.
+        c2: f64,
+        /// Linear range ε of the saturation.
+        epsilon: f64,
+        /// Bound δ of the saturation.
+        delta: f64,
+        /// `"corrected"` (default) or `"printed"` (the book's eq. 4.40, which diverges).
+        #[serde(default)]
+        form: FormSpec,
+    },
+}
+
+/// One gain for every chain, or one per chain.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Gains4 {
+    /// The same on all four chains.
+    Uniform(f64),
+    /// Per chain `(x₁, x₃, x₅, x₆)`.
+    PerChain([f64; 4]),
+}
+
+impl Gains4 {
+    /// The four gains.
+    #[must_use]
+    pub const fn expand(self) -> [f64; 4] {
+        match self {
+            Self::Uniform(k) => [k; 4],
+            Self::PerChain(k) => k,
+        }
+    }
+}
+
+/// Sign convention of the stabilizer's oscillating terms.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FormSpec {
+    /// The corrected, stabilizing law.
+    #[default]
+    Corrected,
+    /// The law as printed in eq. (4.40).
+    Printed,
+}
+
+/// `[initial]`: the vehicle's initial state, given in exactly one set of coordinates.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// `q = [x, y, z, φ, θ, ψ]` (m, rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q: Option<[f64; 6]>,
+    /// Chained coordinates `x` (eq. 3.23).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chained: Option<[f64; 6]>,
+    /// Power-form coordinates `[y₁, y₂, y₃, y₄, z₁, z₂]` (eq. 4.37).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub power: Option<[f64; 6]>,
+}
+
+/// `[time]`: time span and output grid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// Start time (s), default 0.
+    #[serde(default)]
+    pub start: f64,
+    /// End time (s).
+    pub end: f64,
+    /// Spacing of the output grid (s); without it every integrator step is an output.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<f64>,
+}
+
+/// `[solver]`: integrator settings (scipy's names).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// Relative tolerance (default 1e-6).
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    /// Absolute tolerance (default 1e-9).
+    #[serde(default = "default_atol")]
+    pub atol: f64,
+    /// Largest step (s); default unbounded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_step: Option<f64>,
+    /// First step (s); default chosen automatically.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_step: Option<f64>,
+    /// Step limit; default the integrator's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+    /// Distance to a singular set at which the run stops (default 1e-6).
+    #[serde(default = "default_margin")]
+    pub singularity_margin: f64,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        Self {
+            rtol: default_rtol(),
+            atol: default_atol(),
+            max_step: None,
+            first_step: None,
+            max_steps: None,
+            singularity_margin: default_margin(),
+        }
+    }
+}
+
+fn default_rtol() -> f64 {
+    1e-6
+}
+
+fn default_atol() -> f64 {
+    1e-9
+}
+
+fn default_margin() -> f64 {
+    1e-6
+}
+
+/// `[disturbance]`: additive disturbance on the body inputs
+/// `d(t) = bias + amplitude ⊙ sin(ω t + phase)` on `[v_x, ω_x, ω_y, ω_z]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceSpec {
+    /// Constant part.
+    #[serde(default)]
+    pub bias: [f64; 4],
+    /// Amplitudes of the sinusoid.
+    #[serde(default)]
+    pub amplitude: [f64; 4],
+    /// Its angular frequency (rad/s).
+    #[serde(default)]
+    pub omega: f64,
+    /// Phases (rad).
+    #[serde(default)]
+    pub phase: [f64; 4],
+}

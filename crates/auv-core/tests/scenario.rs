@@ -1,0 +1,229 @@
+//! Scenario files: parsing, validation with located errors, and the book's scenarios run on the
+//! nonlinear vehicle.
+
+use auv_core::integrate::Status;
+use auv_core::scenario::{BUILTIN, Scenario, ScenarioError};
+use auv_core::transforms::to_power;
+use auv_core::{Error, SingularityKind};
+use std::path::PathBuf;
+
+fn scenario_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenarios")
+}
+
+#[test]
+fn builtin_scenarios_are_the_example_files() {
+    let mut files: Vec<String> = std::fs::read_dir(scenario_dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    files.sort();
+    let mut names: Vec<String> = BUILTIN.iter().map(|(n, _)| format!("{n}.toml")).collect();
+    names.sort();
+    assert_eq!(files, names);
+    for (name, text) in BUILTIN {
+        let from_file = Scenario::from_path(scenario_dir().join(format!("{name}.toml"))).unwrap();
+        assert_eq!(from_file.to_toml(), *text);
+        assert_eq!(from_file.name(), *name);
+    }
+    assert!(Scenario::builtin("book-4.5").is_err(), "ambiguous prefix");
+    assert!(
+        Scenario::builtin("nope")
+            .unwrap_err()
+            .to_string()
+            .contains("book-4.3-approximate-linearization")
+    );
+}
+
+#[test]
+fn book_4_3_converges_exponentially() {
+    let run = Scenario::builtin("book-4.3-approximate-linearization")
+        .unwrap()
+        .run()
+        .unwrap();
+    assert_eq!(run.status, Status::Finished);
+    assert_eq!(run.samples.len(), 1001);
+    assert_eq!(run.compensator_dim, 0);
+    let e = |i: usize| run.samples[i].x_error().unwrap();
+    assert!(
+        e(1000).norm() < 1e-4 * e(0).norm(),
+        "{} → {}",
+        e(0).norm(),
+        e(1000).norm()
+    );
+    // x₁ and x₆ channels: exactly e^{−2t}.
+    for s in run.samples.iter().step_by(50) {
+        let ex = s.x_error().unwrap();
+        assert!(
+            (ex[0] - (-2.0 * s.t).exp()).abs() < 1e-6,
+            "t = {}: {}",
+            s.t,
+            ex[0]
+        );
+        assert!(ex[5].abs() < 1e-6);
+    }
+}
+
+#[test]
+fn book_4_4_converges_exponentially() {
+    let run = Scenario::builtin("book-4.4").unwrap().run().unwrap();
+    assert_eq!(run.compensator_dim, 2);
+    let e0 = run.samples[0].x_error().unwrap().norm();
+    let e_end = run.samples.last().unwrap().x_error().unwrap().norm();
+    assert!(e_end < 1e-4 * e0, "{e0} → {e_end}");
+    // ζ starts at (ż_d1(0), ż_d4(0)) = (1, 0), eq. (4.32).
+    assert_eq!((run.samples[0].zeta[0], run.samples[0].zeta[1]), (1.0, 0.0));
+}
+
+fn z_norm(s: &auv_core::scenario::ScenarioSample) -> f64 {
+    let p = to_power(&s.x).unwrap();
+    p[4].hypot(p[5])
+}
+
+#[test]
+fn book_4_5_corrected_converges_and_as_printed_diverges() {
+    let run = Scenario::builtin("book-4.5-point-stabilization")
+        .unwrap()
+        .run()
+        .unwrap();
+    let (first, last) = (z_norm(&run.samples[0]), z_norm(run.samples.last().unwrap()));
+    assert!(last < 0.15 * first, "|z| {first} → {last}");
+    let run = Scenario::builtin("book-4.5-point-stabilization-as-printed")
+        .unwrap()
+        .run()
+        .unwrap();
+    let (first, last) = (z_norm(&run.samples[0]), z_norm(run.samples.last().unwrap()));
+    assert!(last > first, "printed law: |z| {first} → {last}");
+}
+
+fn err(text: &str) -> ScenarioError {
+    Scenario::from_toml_str(text).unwrap_err()
+}
+
+const GOOD: &str =
+    include_str!("../../../examples/scenarios/book-4.3-approximate-linearization.toml");
+
+#[test]
+fn unknown_and_missing_keys_are_located() {
+    let text = GOOD.replace("amplitude = 1.0", "amplitude = 1.0\namplitdue = 2.0");
+    let e = err(&text);
+    assert_eq!(e.key.as_deref(), Some("reference.amplitdue"), "{e}");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("amplitdue"))
+        .unwrap()
+        + 1;
+    assert_eq!(e.line, Some(line), "{e}");
+    assert!(e.to_string().contains("amplitdue"), "{e}");
+
+    let e = err(&GOOD.replace("[time]\nstart = 0.0\nend = 10.0", "[time]\nstart = 0.0"));
+    assert!(e.message.contains("end"), "{e}");
+
+    let e = err(&GOOD.replace("kind = \"sinusoid\"", "kind = \"circle\""));
+    assert!(
+        e.message.contains("circle") && e.key.as_deref() == Some("reference"),
+        "{e}"
+    );
+
+    let e = err("name = \"x\"\n[controller\n");
+    assert_eq!(e.line, Some(2), "{e}");
+}
+
+#[test]
+fn invalid_values_name_the_key_and_line() {
+    let text = GOOD.replace("speed = 1.0", "speed = 0.0");
+    let e = err(&text);
+    assert_eq!(e.key.as_deref(), Some("reference.speed"), "{e}");
+    assert_eq!(
+        e.line,
+        Some(text.lines().position(|l| l.starts_with("speed")).unwrap() + 1)
+    );
+
+    let e = err(&GOOD.replace(
+        "poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]",
+        "poles = [-2.0, -2.0, 2.0, -2.0, -2.0, -2.0]",
+    ));
+    assert_eq!(e.key.as_deref(), Some("controller.poles"), "{e}");
+
+    let e = err(&GOOD.replace(
+        "poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]",
+        "poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]\ngains = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]",
+    ));
+    assert!(e.message.contains("exactly one"), "{e}");
+
+    let e = err(&GOOD.replace("rtol = 1e-6", "rtol = -1.0"));
+    assert_eq!(e.key.as_deref(), Some("solver.rtol"), "{e}");
+
+    let e = err(&GOOD.replace("end = 10.0", "end = -1.0"));
+    assert_eq!(e.key.as_deref(), Some("time.end"), "{e}");
+
+    let e = err(&GOOD.replace(
+        "chained = [1.0, 3.141592653589793, 2.0, 0.0, 3.0, 0.0]",
+        "q = [0.0, 0.0, 0.0, 0.0, 1.5707963267948966, 0.0]",
+    ));
+    assert_eq!(e.key.as_deref(), Some("initial.q"), "{e}");
+    assert!(e.message.contains("gimbal"), "{e}");
+
+    let stab = include_str!("../../../examples/scenarios/book-4.5-point-stabilization.toml");
+    let e = err(&format!(
+        "{stab}\n[reference]\nkind = \"line\"\nstart = [0.0, 0.0, 0.0]\nvelocity = [1.0, 0.0, 0.0]\n"
+    ));
+    assert_eq!(e.key.as_deref(), Some("reference"), "{e}");
+    let e = err(&stab.replace("delta = 0.5", "delta = 0.1"));
+    assert_eq!(e.key.as_deref(), Some("controller.delta"), "{e}");
+
+    let path = scenario_dir().join("does-not-exist.toml");
+    let e = Scenario::from_path(&path).unwrap_err();
+    assert!(
+        e.to_string().starts_with(&path.display().to_string()),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_scenario_that_meets_a_singularity_returns_its_data() {
+    // A reference that stops at t = 5 cannot be built from the built-in kinds, but a start far
+    // off the trajectory with a fast controller turns the vehicle through 90° of yaw.
+    let text = GOOD
+        .replace(
+            "chained = [1.0, 3.141592653589793, 2.0, 0.0, 3.0, 0.0]",
+            "chained = [0.0, 60.0, 0.0, 0.0, 1.0, 0.0]",
+        )
+        .replace(
+            "poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]",
+            "poles = [-2.0, -20.0, -20.0, -2.0, -2.0, -2.0]",
+        );
+    let scenario = Scenario::from_toml_str(&text).unwrap();
+    match scenario.run() {
+        Ok(run) => {
+            // It may also recover; then it must have stayed in the domain.
+            assert!(run.samples.iter().all(|s| s.q[5].cos() > 0.0));
+        }
+        Err(failed) => {
+            assert!(
+                matches!(&failed.error, Error::Singularity(s) if matches!(s.kind, SingularityKind::CosPsiCosThetaZero | SingularityKind::PitchGimbalLock)),
+                "{}",
+                failed.error
+            );
+            assert_eq!(failed.partial.status, Status::Failed);
+            assert!(
+                failed
+                    .partial
+                    .samples
+                    .iter()
+                    .all(|s| s.q.iter().all(|c| c.is_finite()))
+            );
+        }
+    }
+}
+
+#[test]
+fn specs_round_trip_through_toml() {
+    for (_, text) in BUILTIN {
+        let s = Scenario::from_toml_str(text).unwrap();
+        let again = Scenario::from_spec(s.spec().clone()).unwrap();
+        let reparsed = Scenario::from_toml_str(&again.to_toml()).unwrap();
+        assert_eq!(reparsed.spec(), s.spec());
+    }
+}

@@ -1,0 +1,20 @@
+//! Runs the book scenario `book-4.5-point-stabilization` on the nonlinear AUV kinematics and prints its errors.
+//!
+//! `cargo run --release --example book_4_5_point_stabilization`
+
+use auv_core::scenario::Scenario;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/scenarios/book-4.5-point-stabilization.toml"
+    );
+    let scenario = Scenario::from_path(path)?;
+    println!("{}: {}\n", scenario.name(), scenario.spec().description);
+    let run = scenario.run().map_err(|failed| failed.error)?;
+    print!(
+        "{}",
+        run.error_table(&[0.0, 10.0, 20.0, 40.0, 60.0, 80.0, 100.0, 120.0])
+    );
+    Ok(())
+}
