@@ -241,3 +241,63 @@ fn erratum_sec_3_2_2_straight_line_condition() {
     }
     let _ = AuvKinematic.input_matrix(&Vector6::zeros()).unwrap();
 }
+
+/// Eq. (4.19): the printed closed-loop matrix has `+k₁`, `+k₆` on the diagonal and `+x_d2k₁`,
+/// `+x_d4k₁` in the chain rows, so it would be unstable. Linearizing the real closed loop
+/// (chained system (3.24) with the law (4.17)) about the reference gives
+/// `A_cl = [[−k₁,0,0,0,0,0], [0,−k₂,−k₃/u_d1,0,0,0], [−x_d2k₁,u_d1,0,0,0,0], [0,0,0,−k₄,−k₅/u_d1,0],
+/// [−x_d4k₁,0,0,u_d1,0,0], [0,0,0,0,0,−k₆]]`, with all six eigenvalues at −2 for the book's gains.
+#[test]
+fn erratum_eq_4_19_closed_loop_matrix() {
+    use auv_core::controllers::{ApproxLinearization, ApproxLinearizationGains, Controller};
+    use auv_core::reference::{FlatTrajectory, Sinusoid};
+    use auv_core::transforms::chained_dynamics;
+    let ctrl =
+        ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
+    let k = ctrl.gains().k();
+    for t in [0.3, 1.2, 2.9] {
+        let r = Sinusoid::book().reference_point(t).unwrap();
+        // The closed-loop error field eₑ ↦ f(x_d + eₑ, u(x_d + eₑ)) − f(x_d, u_d) is affine in u; its
+        // Jacobian at 0 is A_cl. The law is linear in x, so a central difference is exact up to
+        // rounding in the linear terms and O(h²) in the bilinear ones.
+        let f = |e: &Vector6<f64>| {
+            let x = r.x + e;
+            let (u, _) = ctrl
+                .control(t, &x, &nalgebra::SVector::zeros(), Some(&r))
+                .unwrap();
+            chained_dynamics(&x, &u) - chained_dynamics(&r.x, &r.u)
+        };
+        let h = 1e-6;
+        let a_cl = nalgebra::Matrix6::from_fn(|i, j| {
+            let mut e = Vector6::zeros();
+            e[j] = h;
+            (f(&e) - f(&-e))[i] / (2.0 * h)
+        });
+        let (ud1, xd2, xd4) = (r.u[0], r.x[1], r.x[3]);
+        #[rustfmt::skip]
+        let correct = nalgebra::Matrix6::new(
+            -k[0], 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, -k[1], -k[2] / ud1, 0.0, 0.0, 0.0,
+            -xd2 * k[0], ud1, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, -k[3], -k[4] / ud1, 0.0,
+            -xd4 * k[0], 0.0, 0.0, ud1, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, -k[5],
+        );
+        assert!((a_cl - correct).norm() < 1e-6, "t = {t}: {a_cl}");
+        let eig = correct.complex_eigenvalues();
+        assert!(
+            eig.iter()
+                .all(|l| (l.re + 2.0).abs() < 1e-3 && l.im.abs() < 1e-3),
+            "{eig}"
+        );
+        let mut printed = correct;
+        printed[(0, 0)] = k[0];
+        printed[(5, 5)] = k[5];
+        printed[(2, 0)] = xd2 * k[0];
+        printed[(4, 0)] = xd4 * k[0];
+        assert!(
+            printed.complex_eigenvalues().iter().any(|l| l.re > 1.0),
+            "printed (4.19) is unstable"
+        );
+    }
+}
