@@ -23,6 +23,7 @@ use crate::integrate::{
 };
 use crate::models::{AuvKinematic, DriftlessSystem};
 use crate::reference::{FlatTrajectory, ReferencePoint};
+use crate::transforms::chained_form::to_chained_unchecked;
 use crate::transforms::chained_input::body_inputs_unchecked;
 use crate::transforms::to_chained;
 use crate::{Error, Failed, Result};
@@ -207,11 +208,16 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
 
     /// The right-hand side `ṡ = [G(q)F(q)⁻¹u; ζ̇]`.
     ///
+    /// The maps are evaluated without the domain check: a trial stage of the integrator may
+    /// land just across a singular surface, where the formulas are still finite and the step is
+    /// rejected by the error control; real crossings are caught by the terminal events on
+    /// accepted steps.
+    ///
     /// # Errors
-    /// A singular state, reference or controller.
+    /// A singular reference or controller.
     pub fn rhs(&self, t: f64, s: &SVector<f64, N>) -> Result<SVector<f64, N>> {
         let (q, zeta) = Self::split(s);
-        let x = to_chained(&q)?;
+        let x = to_chained_unchecked(&q);
         let reference = self.reference_at(t)?;
         let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
         let mut v = body_inputs_unchecked(&q, &u);

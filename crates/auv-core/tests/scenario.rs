@@ -227,3 +227,42 @@ fn specs_round_trip_through_toml() {
         assert_eq!(reparsed.spec(), s.spec());
     }
 }
+
+#[test]
+fn dynamic_feedback_started_ahead_of_the_reference_stops_at_zeta1_zero() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/scenarios/singular-compensator.toml");
+    let failed = Scenario::from_path(path).unwrap().run().unwrap_err();
+    match &failed.error {
+        Error::Singularity(e) => {
+            assert_eq!(e.kind, SingularityKind::Zeta1Zero, "{e}");
+            let t = e.t.unwrap();
+            assert!(t > 0.05 && t < 5.0, "{e}");
+            let last = failed.partial.samples.last().unwrap();
+            assert!(last.t <= t && last.zeta[0] > 0.0);
+        }
+        other => panic!("expected ζ₁ → 0, got {other}"),
+    }
+    assert!(failed.partial.samples.len() > 5);
+}
+
+#[test]
+fn a_disturbed_run_stays_bounded_but_does_not_converge() {
+    let text = format!(
+        "{GOOD}\n[disturbance]\nbias = [0.05, 0.0, 0.02, 0.0]\namplitude = [0.0, 0.1, 0.0, 0.05]\nomega = 2.0\n"
+    );
+    let run = Scenario::from_toml_str(&text).unwrap().run().unwrap();
+    let clean = Scenario::from_toml_str(GOOD).unwrap().run().unwrap();
+    let tail = |r: &auv_core::scenario::ScenarioRun| {
+        r.samples[800..]
+            .iter()
+            .map(|s| s.x_error().unwrap().norm())
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        tail(&run) > 1e-3 && tail(&run) < 0.5,
+        "disturbed tail error {}",
+        tail(&run)
+    );
+    assert!(tail(&clean) < 1e-3);
+}
