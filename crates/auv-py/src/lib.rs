@@ -1,7 +1,21 @@
-//! The compiled part of the Python module `auv` (imported as `auv._auv`).
+//! The compiled part of the Python package `auv` (imported as `auv._auv`; private, the public
+//! API is the Python package).
 //!
-//! This crate is a thin binding: it converts types and errors at the edge and holds no model
+//! This crate is a thin binding: it converts arrays and errors at the edge and holds no model
 //! logic; everything it exposes lives in `auv-core`.
+//!
+//! | file | role |
+//! |------|------|
+//! | `lib.rs` | the single export list of the module |
+//! | `convert.rs` | numpy ↔ nalgebra vectors, shape and dtype checks |
+//! | `batch.rs` | the row loop over a batch, GIL released |
+//! | `errors.rs` | the exception tree and the one conversion of core errors |
+//! | `transforms.rs` | chained form, input map, power form |
+
+mod batch;
+mod convert;
+mod errors;
+mod transforms;
 
 use pyo3::prelude::*;
 
@@ -11,9 +25,22 @@ use pyo3::prelude::*;
 mod extension {
     use pyo3::prelude::*;
 
+    #[pymodule_export]
+    use crate::errors::{AuvError, IntegrationError, SingularityError};
+    #[pymodule_export]
+    use crate::transforms::{
+        body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,
+    };
+
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        m.add("DomainError", crate::errors::domain_error_type(m.py())?)?;
+        m.add(
+            "SINGULARITY_KINDS",
+            crate::errors::SINGULARITY_KINDS.to_vec(),
+        )?;
+        m.add("SINGULARITY_TOL", auv_core::SINGULARITY_TOL)?;
         Ok(())
     }
 }

@@ -1,0 +1,164 @@
+//! numpy ↔ fixed-size nalgebra vectors, with the shape and type checks of the Python API.
+//!
+//! An argument is accepted when numpy can read it as a real numeric array (any float, int or
+//! bool dtype, any memory layout: strided views and Fortran order are read through ndarray
+//! views, never through `as_slice`). Its shape must be `(N,)` (one vector) or `(rows, N)` (a
+//! batch). Anything else raises at the boundary:
+//!
+//! * a non-numeric argument (strings, objects, complex numbers) → `TypeError`;
+//! * a wrong shape → `ValueError` naming the argument and the expected shape.
+//!
+//! Non-finite values are left to `auv-core`, which rejects them with
+//! `Error::InvalidParameter` (→ `ValueError`).
+
+use nalgebra::SVector;
+use numpy::{
+    PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+/// One vector or a batch of vectors read from a Python argument.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Rows<const N: usize> {
+    /// The vectors, one per row (exactly one when not `batched`).
+    pub(crate) rows: Vec<SVector<f64, N>>,
+    /// Whether the argument was a batch of shape `(rows, N)` rather than one vector `(N,)`.
+    pub(crate) batched: bool,
+}
+
+impl<const N: usize> Rows<N> {
+    /// The shape of the argument as Python writes it: `(N,)` or `(rows, N)`.
+    pub(crate) fn shape(&self) -> String {
+        if self.batched {
+            format!("({}, {N})", self.rows.len())
+        } else {
+            format!("({N},)")
+        }
+    }
+}
+
+/// Reads `obj` (the argument called `name`) as one `N`-vector or a batch of them.
+///
+/// # Errors
+/// `TypeError` when `obj` is not a real numeric array-like; `ValueError` when its shape is
+/// neither `(N,)` nor `(rows, N)`, or when numpy cannot form an array (ragged lists).
+pub(crate) fn rows<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Rows<N>> {
+    let array = float64_array(obj, name)?;
+    let readonly = array
+        .try_readonly()
+        .map_err(|e| PyValueError::new_err(format!("{name}: cannot read the array ({e})")))?;
+    let view = readonly.as_array();
+    let shape = view.shape();
+    let wrong_shape = || {
+        PyValueError::new_err(format!(
+            "{name} must have shape ({N},) or (N, {N}), got shape {}",
+            python_shape(shape)
+        ))
+    };
+    match *shape {
+        [n] if n == N => Ok(Rows {
+            rows: vec![SVector::from_iterator(view.iter().copied())],
+            batched: false,
+        }),
+        [_, n] if n == N => Ok(Rows {
+            rows: view
+                .outer_iter()
+                .map(|row| SVector::from_iterator(row.iter().copied()))
+                .collect(),
+            batched: true,
+        }),
+        _ => Err(wrong_shape()),
+    }
+}
+
+/// Reads the pair `(a, b)` of a two-argument map: both single vectors, or two batches with the
+/// same number of rows.
+///
+/// # Errors
+/// Those of [`rows`], and `ValueError` when the two arguments do not pair up.
+pub(crate) fn row_pairs<const N: usize, const M: usize>(
+    a: &Bound<'_, PyAny>,
+    a_name: &str,
+    b: &Bound<'_, PyAny>,
+    b_name: &str,
+) -> PyResult<(Rows<N>, Rows<M>)> {
+    let ra = rows::<N>(a, a_name)?;
+    let rb = rows::<M>(b, b_name)?;
+    if ra.batched != rb.batched || ra.rows.len() != rb.rows.len() {
+        return Err(PyValueError::new_err(format!(
+            "{a_name} and {b_name} must have shapes ({N},) and ({M},), or (N, {N}) and (N, {M}) \
+             with the same N; got {a_name} of shape {} and {b_name} of shape {}",
+            ra.shape(),
+            rb.shape()
+        )));
+    }
+    Ok((ra, rb))
+}
+
+/// The numpy array of `rows`: shape `(N,)` when not batched, `(rows, N)` otherwise.
+///
+/// # Errors
+/// Only if numpy fails to allocate.
+pub(crate) fn to_numpy<'py, const N: usize>(
+    py: Python<'py>,
+    rows: &[SVector<f64, N>],
+    batched: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+    let array = PyArray1::from_vec(py, flat);
+    if batched {
+        Ok(array.reshape([rows.len(), N])?.into_any())
+    } else {
+        Ok(array.into_any())
+    }
+}
+
+/// `obj` as a float64 numpy array, refusing non-numeric dtypes with `TypeError`.
+fn float64_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(array.clone());
+    }
+    let py = obj.py();
+    let numpy = py.import("numpy")?;
+    let raw = numpy.call_method1("asarray", (obj,)).map_err(|e| {
+        if e.is_instance_of::<PyValueError>(py) {
+            PyValueError::new_err(format!(
+                "{name} is not a regular numeric array: {}",
+                e.value(py)
+            ))
+        } else {
+            e
+        }
+    })?;
+    let raw = raw.cast_into::<PyUntypedArray>().map_err(|e| {
+        PyTypeError::new_err(format!(
+            "{name} must be a numpy array-like, numpy.asarray returned {}",
+            e.into_inner().get_type()
+        ))
+    })?;
+    let dtype = raw.dtype();
+    // bool, signed and unsigned integers, floats; not complex, strings, objects, dates.
+    if !matches!(dtype.kind(), b'b' | b'i' | b'u' | b'f') {
+        return Err(PyTypeError::new_err(format!(
+            "{name} must be a real numeric array-like, got an array of dtype {dtype}"
+        )));
+    }
+    let converted = raw.call_method1("astype", ("float64",))?;
+    Ok(converted.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+/// `(3, 5)`, `(5,)` or `()`, as Python prints a shape.
+fn python_shape(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
