@@ -6,6 +6,22 @@ Mirrors every name exported by ``crates/auv-py/src/lib.rs``.
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "AuvError",
+    "DomainError",
+    "IntegrationError",
+    "SINGULARITY_KINDS",
+    "SINGULARITY_TOL",
+    "SingularityError",
+    "__version__",
+    "body_inputs",
+    "chained_inputs",
+    "from_chained",
+    "from_power",
+    "to_chained",
+    "to_power",
+]
+
 __version__: str
 SINGULARITY_KINDS: list[str]
 SINGULARITY_TOL: float
