@@ -26,6 +26,7 @@ from auv.errors import (
     AuvError,
     DomainError,
     IntegrationError,
+    ScenarioError,
     SingularityError,
 )
 
@@ -35,6 +36,7 @@ __all__ = [
     "AuvError",
     "DomainError",
     "IntegrationError",
+    "ScenarioError",
     "SingularityError",
     "__version__",
     "errors",

@@ -12,6 +12,7 @@ __all__ = [
     "IntegrationError",
     "SINGULARITY_KINDS",
     "SINGULARITY_TOL",
+    "ScenarioError",
     "SingularityError",
     "__version__",
     "body_inputs",
@@ -45,6 +46,13 @@ class DomainError(AuvError, ValueError):
 
 class IntegrationError(AuvError):
     time: float
+    index: int | None
+
+class ScenarioError(AuvError):
+    path: str | None
+    line: int | None
+    key: str | None
+    message: str
     index: int | None
 
 def to_chained(q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...

@@ -10,7 +10,8 @@ non-finite value raises :class:`ValueError`, a non-numeric argument :class:`Type
     └── AuvError
         ├── SingularityError   .kind .quantity .value .time .state .index
         ├── DomainError        .map .condition .quantity .value .index   (also a ValueError)
-        └── IntegrationError   .time
+        ├── IntegrationError   .time
+        └── ScenarioError      .path .line .key .message
 
 Attributes
 ----------
@@ -28,6 +29,9 @@ The attributes are set on every instance that :mod:`auv` raises:
 ``IntegrationError``
     ``time`` (float, the time reached); when the right-hand side failed, ``__cause__`` is the
     exception it raised.
+``ScenarioError``
+    ``path`` (str or None, the scenario file), ``line`` (int or None), ``key`` (str or None, the
+    dotted key such as ``"controller.poles"``), ``message`` (str).
 
 Examples
 --------
@@ -46,6 +50,7 @@ from auv._auv import (
     AuvError,
     DomainError,
     IntegrationError,
+    ScenarioError,
     SingularityError,
 )
 
@@ -55,5 +60,6 @@ __all__ = [
     "AuvError",
     "DomainError",
     "IntegrationError",
+    "ScenarioError",
     "SingularityError",
 ]

@@ -67,6 +67,30 @@ pub enum SingularityKind {
 }
 
 impl SingularityKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [Self; 6] = [
+        Self::PitchGimbalLock,
+        Self::CosPsiCosThetaZero,
+        Self::RotationByPi,
+        Self::SteeringJammed,
+        Self::StoppedReference,
+        Self::Zeta1Zero,
+    ];
+
+    /// A stable snake_case name, e.g. `"pitch_gimbal_lock"` (used by the Python module, the
+    /// CLI and the MCAP event log).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::PitchGimbalLock => "pitch_gimbal_lock",
+            Self::CosPsiCosThetaZero => "cos_psi_cos_theta_zero",
+            Self::RotationByPi => "rotation_by_pi",
+            Self::SteeringJammed => "steering_jammed",
+            Self::StoppedReference => "stopped_reference",
+            Self::Zeta1Zero => "zeta1_zero",
+        }
+    }
+
     /// A short human description of the condition.
     #[must_use]
     pub const fn describe(self) -> &'static str {

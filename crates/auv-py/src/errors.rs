@@ -5,7 +5,8 @@
 //! └── auv.AuvError
 //!     ├── auv.SingularityError      .kind .quantity .value .time .state .index
 //!     ├── auv.DomainError           .map .condition .quantity .value .index   (also a ValueError)
-//!     └── auv.IntegrationError      .time
+//!     ├── auv.IntegrationError      .time
+//!     └── auv.ScenarioError         .path .line .key .message
 //! ```
 //!
 //! `auv_core::Error::InvalidParameter` becomes a plain `ValueError` with the core's message.
@@ -42,6 +43,14 @@ create_exception!(
 );
 create_exception!(
     auv,
+    ScenarioError,
+    AuvError,
+    "A scenario could not be read or is invalid.\n\n\
+     Attributes: path (str or None), line (int or None), key (str or None: the dotted key, \
+     e.g. 'controller.poles'), message (str)."
+);
+create_exception!(
+    auv,
     IntegrationError,
     AuvError,
     "The integrator failed before reaching the end of its time span.\n\n\
@@ -75,28 +84,18 @@ pub(crate) fn domain_error_type(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> 
         .map(|class| class.bind(py))
 }
 
-/// The stable Python name of a singularity, e.g. `"pitch_gimbal_lock"`.
-#[must_use]
-pub(crate) const fn kind_name(kind: SingularityKind) -> &'static str {
-    match kind {
-        SingularityKind::PitchGimbalLock => "pitch_gimbal_lock",
-        SingularityKind::CosPsiCosThetaZero => "cos_psi_cos_theta_zero",
-        SingularityKind::RotationByPi => "rotation_by_pi",
-        SingularityKind::SteeringJammed => "steering_jammed",
-        SingularityKind::StoppedReference => "stopped_reference",
-        SingularityKind::Zeta1Zero => "zeta1_zero",
-    }
-}
-
-/// Every value [`kind_name`] can return, in declaration order (exported as `SINGULARITY_KINDS`).
-pub(crate) const SINGULARITY_KINDS: [&str; 6] = [
-    kind_name(SingularityKind::PitchGimbalLock),
-    kind_name(SingularityKind::CosPsiCosThetaZero),
-    kind_name(SingularityKind::RotationByPi),
-    kind_name(SingularityKind::SteeringJammed),
-    kind_name(SingularityKind::StoppedReference),
-    kind_name(SingularityKind::Zeta1Zero),
-];
+/// Every stable singularity name (exported as `SINGULARITY_KINDS`), in declaration order.
+pub(crate) const SINGULARITY_KINDS: [&str; 6] = {
+    let all = SingularityKind::ALL;
+    [
+        all[0].name(),
+        all[1].name(),
+        all[2].name(),
+        all[3].name(),
+        all[4].name(),
+        all[5].name(),
+    ]
+};
 
 /// A core error on its way to Python, with the batch row it came from (if any).
 #[derive(Debug)]
@@ -145,7 +144,7 @@ pub(crate) fn to_pyerr(py: Python<'_>, error: Error, index: Option<usize>) -> Py
     let msg = with_row(index, error.to_string());
     match error {
         Error::Singularity(s) => raise(&py.get_type::<SingularityError>(), msg, index, |exc| {
-            exc.setattr("kind", kind_name(s.kind))?;
+            exc.setattr("kind", s.kind.name())?;
             exc.setattr("quantity", s.quantity)?;
             exc.setattr("value", s.value)?;
             exc.setattr("time", s.t)?;
@@ -177,6 +176,13 @@ pub(crate) fn to_pyerr(py: Python<'_>, error: Error, index: Option<usize>) -> Py
             }
             err
         }
+        Error::Scenario(e) => raise(&py.get_type::<ScenarioError>(), msg, index, |exc| {
+            exc.setattr("path", e.path.as_ref().map(|p| p.display().to_string()))?;
+            exc.setattr("line", e.line)?;
+            exc.setattr("key", e.key.clone())?;
+            exc.setattr("message", e.message.clone())?;
+            Ok(())
+        }),
         Error::InvalidParameter { .. } => {
             raise(&py.get_type::<PyValueError>(), msg, index, |_| Ok(()))
         }

@@ -26,7 +26,7 @@ mod extension {
     use pyo3::prelude::*;
 
     #[pymodule_export]
-    use crate::errors::{AuvError, IntegrationError, SingularityError};
+    use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,
