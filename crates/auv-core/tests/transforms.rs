@@ -197,6 +197,31 @@ fn domain_errors_name_the_condition_and_value() {
         Err(Error::InvalidParameter { name: "v", .. })
     ));
     assert!(check_domain(&Vector6::zeros()).is_ok());
+    // Finite inputs whose result overflows are typed errors too, never inf or NaN.
+    assert!(matches!(
+        to_power(&Vector6::repeat(1e300)),
+        Err(Error::InvalidParameter { name: "x", .. })
+    ));
+    assert!(matches!(
+        from_power(&Vector6::repeat(1e300)),
+        Err(Error::InvalidParameter { name: "p", .. })
+    ));
+    let big = Vector4::repeat(1.7e308);
+    let q = Vector6::new(0.0, 0.0, 0.0, 0.3, 0.4, 0.5);
+    assert!(matches!(
+        chained_inputs(&q, &big),
+        Err(Error::InvalidParameter { name: "v", .. })
+    ));
+    assert!(matches!(
+        body_inputs(&q, &big),
+        Err(Error::InvalidParameter { name: "u", .. })
+    ));
+    // Angles are taken modulo 2π: the inverse returns the principal values.
+    let q = Vector6::new(0.0, 0.0, 0.0, 0.3, 0.4, 0.5 + 2.0 * PI);
+    let back = from_chained(&to_chained(&q).unwrap()).unwrap();
+    assert!((back[5] - 0.5).abs() < 1e-12);
+    // +0.0, not −0.0, at θ = 0.
+    assert!(to_chained(&Vector6::zeros()).unwrap()[3].is_sign_positive());
 }
 
 /// The rotation-by-π set is where x₆ blows up; the roll that produces it depends on θ and ψ:

@@ -9,7 +9,7 @@ mod car;
 mod system;
 mod unicycle;
 
-pub(crate) use system::check_finite;
+pub(crate) use system::{check_finite, check_result};
 
 pub use auv_kinematic::AuvKinematic;
 pub use car::Car;

@@ -77,3 +77,19 @@ pub(crate) fn check_finite(name: &'static str, values: &[f64]) -> Result<()> {
         None => Ok(()),
     }
 }
+
+/// Rejects a non-finite *result* of a map with finite input (an input so large that the result
+/// overflows), naming the input argument.
+pub(crate) fn check_result<const R: usize, const C: usize>(
+    input: &'static str,
+    m: nalgebra::SMatrix<f64, R, C>,
+) -> Result<nalgebra::SMatrix<f64, R, C>> {
+    match m.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(crate::Error::InvalidParameter {
+            name: input,
+            value,
+            reason: "the input is so large that the result overflows f64",
+        }),
+        None => Ok(m),
+    }
+}

@@ -22,7 +22,9 @@
 //! # Domain
 //!
 //! The map is a diffeomorphism onto ℝ⁶ from `|θ| < π/2, |ψ| < π/2, 1 + tr R > 0` (for the roll
-//! angle only φ ≠ π − 2β mod 2π is excluded). Outside it [`to_chained`] returns a typed error
+//! angle only φ ≠ π − 2β mod 2π is excluded). Angles are taken modulo 2π: the check is on
+//! `cos θ > 0` and `cos ψ > 0`, so ψ = 2π + 0.1 is accepted as ψ = 0.1, and the inverse returns
+//! the principal values. Outside it [`to_chained`] returns a typed error
 //! naming the violated condition and the value.
 
 use nalgebra::{SVector, Vector6};
@@ -30,7 +32,7 @@ use nalgebra::{SVector, Vector6};
 use crate::Result;
 use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKind};
 use crate::geometry::so2::wrap_angle;
-use crate::models::{DriftlessSystem, check_finite};
+use crate::models::{DriftlessSystem, check_finite, check_result};
 use crate::scalar::{Real, cst};
 
 const MAP: &str = "chained form (3.23)";
@@ -139,7 +141,7 @@ pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("q", q.as_slice())?;
     let h = HalfAngles::new(q);
     check_domain_with(q, &h)?;
-    Ok(h.chained(q))
+    check_result("q", h.chained(q))
 }
 
 /// [`to_chained`] without the domain check (hot path; the caller guarantees the domain).
@@ -223,7 +225,7 @@ impl HalfAngles {
             q[0],
             spsi / cpsi,
             q[1],
-            -sth / (cth * cpsi),
+            0.0 - sth / (cth * cpsi), // 0 − …: +0.0 rather than −0.0 at θ = 0
             q[2],
             self.x6(),
         )
@@ -239,7 +241,7 @@ impl HalfAngles {
 /// [`crate::Error::InvalidParameter`] for a non-finite component.
 pub fn from_chained(x: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("x", x.as_slice())?;
-    Ok(from_chained_unchecked(x))
+    check_result("x", from_chained_unchecked(x))
 }
 
 /// [`from_chained`] without the finiteness check.

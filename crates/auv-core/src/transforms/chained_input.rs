@@ -28,7 +28,7 @@ use nalgebra::{Matrix4, Vector4, Vector6};
 
 use super::chained_form::{HalfAngles, check_domain};
 use crate::Result;
-use crate::models::check_finite;
+use crate::models::{check_finite, check_result};
 
 /// Trigonometric quantities shared by F and F⁻¹ at one state.
 struct Trig {
@@ -76,7 +76,7 @@ impl Trig {
 /// [`check_domain`](super::chained_form::check_domain).
 pub fn input_matrix(q: &Vector6<f64>) -> Result<Matrix4<f64>> {
     check_domain(q)?;
-    Ok(input_matrix_unchecked(q))
+    check_result("q", input_matrix_unchecked(q))
 }
 
 /// [`input_matrix`] without the domain check.
@@ -108,7 +108,7 @@ pub fn input_matrix_unchecked(q: &Vector6<f64>) -> Matrix4<f64> {
 /// Outside the domain of the chained form, or a non-finite `v`.
 pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>> {
     check_finite("v", v.as_slice())?;
-    Ok(input_matrix(q)? * v)
+    check_result("v", input_matrix(q)? * v)
 }
 
 /// The body inputs `v = F(q)⁻¹·u` that produce chained inputs `u` (the inverse of eq. 3.25).
@@ -129,7 +129,7 @@ pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>
 pub fn body_inputs(q: &Vector6<f64>, u: &Vector4<f64>) -> Result<Vector4<f64>> {
     check_domain(q)?;
     check_finite("u", u.as_slice())?;
-    Ok(body_inputs_unchecked(q, u))
+    check_result("u", body_inputs_unchecked(q, u))
 }
 
 /// [`body_inputs`] without the checks (hot path of the closed loop).
@@ -156,5 +156,5 @@ pub fn inverse_input_matrix(q: &Vector6<f64>) -> Result<Matrix4<f64>> {
     for j in 0..4 {
         inv.set_column(j, &body_inputs_unchecked(q, &Vector4::ith(j, 1.0)));
     }
-    Ok(inv)
+    check_result("q", inv)
 }

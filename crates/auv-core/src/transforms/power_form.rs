@@ -19,7 +19,7 @@
 use nalgebra::{SVector, Vector6};
 
 use crate::Result;
-use crate::models::{DriftlessSystem, check_finite};
+use crate::models::{DriftlessSystem, check_finite, check_result};
 use crate::scalar::{Real, cst};
 
 /// The power-form coordinates `p` of chained coordinates `x` (eq. 4.37).
@@ -39,7 +39,7 @@ use crate::scalar::{Real, cst};
 /// ```
 pub fn to_power(x: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("x", x.as_slice())?;
-    Ok(Vector6::from(to_power_generic(&x.data.0[0])))
+    check_result("x", Vector6::from(to_power_generic(&x.data.0[0])))
 }
 
 /// [`to_power`] over a generic scalar (for exact differentiation), unchecked.
@@ -61,14 +61,17 @@ pub fn to_power_generic<T: Real>(x: &[T; 6]) -> [T; 6] {
 /// [`crate::Error::InvalidParameter`] for a non-finite component.
 pub fn from_power(p: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("p", p.as_slice())?;
-    Ok(Vector6::new(
-        p[0],
-        p[1],
-        p[0] * p[1] - p[4],
-        p[2],
-        p[0] * p[2] - p[5],
-        p[3],
-    ))
+    check_result(
+        "p",
+        Vector6::new(
+            p[0],
+            p[1],
+            p[0] * p[1] - p[4],
+            p[2],
+            p[0] * p[2] - p[5],
+            p[3],
+        ),
+    )
 }
 
 /// The power-form system (4.38) as a [`DriftlessSystem`]: fields `g₁ = e₁`,
