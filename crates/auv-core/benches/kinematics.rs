@@ -4,6 +4,7 @@
 //! `cargo bench -p auv-core --bench kinematics`
 
 use auv_core::analysis::lie_algebra_rank;
+use auv_core::integrate::{SolveOptions, infallible, solve_ivp_streaming};
 use auv_core::models::{AuvKinematic, DriftlessSystem};
 use auv_core::transforms::chained_form::{from_chained_unchecked, to_chained_unchecked};
 use auv_core::transforms::chained_input::{body_inputs_unchecked, input_matrix_unchecked};
@@ -38,6 +39,49 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("to_power", |b| b.iter(|| to_power(black_box(&x))));
     g.finish();
+    // RK45 on the AUV kinematics driven through the chained form, open loop:
+    // q̇ = G(q)·F(q)⁻¹·u(t) over 10 s (the integrator's per-step and per-evaluation cost on
+    // this model; divide by the printed counts).
+    let u = |t: f64| {
+        Vector4::new(
+            1.0 + 0.3 * t.sin(),
+            0.4 * (0.7 * t).cos(),
+            -0.3 * (1.3 * t).sin(),
+            0.5 * t.cos(),
+        )
+    };
+    let rhs = |t: f64, q: &Vector6<f64>| {
+        AuvKinematic.input_matrix_unchecked(q) * body_inputs_unchecked(q, &u(t))
+    };
+    let opts = SolveOptions::default().rtol(1e-9).atol(1e-12);
+    let q0 = Vector6::new(0.5, -1.0, 2.0, 0.3, -0.2, 0.4);
+    let stats = solve_ivp_streaming(infallible(rhs), (0.0, 10.0), q0, &opts, &mut [], |_, _| {})
+        .unwrap()
+        .stats;
+    eprintln!(
+        "rk45_auv_open_loop_10s: {} accepted, {} rejected steps, nfev = {}",
+        stats.naccept, stats.nreject, stats.nfev
+    );
+    let mut g = c.benchmark_group("rk45");
+    g.bench_function("auv_open_loop_10s_rtol1e-9", |b| {
+        b.iter(|| {
+            solve_ivp_streaming(
+                infallible(rhs),
+                (0.0, 10.0),
+                black_box(q0),
+                &opts,
+                &mut [],
+                |_, _| {},
+            )
+            .map(|s| s.stats.nfev)
+            .map_err(|f| f.partial.stats.nfev)
+        })
+    });
+    g.bench_function("auv_rhs", |b| {
+        b.iter(|| rhs(black_box(1.3), black_box(&q0)))
+    });
+    g.finish();
+
     let mut g = c.benchmark_group("analysis");
     g.bench_function("lie_algebra_rank_auv_length2", |b| {
         b.iter(|| lie_algebra_rank(&AuvKinematic, black_box(&q), 2))

@@ -17,8 +17,12 @@
 //! | §3.2, eqs. 3.14–3.18 | Lie brackets, Lie-algebra rank condition, linearization about a trajectory | [`analysis`] |
 //! | §3.3, eqs. 3.19–3.25 | chained form and its input map | [`transforms::chained_form`], [`transforms::chained_input`] |
 //! | §4.5.2, eqs. 4.35–4.38 | power form | [`transforms::power_form`] |
-//! | §4.2, eqs. 4.1–4.6 | references from flat outputs; sinusoid, line, helix | [`reference`] |
+//! | §4.2, eqs. 4.1–4.6 | references from flat outputs; sinusoid, line, helix | [`reference`](mod@reference) |
 //! | — | adaptive Dormand–Prince 5(4) integrator (scipy `RK45` / MATLAB `ode45` semantics) | [`integrate`] |
+//! | §4.3–4.5, eqs. 4.11–4.41 | approximate linearization, dynamic feedback linearization, time-varying point stabilization | [`controllers`] |
+//! | ch. 4 | the closed loop on the nonlinear vehicle, terminal singularity events | [`simulate`] |
+//! | — | disturbances on the body inputs | [`disturbance`] |
+//! | — | scenario files (TOML) and the book's scenarios | [`scenario`] |
 //!
 //! ## Conventions
 //!
@@ -47,3 +51,8 @@ pub use integrate::Failed;
 
 /// The crate's result type.
 pub type Result<T, E = Error> = core::result::Result<T, E>;
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

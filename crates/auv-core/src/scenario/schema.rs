@@ -1,7 +1,7 @@
 //! The scenario file format: serde types mirroring the TOML tables.
 //!
 //! Every table rejects unknown keys. Values are validated when the scenario is built
-//! ([`Scenario::validate`](super::Scenario::validate)), with errors naming the key.
+//! ([`Scenario::from_toml_str`](super::Scenario::from_toml_str)), with errors naming the key.
 
 use serde::{Deserialize, Serialize};
 
