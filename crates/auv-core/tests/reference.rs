@@ -204,3 +204,31 @@ fn equation_4_5_roll_rate() {
         );
     }
 }
+
+/// Feeding v_d(t) through the vehicle kinematics from q_d(0) reproduces q_d(t) to integration
+/// tolerance (the reference is feasible for the real vehicle, not only for the chained form).
+#[test]
+fn reference_inputs_reproduce_the_reference_states() {
+    use auv_core::integrate::{SolveOptions, solve_ivp};
+    for (name, traj) in trajectories() {
+        let q0 = traj.reference_point(0.0).unwrap().q;
+        let t_eval: Vec<f64> = (0..=50).map(|i| 0.2 * i as f64).collect();
+        let opts = SolveOptions::default()
+            .rtol(1e-10)
+            .atol(1e-12)
+            .t_eval(t_eval);
+        let rhs = |t: f64, q: &Vector6<f64>| {
+            let v = traj.reference_point(t)?.v;
+            AuvKinematic.velocity(q, &v)
+        };
+        let sol = solve_ivp(rhs, (0.0, 10.0), q0, &opts, &mut []).unwrap();
+        for (t, q) in sol.t.iter().zip(&sol.y) {
+            let qd = traj.reference_point(*t).unwrap().q;
+            let mut e = q - qd;
+            for i in 3..6 {
+                e[i] = auv_core::geometry::so2::wrap_angle(e[i]);
+            }
+            assert!(e.norm() < 1e-7, "{name}, t = {t}: |q − q_d| = {}", e.norm());
+        }
+    }
+}
