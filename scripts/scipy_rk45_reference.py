@@ -15,6 +15,7 @@ Usage:
     python3 -m venv /tmp/scipy-venv && /tmp/scipy-venv/bin/pip install scipy numpy
     /tmp/scipy-venv/bin/python scripts/scipy_rk45_reference.py
 """
+
 import warnings
 
 import numpy as np
@@ -29,8 +30,8 @@ ARENSTORF_T = 17.0652165601579625588917206249
 def arenstorf(t, y):
     x, yy, vx, vy = y
     mu1 = 1.0 - MU
-    d1 = ((x + MU) ** 2 + yy ** 2) ** 1.5
-    d2 = ((x - mu1) ** 2 + yy ** 2) ** 1.5
+    d1 = ((x + MU) ** 2 + yy**2) ** 1.5
+    d2 = ((x - mu1) ** 2 + yy**2) ** 1.5
     ax = x + 2.0 * vy - mu1 * (x + MU) / d1 - MU * (x - mu1) / d2
     ay = yy - 2.0 * vx - mu1 * yy / d1 - MU * yy / d2
     return [vx, vy, ax, ay]
@@ -70,16 +71,33 @@ CASES = [
     ("DECAY_BACKWARD", decay, (2.0, -3.0), [1.0], dict(rtol=1e-8, atol=1e-10)),
     ("OSCILLATOR_8_10", oscillator, (0.0, 20.0), [1.0, 0.0], dict(rtol=1e-8, atol=1e-10)),
     ("OSCILLATOR_BACKWARD", oscillator, (10.0, -5.0), [0.0, 1.0], dict(rtol=1e-6, atol=1e-9)),
-    ("OSCILLATOR_MAX_STEP", oscillator, (0.0, 20.0), [1.0, 0.0], dict(rtol=1e-6, atol=1e-9, max_step=0.05)),
+    (
+        "OSCILLATOR_MAX_STEP",
+        oscillator,
+        (0.0, 20.0),
+        [1.0, 0.0],
+        dict(rtol=1e-6, atol=1e-9, max_step=0.05),
+    ),
     ("DECAY_FIRST_STEP", decay, (0.0, 10.0), [1.0], dict(rtol=1e-6, atol=1e-9, first_step=0.5)),
     ("DECAY_TINY_RTOL", decay, (0.0, 1.0), [1.0], dict(rtol=1e-16, atol=1e-20)),
-    ("ARENSTORF_ATOL_VEC", arenstorf, (0.0, ARENSTORF_T), ARENSTORF_Y0,
-     dict(rtol=1e-7, atol=[1e-9, 1e-9, 1e-6, 1e-6])),
+    (
+        "ARENSTORF_ATOL_VEC",
+        arenstorf,
+        (0.0, ARENSTORF_T),
+        ARENSTORF_Y0,
+        dict(rtol=1e-7, atol=[1e-9, 1e-9, 1e-6, 1e-6]),
+    ),
 ]
 
 
 def fmt(x):
     return repr(float(x))
+
+
+def rust_array(name, values):
+    """A Rust `const NAME: [f64; n] = [...];` line."""
+    values = list(values)
+    return f"const {name}: [f64; {len(values)}] = [{', '.join(fmt(v) for v in values)}];"
 
 
 def main():
@@ -108,31 +126,42 @@ def main():
 
     # Events: oscillator x'' = -x from (1, 0); x crosses zero at pi/2 + k pi. Non-terminal
     # event on x (either direction), terminal event on v = x' increasing (count 2).
-    ev_x = lambda t, y: y[0]
-    ev_v = lambda t, y: y[1]
+    def ev_x(t, y):
+        return y[0]
+
+    def ev_v(t, y):
+        return y[1]
+
     ev_v.terminal = 2
     ev_v.direction = 1
-    sol = solve_ivp(oscillator, (0.0, 20.0), [1.0, 0.0], method="RK45", rtol=1e-8, atol=1e-10,
-                    events=[ev_x, ev_v])
+    sol = solve_ivp(
+        oscillator,
+        (0.0, 20.0),
+        [1.0, 0.0],
+        method="RK45",
+        rtol=1e-8,
+        atol=1e-10,
+        events=[ev_x, ev_v],
+    )
     print(f"// events: status {sol.status}, nfev {sol.nfev}, len(t) {len(sol.t)}")
     print(f"const EVENTS_NFEV: usize = {sol.nfev};")
     print(f"const EVENTS_N_POINTS: usize = {len(sol.t)};")
-    print("const EVENTS_T_X: [f64; %d] = [%s];" % (len(sol.t_events[0]), ", ".join(fmt(v) for v in sol.t_events[0])))
-    print("const EVENTS_T_V: [f64; %d] = [%s];" % (len(sol.t_events[1]), ", ".join(fmt(v) for v in sol.t_events[1])))
-    print("const EVENTS_Y_FINAL: [f64; 2] = [%s];" % ", ".join(fmt(v) for v in sol.y[:, -1]))
+    print(rust_array("EVENTS_T_X", sol.t_events[0]))
+    print(rust_array("EVENTS_T_V", sol.t_events[1]))
+    print(rust_array("EVENTS_Y_FINAL", sol.y[:, -1]))
 
     # t_eval: decay with output at 0, 0.5, ..., 10 (forwards) and at 3, 2.5, ..., -2 (backwards).
     t_eval = np.linspace(0.0, 10.0, 21)
     sol = solve_ivp(decay, (0.0, 10.0), [1.0], method="RK45", rtol=1e-6, atol=1e-9, t_eval=t_eval)
     print(f"const T_EVAL_NFEV: usize = {sol.nfev};")
-    print("const T_EVAL_Y: [f64; %d] = [%s];" % (len(sol.t), ", ".join(fmt(v) for v in sol.y[0])))
+    print(rust_array("T_EVAL_Y", sol.y[0]))
     t_eval = np.linspace(3.0, -2.0, 11)
     sol = solve_ivp(decay, (3.0, -2.0), [1.0], method="RK45", rtol=1e-6, atol=1e-9, t_eval=t_eval)
     print(f"const T_EVAL_BACK_NFEV: usize = {sol.nfev};")
-    print("const T_EVAL_BACK_Y: [f64; %d] = [%s];" % (len(sol.t), ", ".join(fmt(v) for v in sol.y[0])))
+    print(rust_array("T_EVAL_BACK_Y", sol.y[0]))
 
     # Finite-time blow-up: y' = y^2, y(0) = 1 on [0, 2] fails with "step size too small".
-    sol = solve_ivp(lambda t, y: y ** 2, (0.0, 2.0), [1.0], method=CountingRK45)
+    sol = solve_ivp(lambda t, y: y**2, (0.0, 2.0), [1.0], method=CountingRK45)
     s = CountingRK45.last
     assert sol.status == -1 and "less than spacing" in sol.message, sol.message
     print(f"// blow-up: {sol.message}")
