@@ -37,6 +37,8 @@ pub trait Controller<const NC: usize> {
     /// The compensator state at the start of a run, for the vehicle at chained coordinates
     /// `x0` and the reference `r0` at `t0`.
     ///
+    /// The default, for static feedback and compensators that start at rest, is zero.
+    ///
     /// # Errors
     /// When the initial compensator would be singular.
     fn initial_compensator(
@@ -44,7 +46,10 @@ pub trait Controller<const NC: usize> {
         t0: f64,
         x0: &Vector6<f64>,
         r0: Option<&ReferencePoint>,
-    ) -> Result<SVector<f64, NC>>;
+    ) -> Result<SVector<f64, NC>> {
+        let _ = (t0, x0, r0);
+        Ok(SVector::zeros())
+    }
 
     /// The controller's own singular set, if it has one (e.g. ζ₁ = 0).
     fn singularity(&self) -> Option<SingularityKind> {

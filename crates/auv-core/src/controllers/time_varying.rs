@@ -124,15 +124,6 @@ impl Controller<0> for TimeVaryingStabilizer {
         false
     }
 
-    fn initial_compensator(
-        &self,
-        _t0: f64,
-        _x0: &Vector6<f64>,
-        _r0: Option<&ReferencePoint>,
-    ) -> Result<SVector<f64, 0>> {
-        Ok(SVector::zeros())
-    }
-
     fn control(
         &self,
         t: f64,
