@@ -12,7 +12,7 @@
 //! (`|u_d1|` → margin) — and the run returns a typed [`SingularityError`] naming it, with every
 //! sample computed up to that moment ([`Failed::partial`]).
 
-use nalgebra::{SVector, Vector4, Vector6};
+use nalgebra::{Const, SVector, Vector4, Vector6};
 
 use crate::controllers::Controller;
 use crate::disturbance::InputDisturbance;
@@ -375,7 +375,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
 
     /// The terminal events. Indicators that may change sign (ζ₁, u_d1) are oriented by their
     /// sign at the start, so a step that jumps across zero is still detected.
-    fn events(&self, t0: f64, s0: &SVector<f64, N>, margin: f64) -> Vec<Event<'_, N>> {
+    fn events(&self, t0: f64, s0: &SVector<f64, N>, margin: f64) -> Vec<Event<'_, Const<N>>> {
         let attitude = Event::new(move |_t, s: &SVector<f64, N>| s[4].cos() * s[5].cos() - margin);
         let by_pi = Event::new(move |_t, s: &SVector<f64, N>| quaternion_w2(s) - margin);
         let mut events = vec![attitude, by_pi];

@@ -728,11 +728,11 @@ fn observer_receives_segments_with_dense_output() {
         max_gap: f64,
         last_end: f64,
     }
-    impl Observer<2> for Probe {
+    impl Observer<nalgebra::U2> for Probe {
         fn point(&mut self, _t: f64, _y: &Vector2<f64>) {
             self.points += 1;
         }
-        fn segment(&mut self, s: &DenseSegment<2>, t_end: f64) {
+        fn segment(&mut self, s: &DenseSegment<nalgebra::U2>, t_end: f64) {
             self.segments += 1;
             // Segments are contiguous.
             self.max_gap = self.max_gap.max((s.t_old() - self.last_end).abs());
@@ -876,4 +876,68 @@ proptest! {
         let err = (sol.y.last().unwrap() - exact).amax();
         prop_assert!(err < 1e-7, "error {:e}", err);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// dynamic dimension: one implementation serves `Const<N>` and `Dyn`
+
+#[test]
+fn dynamic_dimension_takes_the_same_steps_bit_for_bit() {
+    use nalgebra::DVector;
+    let o = opts(1e-6, 1e-9).dense_output(true);
+    let fixed = solve_ivp(
+        arenstorf,
+        (0.0, ARENSTORF_T),
+        Vector4::from(ARENSTORF_Y0),
+        &o,
+        &mut [],
+    )
+    .unwrap();
+    let dynamic_rhs = |t: f64, y: &DVector<f64>| -> Result<DVector<f64>, Error> {
+        let y4 = Vector4::from_column_slice(y.as_slice());
+        Ok(DVector::from_column_slice(arenstorf(t, &y4)?.as_slice()))
+    };
+    let mut events = [Event::new(|_t, y: &DVector<f64>| y[1]).direction(Direction::Increasing)];
+    let dynamic = solve_ivp(
+        dynamic_rhs,
+        (0.0, ARENSTORF_T),
+        DVector::from_column_slice(&ARENSTORF_Y0),
+        &o,
+        &mut events,
+    )
+    .unwrap();
+    assert_eq!(dynamic.stats, fixed.stats);
+    assert_eq!(dynamic.t, fixed.t);
+    for (a, b) in dynamic.y.iter().zip(&fixed.y) {
+        assert_eq!(a.as_slice(), b.as_slice());
+    }
+    assert!(!dynamic.t_events[0].is_empty());
+    let (sd, sf) = (dynamic.sol.unwrap(), fixed.sol.unwrap());
+    let t = 0.37 * ARENSTORF_T;
+    assert_eq!(
+        sd.evaluate(t).unwrap().as_slice(),
+        sf.evaluate(t).unwrap().as_slice()
+    );
+}
+
+#[test]
+fn dynamic_dimension_checks_atol_length_and_handles_empty_state() {
+    use nalgebra::DVector;
+    let rhs = |_t: f64, y: &DVector<f64>| -> Result<DVector<f64>, Error> { Ok(-y) };
+    let o = SolveOptions::default().atol(vec![1e-6, 1e-6]);
+    let err = solve_ivp(rhs, (0.0, 1.0), DVector::from_element(3, 1.0), &o, &mut []).unwrap_err();
+    assert!(matches!(
+        err.error,
+        Error::InvalidParameter { name: "atol", .. }
+    ));
+    let empty = solve_ivp(
+        rhs,
+        (0.0, 1.0),
+        DVector::zeros(0),
+        &SolveOptions::default(),
+        &mut [],
+    )
+    .unwrap();
+    assert_eq!(empty.status, Status::Finished);
+    assert_eq!(*empty.t.last().unwrap(), 1.0);
 }

@@ -187,7 +187,12 @@ fn oscillator(_t: f64, y: &SVector<f64, 2>) -> R<2> {
     Ok(SVector::from([y[1], -y[0]]))
 }
 
-fn check<const N: usize>(name: &str, sol: &Solution<N>, r: &Reference<N>, y_tol: f64) {
+fn check<const N: usize>(
+    name: &str,
+    sol: &Solution<nalgebra::Const<N>>,
+    r: &Reference<N>,
+    y_tol: f64,
+) {
     assert_eq!(sol.status, Status::Finished, "{name}");
     assert_eq!(sol.stats.naccept, r.naccept, "{name}: accepted steps");
     assert_eq!(sol.stats.nreject, r.nreject, "{name}: rejected steps");

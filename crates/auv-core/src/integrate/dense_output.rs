@@ -8,7 +8,8 @@
 //! the error of the method itself. [`OdeSolution`] chains the interpolants of all steps, as
 //! scipy's `OdeSolution`.
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::tableau::DormandPrince54;
 use crate::Error;
@@ -17,31 +18,36 @@ use crate::Error;
 ///
 /// A step of length zero (integration over an empty span) gives a constant interpolant.
 #[derive(Debug, Clone, PartialEq)]
-pub struct DenseSegment<const N: usize> {
+pub struct DenseSegment<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     t_old: f64,
     t: f64,
     h: f64,
-    y_old: SVector<f64, N>,
-    q: [SVector<f64, N>; 4],
+    y_old: OVector<f64, D>,
+    q: [OVector<f64, D>; 4],
 }
 
-impl<const N: usize> DenseSegment<N> {
+impl<D: Dim> DenseSegment<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// The interpolant of a Dormand–Prince step from `(t_old, y_old)` to `t` with stages `k`.
     #[must_use]
     pub fn from_stages(
         t_old: f64,
         t: f64,
-        y_old: SVector<f64, N>,
-        k: &[SVector<f64, N>; 7],
+        y_old: OVector<f64, D>,
+        k: &[OVector<f64, D>; 7],
     ) -> Self {
-        let mut q = [SVector::<f64, N>::zeros(); 4];
-        for (j, qj) in q.iter_mut().enumerate() {
-            let mut acc = k[0] * DormandPrince54::P[0][j];
+        let q = std::array::from_fn(|j| {
+            let mut acc = &k[0] * DormandPrince54::P[0][j];
             for (i, ki) in k.iter().enumerate().skip(1) {
                 acc += ki * DormandPrince54::P[i][j];
             }
-            *qj = acc;
-        }
+            acc
+        });
         Self {
             t_old,
             t,
@@ -53,13 +59,14 @@ impl<const N: usize> DenseSegment<N> {
 
     /// A constant interpolant (for a step of length zero).
     #[must_use]
-    pub fn constant(t_old: f64, t: f64, y: SVector<f64, N>) -> Self {
+    pub fn constant(t_old: f64, t: f64, y: OVector<f64, D>) -> Self {
+        let dim = y.shape_generic().0;
         Self {
             t_old,
             t,
             h: t - t_old,
             y_old: y,
-            q: [SVector::zeros(); 4],
+            q: std::array::from_fn(|_| OVector::zeros_generic(dim, U1)),
         }
     }
 
@@ -77,9 +84,9 @@ impl<const N: usize> DenseSegment<N> {
 
     /// Evaluates the interpolant at `t` (meant for `t` in the step; extrapolates outside).
     #[must_use]
-    pub fn evaluate(&self, t: f64) -> SVector<f64, N> {
+    pub fn evaluate(&self, t: f64) -> OVector<f64, D> {
         if self.h == 0.0 {
-            return self.y_old;
+            return self.y_old.clone();
         }
         let x = (t - self.t_old) / self.h;
         // p = cumprod([x, x, x, x]) as in scipy.
@@ -87,8 +94,8 @@ impl<const N: usize> DenseSegment<N> {
         let p2 = p1 * x;
         let p3 = p2 * x;
         let p4 = p3 * x;
-        let qp = self.q[0] * p1 + self.q[1] * p2 + self.q[2] * p3 + self.q[3] * p4;
-        qp * self.h + self.y_old
+        let qp = &self.q[0] * p1 + &self.q[1] * p2 + &self.q[2] * p3 + &self.q[3] * p4;
+        qp * self.h + &self.y_old
     }
 }
 
@@ -96,13 +103,31 @@ impl<const N: usize> DenseSegment<N> {
 ///
 /// Segment `i` is used on `[ts[i], ts[i+1]]`; at a breakpoint the segment with the lower index
 /// is chosen, as in scipy.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct OdeSolution<const N: usize> {
+#[derive(Debug, Clone, PartialEq)]
+pub struct OdeSolution<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     ts: Vec<f64>,
-    segments: Vec<DenseSegment<N>>,
+    segments: Vec<DenseSegment<D>>,
 }
 
-impl<const N: usize> OdeSolution<N> {
+impl<D: Dim> Default for OdeSolution<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    fn default() -> Self {
+        Self {
+            ts: Vec::new(),
+            segments: Vec::new(),
+        }
+    }
+}
+
+impl<D: Dim> OdeSolution<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// An empty solution starting at `t0` (no segment yet).
     #[must_use]
     pub fn new(t0: f64) -> Self {
@@ -114,7 +139,7 @@ impl<const N: usize> OdeSolution<N> {
 
     /// Appends the interpolant of the next step, valid up to `t_end` (the end of the step, or
     /// the time of a terminal event inside it).
-    pub fn push(&mut self, segment: DenseSegment<N>, t_end: f64) {
+    pub fn push(&mut self, segment: DenseSegment<D>, t_end: f64) {
         if self.ts.is_empty() {
             self.ts.push(segment.t_old);
         }
@@ -130,7 +155,7 @@ impl<const N: usize> OdeSolution<N> {
 
     /// The per-step interpolants.
     #[must_use]
-    pub fn segments(&self) -> &[DenseSegment<N>] {
+    pub fn segments(&self) -> &[DenseSegment<D>] {
         &self.segments
     }
 
@@ -158,7 +183,7 @@ impl<const N: usize> OdeSolution<N> {
     /// # Errors
     /// [`Error::InvalidParameter`] (`name = "t"`) if `t` is NaN or outside the span, or if the
     /// solution has no segment.
-    pub fn evaluate(&self, t: f64) -> Result<SVector<f64, N>, Error> {
+    pub fn evaluate(&self, t: f64) -> Result<OVector<f64, D>, Error> {
         let (lo, hi) = self.bounds();
         if self.segments.is_empty() {
             return Err(Error::InvalidParameter {
@@ -181,10 +206,11 @@ impl<const N: usize> OdeSolution<N> {
     /// interpolant is extrapolated (no accuracy guarantee, as in scipy). Returns zeros if there
     /// is no segment.
     #[must_use]
-    pub fn evaluate_unchecked(&self, t: f64) -> SVector<f64, N> {
+    pub fn evaluate_unchecked(&self, t: f64) -> OVector<f64, D> {
         let n = self.segments.len();
         if n == 0 {
-            return SVector::zeros();
+            // No step: zeros of the static dimension (an empty vector for a dynamic one).
+            return OVector::zeros_generic(D::from_usize(D::try_to_usize().unwrap_or(0)), U1);
         }
         let ascending = self.ts[self.ts.len() - 1] >= self.ts[0];
         let segment = if ascending {
@@ -206,7 +232,7 @@ mod tests {
     use super::*;
     use nalgebra::Vector1;
 
-    fn linear(t_old: f64, t: f64) -> DenseSegment<1> {
+    fn linear(t_old: f64, t: f64) -> DenseSegment<nalgebra::U1> {
         // y' = 1: every stage is 1, so the interpolant is y_old + (t - t_old).
         let k = [Vector1::new(1.0); 7];
         DenseSegment::from_stages(t_old, t, Vector1::new(t_old), &k)

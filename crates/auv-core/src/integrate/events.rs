@@ -12,7 +12,8 @@
 //! scipy's `scipy/optimize/Zeros/brentq.c` (ported here line by line) and
 //! `scipy/integrate/_ivp/ivp.py` (`find_active_events`, `handle_events`).
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector};
 
 /// Which zero crossings of an event function count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -27,7 +28,7 @@ pub enum Direction {
 }
 
 /// A boxed event function.
-type EventFn<'a, const N: usize> = Box<dyn FnMut(f64, &SVector<f64, N>) -> f64 + 'a>;
+type EventFn<'a, D> = Box<dyn FnMut(f64, &OVector<f64, D>) -> f64 + 'a>;
 
 /// An event function `g(t, y)` whose zeros are located during the integration.
 ///
@@ -38,13 +39,19 @@ type EventFn<'a, const N: usize> = Box<dyn FnMut(f64, &SVector<f64, N>) -> f64 +
 /// let hit_ground = Event::new(|_t, y: &Vector2<f64>| y[0]).terminal().direction(Direction::Decreasing);
 /// assert_eq!(hit_ground.max_events(), Some(1));
 /// ```
-pub struct Event<'a, const N: usize> {
-    g: EventFn<'a, N>,
+pub struct Event<'a, D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    g: EventFn<'a, D>,
     max_events: Option<usize>,
     direction: Direction,
 }
 
-impl<const N: usize> std::fmt::Debug for Event<'_, N> {
+impl<D: Dim> std::fmt::Debug for Event<'_, D>
+where
+    DefaultAllocator: Allocator<D>,
+{
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Event")
             .field("max_events", &self.max_events)
@@ -53,9 +60,12 @@ impl<const N: usize> std::fmt::Debug for Event<'_, N> {
     }
 }
 
-impl<'a, const N: usize> Event<'a, N> {
+impl<'a, D: Dim> Event<'a, D>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// A non-terminal event counting crossings in either direction.
-    pub fn new(g: impl FnMut(f64, &SVector<f64, N>) -> f64 + 'a) -> Self {
+    pub fn new(g: impl FnMut(f64, &OVector<f64, D>) -> f64 + 'a) -> Self {
         Self {
             g: Box::new(g),
             max_events: None,
@@ -98,7 +108,7 @@ impl<'a, const N: usize> Event<'a, N> {
     }
 
     /// Evaluates the event function.
-    pub fn value(&mut self, t: f64, y: &SVector<f64, N>) -> f64 {
+    pub fn value(&mut self, t: f64, y: &OVector<f64, D>) -> f64 {
         (self.g)(t, y)
     }
 }

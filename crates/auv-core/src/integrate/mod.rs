@@ -18,6 +18,14 @@
 //! `tf`, same event logic (Brent on the dense output, `xtol = rtol = 4ε`). The tests check
 //! the number of steps, rejections and evaluations against scipy on several problems.
 //!
+//! # Dimension
+//! Every type and driver is generic over the state dimension `D: nalgebra::Dim`, with states
+//! in `OVector<f64, D>` (and the bound `DefaultAllocator: Allocator<D>`): `Const<N>` gives
+//! stack-allocated `SVector<f64, N>` states and allocation-free steps, `Dyn` gives
+//! `DVector<f64>` states whose length is known only at run time (the Python binding). There
+//! is one implementation of the algorithm; for the same problem both take the same steps, bit
+//! for bit.
+//!
 //! # Layout
 //! * [`tableau`]: the coefficients ([`DormandPrince54`]);
 //! * [`step_control`]: error norm, step-size factors, initial step;

@@ -4,7 +4,8 @@
 //! `first_step = None`, `t_eval = None`, `dense_output = false`), plus a step limit
 //! [`SolveOptions::max_steps`] that scipy does not have.
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector, SVector, U1};
 
 use crate::Error;
 
@@ -62,9 +63,22 @@ impl Atol {
     /// # Errors
     /// [`Error::InvalidParameter`] (`atol`) if a per-component tolerance has the wrong length.
     pub fn to_vector<const N: usize>(&self) -> Result<SVector<f64, N>, Error> {
+        self.to_vector_generic(nalgebra::Const::<N>)
+    }
+
+    /// The tolerance as a vector of dimension `dim`, static (`Const<N>`) or dynamic (`Dyn(n)`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (`atol`) if a per-component tolerance has the wrong length.
+    pub fn to_vector_generic<D: Dim>(&self, dim: D) -> Result<OVector<f64, D>, Error>
+    where
+        DefaultAllocator: Allocator<D>,
+    {
         match self {
-            Self::Scalar(a) => Ok(SVector::from_element(*a)),
-            Self::PerComponent(v) if v.len() == N => Ok(SVector::from_column_slice(v)),
+            Self::Scalar(a) => Ok(OVector::from_element_generic(dim, U1, *a)),
+            Self::PerComponent(v) if v.len() == dim.value() => {
+                Ok(OVector::from_column_slice_generic(dim, U1, v))
+            }
             Self::PerComponent(v) => Err(Error::InvalidParameter {
                 name: "atol",
                 value: v.len() as f64,
@@ -206,11 +220,10 @@ impl SolveOptions {
     /// * `t_eval` has a non-finite value, a value outside `t_span`, or is not strictly
     ///   monotone in the direction of integration;
     /// * `max_steps` is 0.
-    pub fn validate<const N: usize>(
-        &self,
-        t_span: (f64, f64),
-        y0: &SVector<f64, N>,
-    ) -> Result<(), Error> {
+    pub fn validate<D: Dim>(&self, t_span: (f64, f64), y0: &OVector<f64, D>) -> Result<(), Error>
+    where
+        DefaultAllocator: Allocator<D>,
+    {
         let (t0, tf) = t_span;
         if !t0.is_finite() {
             return Err(invalid("t_span", t0, "the initial time must be finite"));
@@ -228,7 +241,7 @@ impl SolveOptions {
         if !self.rtol.is_finite() || self.rtol <= 0.0 {
             return Err(invalid("rtol", self.rtol, "must be finite and positive"));
         }
-        self.atol.to_vector::<N>()?;
+        self.atol.to_vector_generic(y0.shape_generic().0)?;
         for &a in self.atol.values() {
             if !a.is_finite() || a < 0.0 {
                 return Err(invalid("atol", a, "must be finite and non-negative"));

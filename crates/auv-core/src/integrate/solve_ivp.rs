@@ -5,7 +5,8 @@
 //! [`Observer`]. [`solve_ivp_streaming`] wraps a closure as the observer, so memory stays flat
 //! however long the run; [`solve_ivp`] collects everything into a [`Solution`].
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector};
 
 use super::dense_output::{DenseSegment, OdeSolution};
 use super::error::IntegrationError;
@@ -33,26 +34,32 @@ pub const MESSAGE_FINISHED: &str =
 pub const MESSAGE_TERMINAL_EVENT: &str = "A termination event occurred.";
 
 /// Receives the output of [`solve_ivp_observe`].
-pub trait Observer<const N: usize> {
+pub trait Observer<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// An output point: the initial point and each step end (without `t_eval`, as scipy's
     /// `sol.t`), or each `t_eval` time, in order; a terminal event gives a last point at the
     /// event time (without `t_eval`).
-    fn point(&mut self, t: f64, y: &SVector<f64, N>);
+    fn point(&mut self, t: f64, y: &OVector<f64, D>);
 
     /// The interpolant of an accepted step, valid up to `t_end` (the step end or the time of a
     /// terminal event). Called only with `dense_output`, before the step's points.
-    fn segment(&mut self, segment: &DenseSegment<N>, t_end: f64) {
+    fn segment(&mut self, segment: &DenseSegment<D>, t_end: f64) {
         let _ = (segment, t_end);
     }
 }
 
 /// Outcome of a streaming integration: everything but the output points.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Summary<const N: usize> {
+pub struct Summary<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// Time reached (`tf`, the terminal event time, or the last accepted step on failure).
     pub t: f64,
     /// State at `t`.
-    pub y: SVector<f64, N>,
+    pub y: OVector<f64, D>,
     /// Work counters.
     pub stats: Stats,
     /// How the integration ended.
@@ -62,16 +69,19 @@ pub struct Summary<const N: usize> {
     /// Times of the occurrences of each event (one list per event, as scipy's `t_events`).
     pub t_events: Vec<Vec<f64>>,
     /// States at those times (as scipy's `y_events`).
-    pub y_events: Vec<Vec<SVector<f64, N>>>,
+    pub y_events: Vec<Vec<OVector<f64, D>>>,
 }
 
 /// Result of [`solve_ivp`] (scipy's `OdeResult`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Solution<const N: usize> {
+pub struct Solution<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// Output times: `t0` and every step end, or the `t_eval` times reached.
     pub t: Vec<f64>,
     /// States at those times.
-    pub y: Vec<SVector<f64, N>>,
+    pub y: Vec<OVector<f64, D>>,
     /// Work counters (`nfev` as scipy's).
     pub stats: Stats,
     /// How the integration ended.
@@ -81,12 +91,15 @@ pub struct Solution<const N: usize> {
     /// Times of the occurrences of each event.
     pub t_events: Vec<Vec<f64>>,
     /// States at those times.
-    pub y_events: Vec<Vec<SVector<f64, N>>>,
+    pub y_events: Vec<Vec<OVector<f64, D>>>,
     /// The continuous solution, when `dense_output` was requested (scipy's `sol`).
-    pub sol: Option<OdeSolution<N>>,
+    pub sol: Option<OdeSolution<D>>,
 }
 
-impl<const N: usize> Solution<N> {
+impl<D: Dim> Solution<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// `true` unless the integration failed (scipy's `success`).
     #[must_use]
     pub fn success(&self) -> bool {
@@ -96,25 +109,34 @@ impl<const N: usize> Solution<N> {
 
 /// Wraps an infallible right-hand side `f(t, y) -> ẏ` into the fallible form the integrator
 /// takes.
-pub fn infallible<const N: usize>(
-    mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
-) -> impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error> {
+pub fn infallible<D: Dim>(
+    mut f: impl FnMut(f64, &OVector<f64, D>) -> OVector<f64, D>,
+) -> impl FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>
+where
+    DefaultAllocator: Allocator<D>,
+{
     move |t, y| Ok(f(t, y))
 }
 
-struct Collector<const N: usize> {
+struct Collector<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     t: Vec<f64>,
-    y: Vec<SVector<f64, N>>,
-    sol: Option<OdeSolution<N>>,
+    y: Vec<OVector<f64, D>>,
+    sol: Option<OdeSolution<D>>,
 }
 
-impl<const N: usize> Observer<N> for Collector<N> {
-    fn point(&mut self, t: f64, y: &SVector<f64, N>) {
+impl<D: Dim> Observer<D> for Collector<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    fn point(&mut self, t: f64, y: &OVector<f64, D>) {
         self.t.push(t);
-        self.y.push(*y);
+        self.y.push(y.clone());
     }
 
-    fn segment(&mut self, segment: &DenseSegment<N>, t_end: f64) {
+    fn segment(&mut self, segment: &DenseSegment<D>, t_end: f64) {
         if let Some(sol) = &mut self.sol {
             sol.push(segment.clone(), t_end);
         }
@@ -123,8 +145,11 @@ impl<const N: usize> Observer<N> for Collector<N> {
 
 struct PointFn<G>(G);
 
-impl<const N: usize, G: FnMut(f64, &SVector<f64, N>)> Observer<N> for PointFn<G> {
-    fn point(&mut self, t: f64, y: &SVector<f64, N>) {
+impl<D: Dim, G: FnMut(f64, &OVector<f64, D>)> Observer<D> for PointFn<G>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    fn point(&mut self, t: f64, y: &OVector<f64, D>) {
         (self.0)(t, y);
     }
 }
@@ -160,15 +185,16 @@ impl<const N: usize, G: FnMut(f64, &SVector<f64, N>)> Observer<N> for PointFn<G>
 // The failure path is cold and returns the partial solution by value (the API), so the large
 // `Err` variant is intended.
 #[allow(clippy::result_large_err)]
-pub fn solve_ivp<const N: usize, F>(
+pub fn solve_ivp<D: Dim, F>(
     rhs: F,
     t_span: (f64, f64),
-    y0: SVector<f64, N>,
+    y0: OVector<f64, D>,
     options: &SolveOptions,
-    events: &mut [Event<'_, N>],
-) -> Result<Solution<N>, Failed<Solution<N>>>
+    events: &mut [Event<'_, D>],
+) -> Result<Solution<D>, Failed<Solution<D>>>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
     let capacity = options.t_eval.as_ref().map_or(64, |te| te.len());
     let mut c = Collector {
@@ -177,7 +203,7 @@ where
         sol: options.dense_output.then(|| OdeSolution::new(t_span.0)),
     };
     let result = solve_ivp_observe(rhs, t_span, y0, options, events, &mut c);
-    let assemble = |s: Summary<N>, c: Collector<N>| Solution {
+    let assemble = |s: Summary<D>, c: Collector<D>| Solution {
         t: c.t,
         y: c.y,
         stats: s.stats,
@@ -203,26 +229,27 @@ where
 /// # Errors
 /// As [`solve_ivp`], with the partial [`Summary`].
 #[allow(clippy::result_large_err)]
-pub fn solve_ivp_streaming<const N: usize, F, G>(
+pub fn solve_ivp_streaming<D: Dim, F, G>(
     rhs: F,
     t_span: (f64, f64),
-    y0: SVector<f64, N>,
+    y0: OVector<f64, D>,
     options: &SolveOptions,
-    events: &mut [Event<'_, N>],
+    events: &mut [Event<'_, D>],
     on_point: G,
-) -> Result<Summary<N>, Failed<Summary<N>>>
+) -> Result<Summary<D>, Failed<Summary<D>>>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
-    G: FnMut(f64, &SVector<f64, N>),
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
+    G: FnMut(f64, &OVector<f64, D>),
 {
     solve_ivp_observe(rhs, t_span, y0, options, events, &mut PointFn(on_point))
 }
 
 #[allow(clippy::result_large_err)]
-fn fail<const N: usize>(
-    mut summary: Summary<N>,
-    error: Error,
-) -> Result<Summary<N>, Failed<Summary<N>>> {
+fn fail<D: Dim>(mut summary: Summary<D>, error: Error) -> Result<Summary<D>, Failed<Summary<D>>>
+where
+    DefaultAllocator: Allocator<D>,
+{
     summary.status = Status::Failed;
     summary.message = error.to_string();
     Err(Failed {
@@ -231,12 +258,15 @@ fn fail<const N: usize>(
     })
 }
 
-fn event_value<const N: usize>(
-    event: &mut Event<'_, N>,
+fn event_value<D: Dim>(
+    event: &mut Event<'_, D>,
     index: usize,
     t: f64,
-    y: &SVector<f64, N>,
-) -> Result<f64, Error> {
+    y: &OVector<f64, D>,
+) -> Result<f64, Error>
+where
+    DefaultAllocator: Allocator<D>,
+{
     let g = event.value(t, y);
     if g.is_finite() {
         Ok(g)
@@ -251,13 +281,14 @@ fn event_value<const N: usize>(
 }
 
 /// The interpolant of the step just made (a constant one if, impossibly, there is none).
-fn step_segment<const N: usize, F>(solver: &Rk45<N, F>, t_old: f64) -> DenseSegment<N>
+fn step_segment<D: Dim, F>(solver: &Rk45<D, F>, t_old: f64) -> DenseSegment<D>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
     solver
         .dense_output()
-        .unwrap_or_else(|| DenseSegment::constant(t_old, solver.t(), *solver.y()))
+        .unwrap_or_else(|| DenseSegment::constant(t_old, solver.t(), solver.y().clone()))
 }
 
 /// The core driver: [`solve_ivp`] with the output handed to `observer`.
@@ -265,23 +296,24 @@ where
 /// # Errors
 /// As [`solve_ivp`], with the partial [`Summary`].
 #[allow(clippy::result_large_err)]
-pub fn solve_ivp_observe<const N: usize, F, O>(
+pub fn solve_ivp_observe<D: Dim, F, O>(
     rhs: F,
     t_span: (f64, f64),
-    y0: SVector<f64, N>,
+    y0: OVector<f64, D>,
     options: &SolveOptions,
-    events: &mut [Event<'_, N>],
+    events: &mut [Event<'_, D>],
     observer: &mut O,
-) -> Result<Summary<N>, Failed<Summary<N>>>
+) -> Result<Summary<D>, Failed<Summary<D>>>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
-    O: Observer<N> + ?Sized,
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
+    O: Observer<D> + ?Sized,
 {
     let (t0, tf) = t_span;
     let n_events = events.len();
     let mut summary = Summary {
         t: t0,
-        y: y0,
+        y: y0.clone(),
         stats: Stats::default(),
         status: Status::Failed,
         message: String::new(),
@@ -328,19 +360,19 @@ where
             Ok(s) => s,
             Err(e) => {
                 summary.t = solver.t();
-                summary.y = *solver.y();
+                summary.y = solver.y().clone();
                 summary.stats = solver.stats();
                 return fail(summary, e.into());
             }
         };
-        let (t_step, y_step) = (solver.t(), *solver.y());
+        let (t_step, y_step) = (solver.t(), solver.y().clone());
         let t_old = solver.t_old().unwrap_or(t0);
         let mut segment = if dense {
             Some(step_segment(&solver, t_old))
         } else {
             None
         };
-        let (mut t, mut y) = (t_step, y_step);
+        let (mut t, mut y) = (t_step, y_step.clone());
         let mut terminate = false;
 
         if n_events > 0 {

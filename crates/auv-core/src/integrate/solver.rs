@@ -1,10 +1,13 @@
 //! The adaptive Dormand–Prince 5(4) stepper, a port of scipy's `RungeKutta._step_impl`.
 //!
 //! Each call of [`Rk45::step`] makes one accepted step (retrying with smaller steps after
-//! rejections). The state lives in fixed-size `SVector`s and the seven stages in an array
-//! allocated with the stepper, so a step allocates nothing on the heap.
+//! rejections). The state lives in `OVector<f64, D>` and the seven stages in an array
+//! allocated with the stepper: for a static dimension (`D = Const<N>`, i.e. `SVector`) a step
+//! allocates nothing on the heap; for a dynamic one (`D = Dyn`) the arithmetic allocates
+//! temporaries, with the same floating-point operations in the same order.
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::dense_output::DenseSegment;
 use super::error::IntegrationError;
@@ -35,19 +38,23 @@ pub struct Stats {
 }
 
 /// Index of the first non-finite component, if any.
-pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
+pub(crate) fn first_non_finite<D: Dim>(v: &OVector<f64, D>) -> Option<usize>
+where
+    DefaultAllocator: Allocator<D>,
+{
     v.iter().position(|x| !x.is_finite())
 }
 
 /// Evaluates the right-hand side, counting the call and checking the result.
-fn eval<const N: usize, F>(
+fn eval<D: Dim, F>(
     rhs: &mut F,
     nfev: &mut usize,
     t: f64,
-    y: &SVector<f64, N>,
-) -> Result<SVector<f64, N>, IntegrationError>
+    y: &OVector<f64, D>,
+) -> Result<OVector<f64, D>, IntegrationError>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
     *nfev += 1;
     let f = rhs(t, y).map_err(|e| IntegrationError::Rhs {
@@ -79,21 +86,24 @@ where
 /// # Ok::<(), auv_core::Error>(())
 /// ```
 #[derive(Debug, Clone)]
-pub struct Rk45<const N: usize, F> {
+pub struct Rk45<D: Dim, F>
+where
+    DefaultAllocator: Allocator<D>,
+{
     rhs: F,
     t: f64,
-    y: SVector<f64, N>,
-    f: SVector<f64, N>,
+    y: OVector<f64, D>,
+    f: OVector<f64, D>,
     t_old: Option<f64>,
-    y_old: SVector<f64, N>,
+    y_old: OVector<f64, D>,
     t_bound: f64,
     direction: f64,
     h_abs: f64,
     rtol: f64,
-    atol: SVector<f64, N>,
+    atol: OVector<f64, D>,
     max_step: f64,
     max_steps: usize,
-    k: [SVector<f64, N>; 7],
+    k: [OVector<f64, D>; 7],
     stats: Stats,
     status: Option<StepStatus>,
     failure: Option<IntegrationError>,
@@ -101,9 +111,10 @@ pub struct Rk45<const N: usize, F> {
     degenerate: bool,
 }
 
-impl<const N: usize, F> Rk45<N, F>
+impl<D: Dim, F> Rk45<D, F>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
     /// Prepares the integration of `y' = rhs(t, y)` from `(t0, y0)` towards `t_bound`.
     ///
@@ -117,7 +128,7 @@ where
     pub fn new(
         rhs: F,
         t0: f64,
-        y0: SVector<f64, N>,
+        y0: OVector<f64, D>,
         t_bound: f64,
         options: &SolveOptions,
     ) -> Result<Self, Error> {
@@ -128,7 +139,7 @@ where
     pub(crate) fn new_counted(
         rhs: F,
         t0: f64,
-        y0: SVector<f64, N>,
+        y0: OVector<f64, D>,
         t_bound: f64,
         options: &SolveOptions,
     ) -> Result<Self, (Error, Stats)> {
@@ -136,14 +147,15 @@ where
         options
             .validate((t0, t_bound), &y0)
             .map_err(|e| (e, none))?;
-        let atol = options.atol.to_vector::<N>().map_err(|e| (e, none))?;
+        let dim = y0.shape_generic().0;
+        let atol = options.atol.to_vector_generic(dim).map_err(|e| (e, none))?;
         let mut s = Self {
             rhs,
             t: t0,
-            y: y0,
-            f: SVector::zeros(),
+            y: y0.clone(),
+            f: OVector::zeros_generic(dim, U1),
             t_old: None,
-            y_old: y0,
+            y_old: y0.clone(),
             t_bound,
             direction: if t_bound != t0 {
                 (t_bound - t0).signum()
@@ -155,7 +167,7 @@ where
             atol,
             max_step: options.max_step,
             max_steps: options.max_steps,
-            k: [SVector::zeros(); 7],
+            k: std::array::from_fn(|_| OVector::zeros_generic(dim, U1)),
             stats: Stats::default(),
             status: Some(StepStatus::Running),
             failure: None,
@@ -192,13 +204,13 @@ where
 
     /// Current state.
     #[must_use]
-    pub fn y(&self) -> &SVector<f64, N> {
+    pub fn y(&self) -> &OVector<f64, D> {
         &self.y
     }
 
     /// Derivative at the current point (the FSAL stage).
     #[must_use]
-    pub fn f(&self) -> &SVector<f64, N> {
+    pub fn f(&self) -> &OVector<f64, D> {
         &self.f
     }
 
@@ -259,11 +271,11 @@ where
         if self.status == Some(StepStatus::Finished) {
             return Ok(StepStatus::Finished);
         }
-        if N == 0 || self.t == self.t_bound {
+        if self.y.is_empty() || self.t == self.t_bound {
             // scipy's corner case: empty system or empty span.
             self.t_old = Some(self.t);
             self.t = self.t_bound;
-            self.y_old = self.y;
+            self.y_old = self.y.clone();
             self.degenerate = true;
             self.status = Some(StepStatus::Finished);
             return Ok(StepStatus::Finished);
@@ -296,7 +308,7 @@ where
 
     fn step_impl(&mut self) -> Result<(), IntegrationError> {
         let t = self.t;
-        let y = self.y;
+        let y = self.y.clone();
         let exponent = -1.0 / (Dp::ERROR_ORDER as f64 + 1.0);
         let next = if self.direction > 0.0 {
             t.next_up()
@@ -328,7 +340,7 @@ where
 
             let (y_new, f_new) = self.rk_step(t, &y, h)?;
             let scale = error_scale(&y, &y_new, self.rtol, &self.atol);
-            let mut err = self.k[0] * Dp::E[0];
+            let mut err = &self.k[0] * Dp::E[0];
             for (kj, ej) in self.k.iter().zip(Dp::E).skip(1) {
                 err += kj * ej;
             }
@@ -356,22 +368,22 @@ where
     fn rk_step(
         &mut self,
         t: f64,
-        y: &SVector<f64, N>,
+        y: &OVector<f64, D>,
         h: f64,
-    ) -> Result<(SVector<f64, N>, SVector<f64, N>), IntegrationError> {
-        self.k[0] = self.f;
+    ) -> Result<(OVector<f64, D>, OVector<f64, D>), IntegrationError> {
+        self.k[0] = self.f.clone();
         for s in 1..Dp::N_STAGES {
             let a = &Dp::A[s];
-            let mut dy = self.k[0] * a[0];
+            let mut dy = &self.k[0] * a[0];
             for (kj, aj) in self.k.iter().zip(a).take(s).skip(1) {
                 dy += kj * *aj;
             }
             let ys = y + dy * h;
             self.k[s] = eval(&mut self.rhs, &mut self.stats.nfev, t + Dp::C[s] * h, &ys)?;
         }
-        let mut acc = self.k[0] * Dp::B[0];
+        let mut acc = &self.k[0] * Dp::B[0];
         for j in 1..Dp::N_STAGES {
-            acc += self.k[j] * Dp::B[j];
+            acc += &self.k[j] * Dp::B[j];
         }
         let y_new = y + acc * h;
         if let Some(component) = first_non_finite(&y_new) {
@@ -382,19 +394,22 @@ where
             });
         }
         let f_new = eval(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new)?;
-        self.k[Dp::N_STAGES] = f_new;
+        self.k[Dp::N_STAGES] = f_new.clone();
         Ok((y_new, f_new))
     }
 
     /// The interpolant over the last accepted step (`None` before the first step).
     #[must_use]
-    pub fn dense_output(&self) -> Option<DenseSegment<N>> {
+    pub fn dense_output(&self) -> Option<DenseSegment<D>> {
         let t_old = self.t_old?;
         if self.degenerate || self.t == t_old {
-            Some(DenseSegment::constant(t_old, self.t, self.y))
+            Some(DenseSegment::constant(t_old, self.t, self.y.clone()))
         } else {
             Some(DenseSegment::from_stages(
-                t_old, self.t, self.y_old, &self.k,
+                t_old,
+                self.t,
+                self.y_old.clone(),
+                &self.k,
             ))
         }
     }

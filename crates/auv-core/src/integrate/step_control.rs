@@ -12,7 +12,8 @@
 //!   `max(MIN_FACTOR, SAFETY · norm^(−1/(q+1)))`;
 //! * the first step is chosen by [`select_initial_step`] (HNW §II.4, "starting step size").
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 /// Safety factor applied to the asymptotically optimal step-size ratio.
 pub const SAFETY: f64 = 0.9;
@@ -25,23 +26,31 @@ pub const MAX_FACTOR: f64 = 10.0;
 ///
 /// For `N = 0` this returns NaN (0/0), like numpy; the integrator never calls it then.
 #[must_use]
-pub fn rms_norm<const N: usize>(x: &SVector<f64, N>) -> f64 {
+pub fn rms_norm<D: Dim>(x: &OVector<f64, D>) -> f64
+where
+    DefaultAllocator: Allocator<D>,
+{
     let mut s = 0.0;
     for v in x.iter() {
         s += v * v;
     }
-    s.sqrt() / (N as f64).sqrt()
+    s.sqrt() / (x.len() as f64).sqrt()
 }
 
 /// The error scale `atol_i + rtol · max(|y_i|, |y_new,i|)`.
 #[must_use]
-pub fn error_scale<const N: usize>(
-    y: &SVector<f64, N>,
-    y_new: &SVector<f64, N>,
+pub fn error_scale<D: Dim>(
+    y: &OVector<f64, D>,
+    y_new: &OVector<f64, D>,
     rtol: f64,
-    atol: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    SVector::from_fn(|i, _| atol[i] + y[i].abs().max(y_new[i].abs()) * rtol)
+    atol: &OVector<f64, D>,
+) -> OVector<f64, D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    OVector::from_fn_generic(y.shape_generic().0, U1, |i, _| {
+        atol[i] + y[i].abs().max(y_new[i].abs()) * rtol
+    })
 }
 
 /// Factor by which the step is multiplied after a step with error norm `error_norm`.
@@ -81,26 +90,31 @@ pub fn step_factor(error_norm: f64, exponent: f64, after_rejection: bool) -> f64
 /// # Errors
 /// Whatever `f1` returns.
 #[allow(clippy::too_many_arguments)]
-pub fn select_initial_step<const N: usize, E>(
-    mut f1: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+pub fn select_initial_step<D: Dim, E>(
+    mut f1: impl FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, E>,
     t0: f64,
-    y0: &SVector<f64, N>,
+    y0: &OVector<f64, D>,
     t_bound: f64,
     max_step: f64,
-    f0: &SVector<f64, N>,
+    f0: &OVector<f64, D>,
     direction: f64,
     error_order: usize,
     rtol: f64,
-    atol: &SVector<f64, N>,
-) -> Result<f64, E> {
-    if N == 0 {
+    atol: &OVector<f64, D>,
+) -> Result<f64, E>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    if y0.is_empty() {
         return Ok(f64::INFINITY);
     }
     let interval_length = (t_bound - t0).abs();
     if interval_length == 0.0 {
         return Ok(0.0);
     }
-    let scale = SVector::<f64, N>::from_fn(|i, _| atol[i] + y0[i].abs() * rtol);
+    let scale = OVector::<f64, D>::from_fn_generic(y0.shape_generic().0, U1, |i, _| {
+        atol[i] + y0[i].abs() * rtol
+    });
     let d0 = rms_norm(&y0.component_div(&scale));
     let d1 = rms_norm(&f0.component_div(&scale));
     let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
