@@ -16,6 +16,9 @@ use super::step_control::{error_scale, rms_norm, select_initial_step, step_facto
 use super::tableau::{DormandPrince54 as Dp, Tableau};
 use crate::Error;
 
+/// The new state and the derivative there, `(y_new, f_new)`, of one Runge–Kutta step.
+type StepPair<D> = (OVector<f64, D>, OVector<f64, D>);
+
 /// Status of the stepper after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StepStatus {
@@ -370,7 +373,7 @@ where
         t: f64,
         y: &OVector<f64, D>,
         h: f64,
-    ) -> Result<(OVector<f64, D>, OVector<f64, D>), IntegrationError> {
+    ) -> Result<StepPair<D>, IntegrationError> {
         self.k[0] = self.f.clone();
         for s in 1..Dp::N_STAGES {
             let a = &Dp::A[s];
