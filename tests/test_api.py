@@ -122,7 +122,7 @@ def test_stub_all_matches_the_extension_all() -> None:
 def test_stub_function_parameters_match_the_extension() -> None:
     for name, node in stub_names().items():
         if isinstance(node, ast.FunctionDef):
-            stub_params = [a.arg for a in node.args.args]
+            stub_params = [a.arg for a in node.args.args + node.args.kwonlyargs]
             real = inspect.signature(getattr(auv._auv, name)).parameters
             assert stub_params == list(real), name
 
@@ -131,7 +131,7 @@ def test_stub_exception_bases_match_the_extension() -> None:
     for name, node in stub_names().items():
         if isinstance(node, ast.ClassDef):
             cls = getattr(auv._auv, name)
-            bases = [b.id for b in node.bases if isinstance(b, ast.Name)]
+            bases = [b.id for b in node.bases if isinstance(b, ast.Name)] or ["object"]
             assert bases == [b.__name__ for b in cls.__bases__], name
 
 

@@ -9,6 +9,8 @@ transforms
     Chained form (eq. 3.23), its input map (eq. 3.25) and the power form (eq. 4.37).
 errors
     The exception tree rooted at :class:`AuvError`.
+ivp
+    :func:`integrate`: scipy's RK45 in Rust, on a Python right-hand side.
 
 Examples
 --------
@@ -18,7 +20,7 @@ Examples
 (3, 6)
 """
 
-from auv import errors, transforms
+from auv import errors, ivp, transforms
 from auv._auv import __version__
 from auv.errors import (
     SINGULARITY_KINDS,
@@ -29,6 +31,7 @@ from auv.errors import (
     ScenarioError,
     SingularityError,
 )
+from auv.ivp import OdeResult, OdeSolution, integrate
 
 __all__ = [
     "SINGULARITY_KINDS",
@@ -36,9 +39,13 @@ __all__ = [
     "AuvError",
     "DomainError",
     "IntegrationError",
+    "OdeResult",
+    "OdeSolution",
     "ScenarioError",
     "SingularityError",
     "__version__",
     "errors",
+    "integrate",
+    "ivp",
     "transforms",
 ]

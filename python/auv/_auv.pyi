@@ -3,6 +3,8 @@
 Mirrors every name exported by ``crates/auv-py/src/lib.rs``.
 """
 
+from typing import Callable, Sequence, Union, final
+
 import numpy as np
 import numpy.typing as npt
 
@@ -10,6 +12,8 @@ __all__ = [
     "AuvError",
     "DomainError",
     "IntegrationError",
+    "OdeResult",
+    "OdeSolution",
     "SINGULARITY_KINDS",
     "SINGULARITY_TOL",
     "ScenarioError",
@@ -19,6 +23,7 @@ __all__ = [
     "chained_inputs",
     "from_chained",
     "from_power",
+    "integrate",
     "to_chained",
     "to_power",
 ]
@@ -61,3 +66,56 @@ def chained_inputs(q: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64
 def body_inputs(q: npt.ArrayLike, u: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 def to_power(x: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 def from_power(p: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+
+@final
+class OdeSolution:
+    @property
+    def t_min(self) -> float: ...
+    @property
+    def t_max(self) -> float: ...
+    @property
+    def ts(self) -> npt.NDArray[np.float64]: ...
+    def __call__(self, t: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+
+@final
+class OdeResult:
+    @property
+    def t(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def y(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def nfev(self) -> int: ...
+    @property
+    def naccept(self) -> int: ...
+    @property
+    def nreject(self) -> int: ...
+    @property
+    def njev(self) -> int: ...
+    @property
+    def nlu(self) -> int: ...
+    @property
+    def status(self) -> int: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def success(self) -> bool: ...
+    @property
+    def t_events(self) -> list[npt.NDArray[np.float64]]: ...
+    @property
+    def y_events(self) -> list[npt.NDArray[np.float64]]: ...
+    @property
+    def sol(self) -> OdeSolution | None: ...
+
+def integrate(
+    fun: Callable[[float, npt.NDArray[np.float64]], npt.ArrayLike],
+    t_span: npt.ArrayLike,
+    y0: npt.ArrayLike,
+    *,
+    rtol: float = 1e-3,
+    atol: Union[float, npt.ArrayLike, None] = None,
+    t_eval: npt.ArrayLike | None = None,
+    max_step: float = ...,
+    first_step: float | None = None,
+    events: Union[Callable[..., float], Sequence[Callable[..., float]], None] = None,
+    dense_output: bool = False,
+) -> OdeResult: ...

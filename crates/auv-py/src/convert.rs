@@ -116,7 +116,7 @@ pub(crate) fn to_numpy<'py, const N: usize>(
 }
 
 /// `obj` as a float64 numpy array, refusing non-numeric dtypes with `TypeError`.
-fn float64_array<'py>(
+pub(crate) fn float64_array<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
@@ -153,7 +153,7 @@ fn float64_array<'py>(
 }
 
 /// `(3, 5)`, `(5,)` or `()`, as Python prints a shape.
-fn python_shape(shape: &[usize]) -> String {
+pub(crate) fn python_shape(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
         _ => {
@@ -161,4 +161,57 @@ fn python_shape(shape: &[usize]) -> String {
             format!("({})", parts.join(", "))
         }
     }
+}
+
+/// Reads `obj` (the argument called `name`) as one vector of any length: shape `(n,)`.
+///
+/// # Errors
+/// As [`rows`]: `TypeError` for a non-numeric argument, `ValueError` for another shape.
+pub(crate) fn vector(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+    let array = float64_array(obj, name)?;
+    let readonly = array
+        .try_readonly()
+        .map_err(|e| PyValueError::new_err(format!("{name}: cannot read the array ({e})")))?;
+    let view = readonly.as_array();
+    match view.shape() {
+        [_] => Ok(view.iter().copied().collect()),
+        shape => Err(PyValueError::new_err(format!(
+            "{name} must be one-dimensional, got shape {}",
+            python_shape(shape)
+        ))),
+    }
+}
+
+/// Reads `obj` as a vector of exactly `n` components (shape `(n,)`).
+///
+/// # Errors
+/// Those of [`vector`], and `ValueError` for another length.
+pub(crate) fn vector_of_len(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Vec<f64>> {
+    let v = vector(obj, name)?;
+    if v.len() == n {
+        Ok(v)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{name} must have shape ({n},), got shape ({},)",
+            v.len()
+        )))
+    }
+}
+
+/// The `(rows, cols)` float64 array of equal-length rows (shape `(0, cols)` when empty).
+///
+/// # Errors
+/// Only if numpy fails to allocate.
+pub(crate) fn rows_to_numpy<'py, R: AsRef<[f64]>>(
+    py: Python<'py>,
+    rows: &[R],
+    cols: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut flat = Vec::with_capacity(rows.len() * cols);
+    for r in rows {
+        flat.extend_from_slice(r.as_ref());
+    }
+    Ok(PyArray1::from_vec(py, flat)
+        .reshape([rows.len(), cols])?
+        .into_any())
 }

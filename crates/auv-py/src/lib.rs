@@ -11,10 +11,12 @@
 //! | `batch.rs` | the row loop over a batch, GIL released |
 //! | `errors.rs` | the exception tree and the one conversion of core errors |
 //! | `transforms.rs` | chained form, input map, power form |
+//! | `integrate.rs` | `integrate`: the core's RK45 on a Python callable, any state length |
 
 mod batch;
 mod convert;
 mod errors;
+mod integrate;
 mod transforms;
 
 use pyo3::prelude::*;
@@ -27,6 +29,8 @@ mod extension {
 
     #[pymodule_export]
     use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
+    #[pymodule_export]
+    use crate::integrate::{OdeResult, OdeSolution, integrate};
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,

@@ -1,0 +1,233 @@
+"""auv.integrate against scipy's solve_ivp(method="RK45"): same steps, same solution."""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import auv
+import numpy as np
+import pytest
+
+scipy_integrate = pytest.importorskip("scipy.integrate")
+
+MU = 0.012277471
+ARENSTORF_Y0 = [0.994, 0.0, 0.0, -2.00158510637908252240537862224]
+ARENSTORF_T = 17.0652165601579625588917206249
+
+
+def arenstorf(_t: float, y: np.ndarray) -> np.ndarray:
+    x, vx, yy, vy = y
+    mu2 = 1.0 - MU
+    d1 = ((x + MU) ** 2 + yy**2) ** 1.5
+    d2 = ((x - mu2) ** 2 + yy**2) ** 1.5
+    ax = x + 2.0 * vy - mu2 * (x + MU) / d1 - MU * (x - mu2) / d2
+    ay = yy - 2.0 * vx - mu2 * yy / d1 - MU * yy / d2
+    return np.array([vx, ax, vy, ay])
+
+
+def decay(_t: float, y: np.ndarray) -> np.ndarray:
+    return -0.5 * y
+
+
+def oscillator(_t: float, y: np.ndarray) -> np.ndarray:
+    return np.array([y[1], -y[0]])
+
+
+def both(
+    fun: Callable[[float, np.ndarray], np.ndarray], t_span: Any, y0: Any, **kw: Any
+) -> tuple[Any, Any]:
+    ours = auv.integrate(fun, t_span, y0, **kw)
+    theirs = scipy_integrate.solve_ivp(fun, t_span, y0, method="RK45", **kw)
+    return ours, theirs
+
+
+def same_steps(ours: Any, theirs: Any, *, dense_t: bool = True) -> None:
+    """Same status and work; with ``dense_t`` (no t_eval) scipy's t are its steps."""
+    assert ours.status == theirs.status
+    assert ours.success == theirs.success
+    assert ours.nfev == theirs.nfev
+    if dense_t:
+        assert ours.naccept == len(theirs.t) - 1
+
+
+CASES = {
+    "arenstorf": (arenstorf, (0.0, ARENSTORF_T), ARENSTORF_Y0, {"rtol": 1e-6, "atol": 1e-9}),
+    "arenstorf_tight": (
+        arenstorf,
+        (0.0, ARENSTORF_T),
+        ARENSTORF_Y0,
+        {"rtol": 1e-10, "atol": 1e-12},
+    ),
+    "decay": (decay, (0.0, 10.0), [2.0, 4.0, 8.0], {}),
+    "decay_backward": (decay, (10.0, 0.0), [1.0], {"rtol": 1e-6}),
+    "oscillator": (oscillator, (0.0, 20.0), [1.0, 0.0], {"rtol": 1e-8, "atol": 1e-10}),
+    "oscillator_max_step": (oscillator, (0.0, 10.0), [1.0, 0.0], {"max_step": 0.1}),
+    "oscillator_first_step": (oscillator, (0.0, 5.0), [0.0, 1.0], {"first_step": 1e-3}),
+    "per_component_atol": (
+        arenstorf,
+        (0.0, ARENSTORF_T),
+        ARENSTORF_Y0,
+        {"rtol": 1e-7, "atol": [1e-9, 1e-8, 1e-9, 1e-8]},
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_steps_and_solution_match_scipy(name: str) -> None:
+    fun, span, y0, kw = CASES[name]
+    ours, theirs = both(fun, span, y0, **kw)
+    same_steps(ours, theirs)
+    # scipy's sol.t are the accepted steps: the same times, up to rounding (scipy sums the
+    # stages with numpy's dot, in another order), which the tight Arenstorf orbit amplifies.
+    assert ours.t.shape == theirs.t.shape
+    assert ours.y.shape == (theirs.t.size, len(y0))
+    tol = 1e-7 if name == "arenstorf_tight" else 1e-9
+    np.testing.assert_allclose(ours.t, theirs.t, rtol=0, atol=tol)
+    np.testing.assert_allclose(ours.y, theirs.y.T, rtol=0, atol=tol)
+    assert ours.naccept + ours.nreject > 0
+    start = 1 if "first_step" in kw else 2  # f(t0, y0), and one more to choose the step
+    assert ours.nfev == start + 6 * (ours.naccept + ours.nreject)
+
+
+def test_nreject_matches_scipy_via_nfev() -> None:
+    # scipy does not report rejections; with nfev = 2 + 6 (naccept + nreject) and the same
+    # naccept, nfev equality pins nreject too.
+    ours, theirs = both(arenstorf, (0.0, ARENSTORF_T), ARENSTORF_Y0, rtol=1e-6, atol=1e-9)
+    assert ours.naccept == len(theirs.t) - 1
+    assert ours.nreject == (theirs.nfev - 2) // 6 - (len(theirs.t) - 1)
+    assert ours.nreject > 0
+
+
+def test_t_eval_matches_scipy() -> None:
+    t_eval = np.linspace(0.0, ARENSTORF_T, 57)
+    ours, theirs = both(
+        arenstorf, (0.0, ARENSTORF_T), ARENSTORF_Y0, rtol=1e-8, atol=1e-10, t_eval=t_eval
+    )
+    same_steps(ours, theirs, dense_t=False)
+    np.testing.assert_array_equal(ours.t, theirs.t)
+    np.testing.assert_allclose(ours.y, theirs.y.T, rtol=1e-6, atol=1e-6)
+
+
+def test_strided_t_eval_and_y0_are_accepted() -> None:
+    t_eval = np.linspace(0.0, 10.0, 41)[::4]
+    y0 = np.array([[1.0, 9.0], [0.0, 9.0]])[:, 0]
+    ours, theirs = both(oscillator, (0.0, 10.0), y0, t_eval=t_eval)
+    same_steps(ours, theirs, dense_t=False)
+    np.testing.assert_allclose(ours.y, theirs.y.T, rtol=1e-10, atol=1e-10)
+
+
+def test_events_match_scipy() -> None:
+    def cross(_t: float, y: np.ndarray) -> float:
+        return float(y[0])
+
+    def rising(_t: float, y: np.ndarray) -> float:
+        return float(y[1])
+
+    rising.direction = 1.0  # type: ignore[attr-defined]
+    ours, theirs = both(oscillator, (0.0, 20.0), [1.0, 0.0], rtol=1e-8, events=[cross, rising])
+    same_steps(ours, theirs)
+    for a, b in zip(ours.t_events, theirs.t_events):
+        np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-10)
+    for a, b in zip(ours.y_events, theirs.y_events):
+        assert a.shape == b.shape
+        np.testing.assert_allclose(a, b, atol=1e-8)
+    np.testing.assert_allclose(ours.t_events[0], np.pi / 2 + np.pi * np.arange(6), atol=1e-6)
+
+
+def test_terminal_event_matches_scipy() -> None:
+    def hit(_t: float, y: np.ndarray) -> float:
+        return float(y[0] - 0.5)
+
+    hit.terminal = True  # type: ignore[attr-defined]
+    hit.direction = -1  # type: ignore[attr-defined]
+    ours, theirs = both(oscillator, (0.0, 20.0), [1.0, 0.0], events=hit)
+    same_steps(ours, theirs)
+    assert ours.status == 1 and ours.message == theirs.message
+    np.testing.assert_allclose(ours.t[-1], theirs.t[-1], rtol=1e-12)
+    np.testing.assert_allclose(ours.t_events[0], np.arccos(0.5), atol=1e-4)
+
+
+def test_dense_output_matches_scipy() -> None:
+    ours, theirs = both(arenstorf, (0.0, 3.0), ARENSTORF_Y0, rtol=1e-8, dense_output=True)
+    ts = np.linspace(0.0, 3.0, 101)
+    assert ours.sol is not None
+    np.testing.assert_allclose(ours.sol(ts), theirs.sol(ts).T, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(ours.sol(1.5), theirs.sol(1.5), rtol=1e-7, atol=1e-7)
+    assert ours.sol.t_min == 0.0 and ours.sol.t_max == 3.0
+    with pytest.raises(ValueError):
+        ours.sol(4.0)
+    assert auv.integrate(decay, (0.0, 1.0), [1.0]).sol is None
+
+
+# ---------------------------------------------------------------------------------------------
+# errors
+
+
+class Boom(Exception):
+    pass
+
+
+def test_exception_in_fun_propagates_unchanged() -> None:
+    calls = []
+
+    def fun(t: float, y: np.ndarray) -> np.ndarray:
+        calls.append(t)
+        if len(calls) > 5:
+            raise Boom("from fun")
+        return -y
+
+    with pytest.raises(Boom, match="from fun"):
+        auv.integrate(fun, (0.0, 1.0), [1.0])
+
+
+def test_exception_in_event_propagates_unchanged() -> None:
+    def event(_t: float, _y: np.ndarray) -> float:
+        raise KeyError("event")
+
+    with pytest.raises(KeyError):
+        auv.integrate(decay, (0.0, 1.0), [1.0], events=event)
+
+
+@pytest.mark.parametrize(
+    ("kw", "name"),
+    [
+        ({"rtol": -1.0}, "rtol"),
+        ({"atol": [1e-6, 1e-6]}, "atol"),
+        ({"t_eval": [0.0, 2.0]}, "t_eval"),
+        ({"max_step": 0.0}, "max_step"),
+        ({"first_step": 5.0}, "first_step"),
+    ],
+)
+def test_invalid_options_raise_value_error(kw: dict[str, Any], name: str) -> None:
+    with pytest.raises(ValueError, match=name):
+        auv.integrate(decay, (0.0, 1.0), [1.0], **kw)
+
+
+def test_bad_arguments() -> None:
+    with pytest.raises(TypeError):
+        auv.integrate(3, (0.0, 1.0), [1.0])  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="t_span"):
+        auv.integrate(decay, (0.0, 1.0, 2.0), [1.0])  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="y0"):
+        auv.integrate(decay, (0.0, 1.0), [[1.0]])
+    with pytest.raises(ValueError, match="y0"):
+        auv.integrate(decay, (0.0, 1.0), [np.nan])
+    with pytest.raises(ValueError, match=r"fun\(t, y\)"):
+        auv.integrate(lambda t, y: [1.0, 2.0], (0.0, 1.0), [1.0])
+    with pytest.raises(TypeError):
+        auv.integrate(lambda t, y: ["a"], (0.0, 1.0), [1.0])
+
+
+def test_non_finite_derivative_fails_without_raising() -> None:
+    r = auv.integrate(lambda t, y: y * np.inf, (0.0, 1.0), [1.0])
+    assert r.status == -1 and not r.success
+    assert "non-finite" in r.message
+
+
+def test_empty_state_and_large_state() -> None:
+    r = auv.integrate(lambda t, y: y, (0.0, 1.0), np.zeros(0))
+    assert r.success and r.y.shape[1] == 0
+    n = 50
+    a = -np.linspace(0.1, 2.0, n)
+    ours, theirs = both(lambda t, y: a * y, (0.0, 3.0), np.ones(n))
+    same_steps(ours, theirs)
