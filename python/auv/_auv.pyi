@@ -3,7 +3,8 @@
 Mirrors every name exported by ``crates/auv-py/src/lib.rs``.
 """
 
-from typing import Callable, Sequence, Union, final
+from collections.abc import Sequence
+from typing import Callable, final
 
 import numpy as np
 import numpy.typing as npt
@@ -112,10 +113,10 @@ def integrate(
     y0: npt.ArrayLike,
     *,
     rtol: float = 1e-3,
-    atol: Union[float, npt.ArrayLike, None] = None,
+    atol: float | npt.ArrayLike | None = None,
     t_eval: npt.ArrayLike | None = None,
     max_step: float = ...,
     first_step: float | None = None,
-    events: Union[Callable[..., float], Sequence[Callable[..., float]], None] = None,
+    events: Callable[..., float] | Sequence[Callable[..., float]] | None = None,
     dense_output: bool = False,
 ) -> OdeResult: ...

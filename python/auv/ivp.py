@@ -8,7 +8,8 @@ Rust. The one visible difference is the layout of the states: ``result.y`` has s
 
 from __future__ import annotations
 
-from typing import Callable, Sequence, Union
+from collections.abc import Sequence
+from typing import Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -27,11 +28,11 @@ def integrate(
     y0: npt.ArrayLike,
     *,
     rtol: float = 1e-3,
-    atol: Union[float, npt.ArrayLike] = 1e-6,
+    atol: float | npt.ArrayLike = 1e-6,
     t_eval: npt.ArrayLike | None = None,
     max_step: float = np.inf,
     first_step: float | None = None,
-    events: Union[EventFunction, Sequence[EventFunction], None] = None,
+    events: EventFunction | Sequence[EventFunction] | None = None,
     dense_output: bool = False,
 ) -> OdeResult:
     """Solve ``dy/dt = fun(t, y)``, ``y(t0) = y0`` with the RK45 method of scipy.
