@@ -10,8 +10,8 @@ use std::cell::RefCell;
 
 use auv_core::Error;
 use auv_core::integrate::{
-    Atol, Direction, Event, Failed, OdeSolution as CoreOdeSolution, Solution, SolveOptions,
-    Status, solve_ivp,
+    Atol, Direction, Event, Failed, OdeSolution as CoreOdeSolution, Solution, SolveOptions, Status,
+    solve_ivp,
 };
 use nalgebra::{DVector, Dyn};
 use numpy::PyArray1;

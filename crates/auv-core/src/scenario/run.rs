@@ -6,6 +6,7 @@ use super::Scenario;
 use super::load::{Built, BuiltController};
 use crate::controllers::Controller;
 use crate::integrate::{Stats, Status};
+use crate::reference::FlatTrajectory;
 use crate::simulate::{ClosedLoop, RunSummary, Sample};
 use crate::{Error, Failed};
 
@@ -29,6 +30,50 @@ pub struct ScenarioRun {
     pub status: Status,
     /// A human-readable message.
     pub message: String,
+}
+
+/// Settings of one run that replace the scenario's own (`None`: the scenario's value).
+///
+/// The overrides are checked when the run starts: an invalid value (a non-positive `rtol`, a
+/// `t_eval` outside the scenario's time span or not increasing) ends the run at once with
+/// [`Error::InvalidParameter`] naming it.
+///
+/// # Example
+/// ```
+/// use auv_core::scenario::{RunOverrides, Scenario};
+/// let s = Scenario::builtin("book-4.3")?;
+/// let overrides = RunOverrides {
+///     rtol: Some(1e-8),
+///     t_eval: Some(&[0.0, 0.5, 1.0]),
+///     ..RunOverrides::default()
+/// };
+/// let mut times = Vec::new();
+/// s.run_streaming_with(&overrides, |sample| times.push(sample.t))?;
+/// assert_eq!(times, [0.0, 0.5, 1.0]);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+#[derive(Clone, Copy, Default)]
+pub struct RunOverrides<'a> {
+    /// Relative tolerance of the integrator (`solver.rtol`).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the integrator (`solver.atol`).
+    pub atol: Option<f64>,
+    /// Output times (replaces the grid of `time.step`), within `[time.start, time.end]`.
+    pub t_eval: Option<&'a [f64]>,
+    /// A reference trajectory that replaces the scenario's `[reference]` (for a tracking
+    /// controller; ignored by a point stabilizer), e.g. one implemented outside this crate.
+    pub reference: Option<&'a dyn FlatTrajectory>,
+}
+
+impl std::fmt::Debug for RunOverrides<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunOverrides")
+            .field("rtol", &self.rtol)
+            .field("atol", &self.atol)
+            .field("t_eval", &self.t_eval)
+            .field("reference", &self.reference.map(|_| "dyn FlatTrajectory"))
+            .finish()
+    }
 }
 
 fn pad<const NC: usize>(s: &Sample<NC>) -> ScenarioSample {
@@ -63,9 +108,24 @@ impl Scenario {
     #[allow(clippy::result_large_err)]
     pub fn run_streaming(
         &self,
+        on_sample: impl FnMut(&ScenarioSample),
+    ) -> Result<RunSummary, Failed<RunSummary>> {
+        self.run_streaming_with(&RunOverrides::default(), on_sample)
+    }
+
+    /// [`run_streaming`](Self::run_streaming) with some settings replaced for this run (see
+    /// [`RunOverrides`]); with `RunOverrides::default()` it is `run_streaming`.
+    ///
+    /// # Errors
+    /// As [`run_streaming`](Self::run_streaming), and [`Error::InvalidParameter`] for an
+    /// invalid override.
+    #[allow(clippy::result_large_err)]
+    pub fn run_streaming_with(
+        &self,
+        overrides: &RunOverrides<'_>,
         mut on_sample: impl FnMut(&ScenarioSample),
     ) -> Result<RunSummary, Failed<RunSummary>> {
-        let built = match self.build() {
+        let mut built = match self.build() {
             Ok(b) => b,
             Err(e) => {
                 let summary = RunSummary {
@@ -81,10 +141,25 @@ impl Scenario {
                 });
             }
         };
+        let solve = &mut built.options.solve;
+        if let Some(rtol) = overrides.rtol {
+            solve.rtol = rtol;
+        }
+        if let Some(atol) = overrides.atol {
+            solve.atol = atol.into();
+        }
+        if let Some(t_eval) = overrides.t_eval {
+            solve.t_eval = Some(t_eval.to_vec());
+        }
+        let reference = match (overrides.reference, built.reference.as_deref()) {
+            (Some(r), Some(_)) => Some(r),
+            (_, own) => own,
+        };
+        let (b, f) = (&built, &mut on_sample);
         match built.controller {
-            BuiltController::Approx(c) => run_with::<_, 6, 0>(&c, &built, &mut on_sample),
-            BuiltController::Dynamic(c) => run_with::<_, 8, 2>(&c, &built, &mut on_sample),
-            BuiltController::TimeVarying(c) => run_with::<_, 6, 0>(&c, &built, &mut on_sample),
+            BuiltController::Approx(c) => run_with::<_, 6, 0>(&c, b, reference, f),
+            BuiltController::Dynamic(c) => run_with::<_, 8, 2>(&c, b, reference, f),
+            BuiltController::TimeVarying(c) => run_with::<_, 6, 0>(&c, b, reference, f),
         }
     }
 
@@ -117,6 +192,7 @@ impl Scenario {
 fn run_with<C: Controller<NC>, const N: usize, const NC: usize>(
     controller: &C,
     built: &Built,
+    reference: Option<&dyn FlatTrajectory>,
     on_sample: &mut impl FnMut(&ScenarioSample),
 ) -> Result<RunSummary, Failed<RunSummary>> {
     let summary = |e: Error| RunSummary {
@@ -126,7 +202,7 @@ fn run_with<C: Controller<NC>, const N: usize, const NC: usize>(
         status: Status::Failed,
         message: e.to_string(),
     };
-    let cl = match ClosedLoop::<C, N, NC>::new(controller, built.reference.as_deref()) {
+    let cl = match ClosedLoop::<C, N, NC>::new(controller, reference) {
         Ok(cl) => cl.with_disturbance(built.disturbance),
         Err(e) => {
             return Err(Failed {
@@ -190,5 +266,76 @@ impl ScenarioRun {
             self.message
         );
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::Sinusoid;
+
+    fn collect(s: &Scenario, o: &RunOverrides<'_>) -> (Vec<ScenarioSample>, RunSummary) {
+        let mut samples = Vec::new();
+        let summary = s
+            .run_streaming_with(o, |x| samples.push(*x))
+            .unwrap_or_else(|f| f.partial);
+        (samples, summary)
+    }
+
+    #[test]
+    fn default_overrides_are_the_plain_run() {
+        let s = Scenario::builtin("book-4.3").unwrap();
+        let run = s.run().unwrap();
+        let (samples, summary) = collect(&s, &RunOverrides::default());
+        assert_eq!(samples, run.samples);
+        assert_eq!(summary.stats, run.stats);
+    }
+
+    #[test]
+    fn tolerances_and_grid_are_replaced() {
+        let s = Scenario::builtin("book-4.3").unwrap();
+        let plain = s.run().unwrap();
+        let grid = [0.0, 2.5, 5.0];
+        let o = RunOverrides {
+            rtol: Some(1e-9),
+            atol: Some(1e-12),
+            t_eval: Some(&grid),
+            reference: None,
+        };
+        let (samples, summary) = collect(&s, &o);
+        assert_eq!(samples.iter().map(|x| x.t).collect::<Vec<_>>(), grid);
+        assert!(summary.stats.nfev > plain.stats.nfev);
+    }
+
+    #[test]
+    fn invalid_override_is_an_invalid_parameter() {
+        let s = Scenario::builtin("book-4.3").unwrap();
+        let grid = [0.0, 20.0];
+        for o in [
+            RunOverrides {
+                rtol: Some(-1.0),
+                ..RunOverrides::default()
+            },
+            RunOverrides {
+                t_eval: Some(&grid),
+                ..RunOverrides::default()
+            },
+        ] {
+            let err = s.run_streaming_with(&o, |_| {}).unwrap_err();
+            assert!(matches!(err.error, Error::InvalidParameter { .. }), "{o:?}");
+        }
+    }
+
+    #[test]
+    fn reference_is_replaced() {
+        let s = Scenario::builtin("book-4.3").unwrap();
+        let other = Sinusoid::new(2.0, 1.0, 1.0, nalgebra::Vector3::new(0.0, 0.0, 1.0)).unwrap();
+        let o = RunOverrides {
+            reference: Some(&other),
+            ..RunOverrides::default()
+        };
+        let (samples, _) = collect(&s, &o);
+        let r = samples[10].reference.unwrap();
+        assert_eq!(r.q, other.reference_point(samples[10].t).unwrap().q);
     }
 }
