@@ -11,6 +11,14 @@ errors
     The exception tree rooted at :class:`AuvError`.
 ivp
     :func:`integrate`: scipy's RK45 in Rust, on a Python right-hand side.
+simulation
+    :class:`Scenario`, :func:`simulate`, :func:`simulate_many`: closed loops of chapter 4.
+reference
+    Reference trajectories of §4.2 (eqs. 4.1-4.7), including a Python-callable one.
+controllers
+    The controllers of §4.3-§4.5.
+plot
+    The book's figures (matplotlib, imported when used).
 
 Examples
 --------
@@ -20,7 +28,7 @@ Examples
 (3, 6)
 """
 
-from auv import errors, ivp, transforms
+from auv import controllers, errors, ivp, reference, simulation, transforms
 from auv._auv import __version__
 from auv.errors import (
     SINGULARITY_KINDS,
@@ -32,6 +40,14 @@ from auv.errors import (
     SingularityError,
 )
 from auv.ivp import OdeResult, OdeSolution, integrate
+from auv.simulation import (
+    Result,
+    Scenario,
+    make_scenario,
+    scenarios,
+    simulate,
+    simulate_many,
+)
 
 __all__ = [
     "SINGULARITY_KINDS",
@@ -41,11 +57,20 @@ __all__ = [
     "IntegrationError",
     "OdeResult",
     "OdeSolution",
+    "Result",
+    "Scenario",
     "ScenarioError",
     "SingularityError",
     "__version__",
+    "controllers",
     "errors",
     "integrate",
     "ivp",
+    "make_scenario",
+    "reference",
+    "scenarios",
+    "simulate",
+    "simulate_many",
+    "simulation",
     "transforms",
 ]

@@ -3,8 +3,9 @@
 Mirrors every name exported by ``crates/auv-py/src/lib.rs``.
 """
 
-from collections.abc import Sequence
-from typing import Callable, final
+import os
+from collections.abc import Iterable, Sequence
+from typing import Any, Callable, final
 
 import numpy as np
 import numpy.typing as npt
@@ -15,6 +16,8 @@ __all__ = [
     "IntegrationError",
     "OdeResult",
     "OdeSolution",
+    "Result",
+    "Scenario",
     "SINGULARITY_KINDS",
     "SINGULARITY_TOL",
     "ScenarioError",
@@ -25,6 +28,9 @@ __all__ = [
     "from_chained",
     "from_power",
     "integrate",
+    "scenarios",
+    "simulate",
+    "simulate_many",
     "to_chained",
     "to_power",
 ]
@@ -120,3 +126,85 @@ def integrate(
     events: Callable[..., float] | Sequence[Callable[..., float]] | None = None,
     dense_output: bool = False,
 ) -> OdeResult: ...
+
+@final
+class Scenario:
+    @staticmethod
+    def from_toml(path: str | os.PathLike[str]) -> Scenario: ...
+    @staticmethod
+    def from_toml_str(text: str) -> Scenario: ...
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> Scenario: ...
+    @staticmethod
+    def builtin(name: str) -> Scenario: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def to_toml(self) -> str: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[str]]: ...
+
+@final
+class Result:
+    @property
+    def name(self) -> str: ...
+    @property
+    def t(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def q(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def v(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def x(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def u(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def zeta(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def q_ref(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def v_ref(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def x_ref(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def u_ref(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def q_error(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def x_error(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def u_error(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def tracking(self) -> bool: ...
+    @property
+    def status(self) -> int: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def success(self) -> bool: ...
+    @property
+    def stats(self) -> dict[str, int]: ...
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
+    @staticmethod
+    def _from_state(state: dict[str, Any]) -> Result: ...
+
+def scenarios() -> list[str]: ...
+def simulate(
+    scenario: Scenario,
+    *,
+    rtol: float | None = None,
+    atol: float | None = None,
+    t_eval: npt.ArrayLike | None = None,
+    reference: Callable[[float], Any] | None = None,
+    ignore_errors: bool = False,
+) -> Result: ...
+def simulate_many(
+    scenarios: Iterable[Scenario],
+    *,
+    threads: int | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    t_eval: npt.ArrayLike | None = None,
+) -> list[Result | BaseException]: ...

@@ -11,12 +11,16 @@
 //! | `batch.rs` | the row loop over a batch, GIL released |
 //! | `errors.rs` | the exception tree and the one conversion of core errors |
 //! | `transforms.rs` | chained form, input map, power form |
+//! | `scenario.rs` | `Scenario`: TOML / dict ↔ the core's validated scenario; built-ins |
+//! | `simulate.rs` | `simulate`, `simulate_many`, the run's `Result`; a Python-callable reference |
 //! | `integrate.rs` | `integrate`: the core's RK45 on a Python callable, any state length |
 
 mod batch;
 mod convert;
 mod errors;
 mod integrate;
+mod scenario;
+mod simulate;
 mod transforms;
 
 use pyo3::prelude::*;
@@ -31,6 +35,10 @@ mod extension {
     use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
     #[pymodule_export]
     use crate::integrate::{OdeResult, OdeSolution, integrate};
+    #[pymodule_export]
+    use crate::scenario::{Scenario, scenarios};
+    #[pymodule_export]
+    use crate::simulate::{SimResult, simulate, simulate_many};
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,

@@ -1,0 +1,516 @@
+//! `simulate(scenario, ...)`, `simulate_many(...)` and the `Result` of a closed-loop run.
+//!
+//! A run without Python callables happens with the GIL released. A reference given as a
+//! Python callable is a core [`FlatTrajectory`] over the Python object ([`PyReference`]): it
+//! is called with the GIL, and an exception it raises is stashed and re-raised unchanged after
+//! the run.
+
+use std::sync::Mutex;
+
+use auv_core::Error;
+use auv_core::integrate::Status;
+use auv_core::reference::{FlatOutputs, FlatTrajectory, ReferencePoint};
+use auv_core::scenario::{RunOverrides, ScenarioSample};
+use auv_core::simulate::RunSummary;
+use nalgebra::{Vector4, Vector6};
+use numpy::PyArray1;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert::{rows_to_numpy, vector, vector_of_len};
+use crate::errors::to_pyerr;
+use crate::scenario::Scenario;
+
+/// A reference trajectory given by a Python callable `f(t) -> (value[4], rate[4], accel[4])`:
+/// the flat outputs `(x, y, z, x₆)` and their first two derivatives (eq. 4.1).
+pub(crate) struct PyReference {
+    fun: Py<PyAny>,
+    error: Mutex<Option<PyErr>>,
+}
+
+impl PyReference {
+    pub(crate) fn new(fun: Py<PyAny>) -> Self {
+        Self {
+            fun,
+            error: Mutex::new(None),
+        }
+    }
+
+    /// The exception the callable raised, if any (taken: the next call returns None).
+    pub(crate) fn take_error(&self) -> Option<PyErr> {
+        self.error.lock().ok().and_then(|mut e| e.take())
+    }
+
+    fn call(&self, py: Python<'_>, t: f64) -> PyResult<FlatOutputs> {
+        let out = self.fun.bind(py).call1((t,))?;
+        let parts: Vec<Bound<'_, PyAny>> = out
+            .try_iter()
+            .and_then(|it| it.collect::<PyResult<Vec<_>>>())
+            .map_err(|_| {
+                PyTypeError::new_err(
+                    "reference(t) must return (value, rate, accel), three arrays of shape (4,)",
+                )
+            })?;
+        let [value, rate, accel] = parts.as_slice() else {
+            return Err(PyValueError::new_err(format!(
+                "reference(t) must return (value, rate, accel), got {} items",
+                parts.len()
+            )));
+        };
+        let v4 = |obj: &Bound<'_, PyAny>, name: &str| -> PyResult<Vector4<f64>> {
+            Ok(Vector4::from_column_slice(&vector_of_len(obj, name, 4)?))
+        };
+        Ok(FlatOutputs::new(
+            v4(value, "reference(t)[0] (value)")?,
+            v4(rate, "reference(t)[1] (rate)")?,
+            v4(accel, "reference(t)[2] (accel)")?,
+        ))
+    }
+}
+
+impl FlatTrajectory for PyReference {
+    fn flat_outputs(&self, t: f64) -> auv_core::Result<FlatOutputs> {
+        Python::attach(|py| self.call(py, t)).map_err(|e| {
+            if let Ok(mut slot) = self.error.lock()
+                && slot.is_none()
+            {
+                *slot = Some(e);
+            }
+            Error::InvalidParameter {
+                name: "reference",
+                value: t,
+                reason: "the Python reference callable raised an exception",
+            }
+        })
+    }
+}
+
+/// The response of a closed-loop run (`auv.simulate`).
+#[pyclass(module = "auv", frozen, name = "Result")]
+pub struct SimResult {
+    /// Scenario name.
+    #[pyo3(get)]
+    name: String,
+    /// Times, shape (n,).
+    #[pyo3(get)]
+    t: Py<PyAny>,
+    /// Configuration q = [x, y, z, φ, θ, ψ], shape (n, 6).
+    #[pyo3(get)]
+    q: Py<PyAny>,
+    /// Body inputs v = [v_x, ω_x, ω_y, ω_z], shape (n, 4).
+    #[pyo3(get)]
+    v: Py<PyAny>,
+    /// Chained state x = T(q) (eq. 3.23), shape (n, 6).
+    #[pyo3(get)]
+    x: Py<PyAny>,
+    /// Chained inputs u (eq. 3.25), shape (n, 4).
+    #[pyo3(get)]
+    u: Py<PyAny>,
+    /// Compensator state ζ, shape (n, k) (k = 2 for dynamic feedback, else 0).
+    #[pyo3(get)]
+    zeta: Py<PyAny>,
+    /// Reference configuration q_d, shape (n, 6) (zeros for a point stabilizer).
+    #[pyo3(get)]
+    q_ref: Py<PyAny>,
+    /// Reference body inputs v_d, shape (n, 4).
+    #[pyo3(get)]
+    v_ref: Py<PyAny>,
+    /// Reference chained state x_d, shape (n, 6).
+    #[pyo3(get)]
+    x_ref: Py<PyAny>,
+    /// Reference chained inputs u_d, shape (n, 4).
+    #[pyo3(get)]
+    u_ref: Py<PyAny>,
+    /// q − q_d with the angle differences wrapped to (−π, π], shape (n, 6).
+    #[pyo3(get)]
+    q_error: Py<PyAny>,
+    /// x − x_d, shape (n, 6).
+    #[pyo3(get)]
+    x_error: Py<PyAny>,
+    /// u − u_d, shape (n, 4).
+    #[pyo3(get)]
+    u_error: Py<PyAny>,
+    /// Whether the scenario tracks a reference (False for a point stabilizer).
+    #[pyo3(get)]
+    tracking: bool,
+    /// -1 failed (singularity, integrator failure), 0 reached the end of the time span.
+    #[pyo3(get)]
+    status: i32,
+    /// Why the run stopped.
+    #[pyo3(get)]
+    message: String,
+    nfev: usize,
+    naccept: usize,
+    nreject: usize,
+}
+
+#[pymethods]
+impl SimResult {
+    /// Whether the run reached the end of its time span.
+    #[getter]
+    fn success(&self) -> bool {
+        self.status >= 0
+    }
+
+    /// Integrator work: a dict with ``nfev``, ``naccept``, ``nreject``.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("nfev", self.nfev)?;
+        d.set_item("naccept", self.naccept)?;
+        d.set_item("nreject", self.nreject)?;
+        Ok(d)
+    }
+
+    /// Pickling: the arrays and fields as a dict, rebuilt by `Result._from_state`.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let py = slf.py();
+        let r = slf.get();
+        let d = PyDict::new(py);
+        for (k, v) in r.arrays() {
+            d.set_item(k, v)?;
+        }
+        d.set_item("name", &r.name)?;
+        d.set_item("tracking", r.tracking)?;
+        d.set_item("status", r.status)?;
+        d.set_item("message", &r.message)?;
+        d.set_item("nfev", r.nfev)?;
+        d.set_item("naccept", r.naccept)?;
+        d.set_item("nreject", r.nreject)?;
+        let ctor = py.get_type::<Self>().getattr("_from_state")?;
+        let args = pyo3::types::PyTuple::new(py, [d])?;
+        pyo3::types::PyTuple::new(py, [ctor, args.into_any()])
+    }
+
+    /// Rebuilds a `Result` from the dict of `__reduce__` (pickling only).
+    #[staticmethod]
+    fn _from_state(state: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+            state
+                .get_item(k)?
+                .ok_or_else(|| PyValueError::new_err(format!("Result state lacks {k:?}")))
+        };
+        let arr = |k: &str| -> PyResult<Py<PyAny>> { Ok(get(k)?.unbind()) };
+        Ok(Self {
+            name: get("name")?.extract()?,
+            t: arr("t")?,
+            q: arr("q")?,
+            v: arr("v")?,
+            x: arr("x")?,
+            u: arr("u")?,
+            zeta: arr("zeta")?,
+            q_ref: arr("q_ref")?,
+            v_ref: arr("v_ref")?,
+            x_ref: arr("x_ref")?,
+            u_ref: arr("u_ref")?,
+            q_error: arr("q_error")?,
+            x_error: arr("x_error")?,
+            u_error: arr("u_error")?,
+            tracking: get("tracking")?.extract()?,
+            status: get("status")?.extract()?,
+            message: get("message")?.extract()?,
+            nfev: get("nfev")?.extract()?,
+            naccept: get("naccept")?.extract()?,
+            nreject: get("nreject")?.extract()?,
+        })
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let n = self.t.bind(py).len().unwrap_or(0);
+        format!(
+            "Result(name={:?}, samples={n}, status={}, message={:?})",
+            self.name, self.status, self.message
+        )
+    }
+}
+
+impl SimResult {
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 13] {
+        [
+            ("t", &self.t),
+            ("q", &self.q),
+            ("v", &self.v),
+            ("x", &self.x),
+            ("u", &self.u),
+            ("zeta", &self.zeta),
+            ("q_ref", &self.q_ref),
+            ("v_ref", &self.v_ref),
+            ("x_ref", &self.x_ref),
+            ("u_ref", &self.u_ref),
+            ("q_error", &self.q_error),
+            ("x_error", &self.x_error),
+            ("u_error", &self.u_error),
+        ]
+    }
+}
+
+fn zero_reference(t: f64) -> ReferencePoint {
+    ReferencePoint {
+        t,
+        flat: FlatOutputs::new(Vector4::zeros(), Vector4::zeros(), Vector4::zeros()),
+        x: Vector6::zeros(),
+        u: Vector4::zeros(),
+        q: Vector6::zeros(),
+        v: Vector4::zeros(),
+    }
+}
+
+fn build_result(
+    py: Python<'_>,
+    name: &str,
+    samples: &[ScenarioSample],
+    compensator_dim: usize,
+    summary: &RunSummary,
+) -> PyResult<SimResult> {
+    let tracking = samples.first().is_none_or(|s| s.reference.is_some());
+    let filled: Vec<ScenarioSample> = samples
+        .iter()
+        .map(|s| ScenarioSample {
+            reference: Some(s.reference.unwrap_or_else(|| zero_reference(s.t))),
+            ..*s
+        })
+        .collect();
+    let col = |f: &dyn Fn(&ScenarioSample) -> Vec<f64>, n: usize| -> PyResult<Py<PyAny>> {
+        let rows: Vec<Vec<f64>> = filled.iter().map(f).collect();
+        Ok(rows_to_numpy(py, &rows, n)?.unbind())
+    };
+    let reference = |s: &ScenarioSample| s.reference.unwrap_or_else(|| zero_reference(s.t));
+    let status = match summary.status {
+        Status::Failed => -1,
+        Status::Finished => 0,
+        Status::TerminalEvent => 1,
+    };
+    let t: Vec<f64> = filled.iter().map(|s| s.t).collect();
+    let v6 = |v: Vector6<f64>| v.as_slice().to_vec();
+    let v4 = |v: Vector4<f64>| v.as_slice().to_vec();
+    Ok(SimResult {
+        name: name.to_owned(),
+        t: PyArray1::from_vec(py, t).into_any().unbind(),
+        q: col(&|s| v6(s.q), 6)?,
+        v: col(&|s| v4(s.v), 4)?,
+        x: col(&|s| v6(s.x), 6)?,
+        u: col(&|s| v4(s.u), 4)?,
+        zeta: col(
+            &|s| s.zeta.as_slice()[..compensator_dim].to_vec(),
+            compensator_dim,
+        )?,
+        q_ref: col(&|s| v6(reference(s).q), 6)?,
+        v_ref: col(&|s| v4(reference(s).v), 4)?,
+        x_ref: col(&|s| v6(reference(s).x), 6)?,
+        u_ref: col(&|s| v4(reference(s).u), 4)?,
+        q_error: col(&|s| s.q_error().map(v6).unwrap_or_default(), 6)?,
+        x_error: col(&|s| s.x_error().map(v6).unwrap_or_default(), 6)?,
+        u_error: col(&|s| s.u_error().map(v4).unwrap_or_default(), 4)?,
+        tracking,
+        status,
+        message: summary.message.clone(),
+        nfev: summary.stats.nfev,
+        naccept: summary.stats.naccept,
+        nreject: summary.stats.nreject,
+    })
+}
+
+/// Settings of one `simulate` call, read from Python.
+struct Overrides {
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    t_eval: Option<Vec<f64>>,
+}
+
+impl Overrides {
+    fn as_core<'a>(&'a self, reference: Option<&'a dyn FlatTrajectory>) -> RunOverrides<'a> {
+        RunOverrides {
+            rtol: self.rtol,
+            atol: self.atol,
+            t_eval: self.t_eval.as_deref(),
+            reference,
+        }
+    }
+}
+
+/// What one run produced, before it meets Python.
+struct Outcome {
+    samples: Vec<ScenarioSample>,
+    summary: RunSummary,
+    error: Option<Error>,
+}
+
+fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
+    let mut samples = Vec::new();
+    let (summary, error) = match scenario
+        .inner
+        .run_streaming_with(overrides, |s| samples.push(*s))
+    {
+        Ok(s) => (s, None),
+        Err(f) => (f.partial, Some(f.error)),
+    };
+    Outcome {
+        samples,
+        summary,
+        error,
+    }
+}
+
+/// The Python value of one outcome: the `Result`, or the exception (with `.result`).
+fn finish(
+    py: Python<'_>,
+    scenario: &Scenario,
+    outcome: Outcome,
+    ignore_errors: bool,
+) -> PyResult<Py<PyAny>> {
+    let result = build_result(
+        py,
+        scenario.inner.name(),
+        &outcome.samples,
+        scenario.inner.compensator_dim(),
+        &outcome.summary,
+    )?;
+    let result = Py::new(py, result)?.into_any();
+    match outcome.error {
+        None => Ok(result),
+        Some(Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        }) => Err(to_pyerr(
+            py,
+            Error::InvalidParameter {
+                name,
+                value,
+                reason,
+            },
+            None,
+        )),
+        Some(_) if ignore_errors => Ok(result),
+        Some(error) => {
+            let err = to_pyerr(py, error, None);
+            err.value(py).setattr("result", result)?;
+            Err(err)
+        }
+    }
+}
+
+fn overrides(
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    t_eval: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Overrides> {
+    let t_eval = match t_eval.filter(|t| !t.is_none()) {
+        Some(t) => Some(vector(t, "t_eval")?),
+        None => None,
+    };
+    Ok(Overrides { rtol, atol, t_eval })
+}
+
+/// Runs a scenario. See the Python wrapper `auv.simulate` for the documentation.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, rtol=None, atol=None, t_eval=None, reference=None, ignore_errors=false))]
+pub fn simulate(
+    py: Python<'_>,
+    scenario: &Bound<'_, Scenario>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    t_eval: Option<&Bound<'_, PyAny>>,
+    reference: Option<&Bound<'_, PyAny>>,
+    ignore_errors: bool,
+) -> PyResult<Py<PyAny>> {
+    let scenario = scenario.get();
+    let o = overrides(rtol, atol, t_eval)?;
+    let outcome = match reference.filter(|r| !r.is_none()) {
+        None => py.detach(|| run_one(scenario, &o.as_core(None))),
+        Some(r) => {
+            if !r.is_callable() {
+                return Err(PyTypeError::new_err(
+                    "reference must be callable as reference(t) -> (value, rate, accel)",
+                ));
+            }
+            let pyref = PyReference::new(r.clone().unbind());
+            let outcome = run_one(scenario, &o.as_core(Some(&pyref)));
+            if let Some(e) = pyref.take_error() {
+                return Err(e);
+            }
+            outcome
+        }
+    };
+    finish(py, scenario, outcome, ignore_errors)
+}
+
+/// Runs scenarios in parallel on `threads` threads (GIL released); results in input order,
+/// a failed run's exception in its slot. See the Python wrapper `auv.simulate_many`.
+#[pyfunction]
+#[pyo3(signature = (scenarios, *, threads=None, rtol=None, atol=None, t_eval=None))]
+pub fn simulate_many<'py>(
+    py: Python<'py>,
+    scenarios: &Bound<'py, PyAny>,
+    threads: Option<usize>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    t_eval: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyList>> {
+    let mut list: Vec<Scenario> = Vec::new();
+    for item in scenarios.try_iter()? {
+        let item = item?;
+        let s = item.cast::<Scenario>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "simulate_many expects auv.Scenario objects, got {}",
+                item.get_type()
+            ))
+        })?;
+        list.push(s.get().clone());
+    }
+    let threads = match threads {
+        Some(0) => return Err(PyValueError::new_err("threads must be at least 1")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+    }
+    .min(list.len().max(1));
+    let o = overrides(rtol, atol, t_eval)?;
+    let outcomes: Vec<Outcome> = py.detach(|| {
+        let core = o.as_core(None);
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let slots: Vec<Mutex<Option<Outcome>>> = list.iter().map(|_| Mutex::new(None)).collect();
+        std::thread::scope(|scope| {
+            for _ in 0..threads {
+                scope.spawn(|| {
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(s) = list.get(i) else { break };
+                        let outcome = run_one(s, &core);
+                        if let Ok(mut slot) = slots[i].lock() {
+                            *slot = Some(outcome);
+                        }
+                    }
+                });
+            }
+        });
+        slots
+            .into_iter()
+            .map(|m| {
+                m.into_inner().ok().flatten().unwrap_or_else(|| Outcome {
+                    samples: Vec::new(),
+                    summary: RunSummary {
+                        t: f64::NAN,
+                        samples: 0,
+                        stats: auv_core::integrate::Stats::default(),
+                        status: Status::Failed,
+                        message: "the worker thread failed".to_owned(),
+                    },
+                    error: Some(Error::InvalidParameter {
+                        name: "threads",
+                        value: f64::NAN,
+                        reason: "a worker thread failed",
+                    }),
+                })
+            })
+            .collect()
+    });
+    let out = PyList::empty(py);
+    for (s, outcome) in list.iter().zip(outcomes) {
+        match finish(py, s, outcome, false) {
+            Ok(r) => out.append(r)?,
+            Err(e) => out.append(e.into_value(py))?,
+        }
+    }
+    Ok(out)
+}

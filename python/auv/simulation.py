@@ -1,0 +1,341 @@
+"""Closed-loop runs: scenarios, :func:`simulate` and :func:`simulate_many`.
+
+A :class:`Scenario` is a validated description of one run of chapter 4 of Wadoo & Kachroo:
+the kinematic vehicle (eqs. 3.6-3.13), a reference built from flat outputs (eqs. 4.1-4.6), a
+controller (§4.3 approximate linearization, eqs. 4.11-4.19; §4.4 dynamic feedback
+linearization, eqs. 4.20-4.34; §4.5 time-varying point stabilization, eqs. 4.35-4.45), the
+initial state, the time span and the integrator settings. Scenarios are read from the TOML
+files of ``examples/scenarios/`` (:meth:`Scenario.from_toml`), from dicts with the same tables
+(:meth:`Scenario.from_dict`), from the built-ins (:meth:`Scenario.builtin`,
+:func:`scenarios`), or made from Python objects (:func:`make_scenario`).
+
+:func:`simulate` runs one scenario in Rust and returns a :class:`Result` of numpy arrays;
+:func:`simulate_many` runs many in parallel.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+from typing import Any, Callable, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from auv import _auv
+from auv._auv import Result, Scenario, scenarios
+
+__all__ = [
+    "Result",
+    "Scenario",
+    "make_scenario",
+    "scenarios",
+    "simulate",
+    "simulate_many",
+]
+
+ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
+ReferenceFunction = Callable[[float], Any]
+
+
+def _as_scenario(scenario: ScenarioLike) -> Scenario:
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, Mapping):
+        return Scenario.from_dict(dict(scenario))
+    if isinstance(scenario, (str, os.PathLike)):
+        return Scenario.from_toml(scenario)
+    raise TypeError(
+        "scenario must be an auv.Scenario, a dict or the path of a TOML file, "
+        f"got {type(scenario).__name__}"
+    )
+
+
+def make_scenario(
+    *,
+    controller: Any,
+    reference: Any = None,
+    q0: npt.ArrayLike | None = None,
+    chained: npt.ArrayLike | None = None,
+    t_span: tuple[float, float] = (0.0, 10.0),
+    step: float | None = 0.01,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    name: str = "python",
+    description: str = "",
+) -> Scenario:
+    """Make a scenario from Python objects instead of a TOML file.
+
+    Parameters
+    ----------
+    controller : auv.controllers object or dict
+        :class:`~auv.controllers.ApproximateLinearization`, ``DynamicFeedbackLinearization``
+        or ``TimeVaryingPointStabilization``:
+        the control law of §4.3 (eqs. 4.11-4.19), §4.4 (eqs. 4.20-4.34) or §4.5
+        (eqs. 4.35-4.45); or a dict with its ``[controller]`` table.
+    reference : auv.reference.Sinusoid, StraightLine, Helix or dict, optional
+        The reference of a tracking controller (eqs. 4.1-4.7); none for a point stabilizer.
+        (A Python-callable reference, :class:`auv.reference.FlatReference`, is passed to
+        :func:`simulate` instead: a scenario stores data only.)
+    q0 : array_like, shape (6,), optional
+        Initial configuration ``[x, y, z, φ, θ, ψ]``.
+    chained : array_like, shape (6,), optional
+        Initial chained state (eq. 3.23), instead of `q0`.
+    t_span : pair of float, optional
+        ``(start, end)`` of the run (default ``(0, 10)``).
+    step : float or None, optional
+        Output step (default 0.01); None reports the solver's steps.
+    rtol : float, optional
+        Relative tolerance (default 1e-6).
+    atol : float, optional
+        Absolute tolerance (default 1e-9).
+    name : str, optional
+        The scenario's name.
+    description : str, optional
+        A description.
+
+    Returns
+    -------
+    scenario : Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    auv.ScenarioError
+        When the parts do not make a valid scenario (``.key`` names the offending entry).
+    ValueError
+        When neither or both of `q0` and `chained` are given.
+
+    See Also
+    --------
+    Scenario.from_dict : the same from a dict.
+
+    Examples
+    --------
+    >>> import auv
+    >>> s = auv.make_scenario(
+    ...     controller=auv.controllers.ApproximateLinearization(poles=[-2.0] * 6),
+    ...     reference=auv.reference.Sinusoid(amplitude=1.0, omega=3.14, origin=[0, 0, 1]),
+    ...     chained=[1.0, 3.14, 2.0, 0.0, 3.0, 0.0],
+    ...     t_span=(0.0, 5.0),
+    ... )
+    >>> auv.simulate(s).success
+    True
+    """
+    if (q0 is None) == (chained is None):
+        raise ValueError("give exactly one of q0 and chained")
+    initial = (
+        {"q": np.asarray(q0, dtype=float).tolist()}
+        if q0 is not None
+        else {"chained": np.asarray(chained, dtype=float).tolist()}
+    )
+    spec: dict[str, Any] = {
+        "name": name,
+        "description": description,
+        "controller": _table(controller, "controller"),
+        "initial": initial,
+        "time": {"start": float(t_span[0]), "end": float(t_span[1])},
+        "solver": {"rtol": float(rtol), "atol": float(atol)},
+    }
+    if step is not None:
+        spec["time"]["step"] = float(step)
+    if reference is not None:
+        spec["reference"] = _table(reference, "reference")
+    return Scenario.from_dict(spec)
+
+
+def _table(part: Any, what: str) -> dict[str, Any]:
+    if isinstance(part, Mapping):
+        return dict(part)
+    to_dict = getattr(part, "to_dict", None)
+    if callable(to_dict):
+        return dict(to_dict())
+    raise TypeError(f"{what} must be an auv.{what} object or a dict, got {type(part).__name__}")
+
+
+def simulate(
+    scenario: ScenarioLike | None = None,
+    *,
+    rtol: float | None = None,
+    atol: float | None = None,
+    t_eval: npt.ArrayLike | None = None,
+    reference: Any = None,
+    ignore_errors: bool = False,
+    **parts: Any,
+) -> Result:
+    """Run a closed loop of chapter 4: the vehicle kinematics (eq. 3.6) under a controller.
+
+    The real kinematics ``q̇ = G(q) F(q)⁻¹ u`` (eqs. 3.6-3.25) are integrated with the
+    controller in the loop (RK45, as :func:`auv.integrate`), with the GIL released unless
+    the reference is a Python callable.
+
+    Parameters
+    ----------
+    scenario : Scenario, dict or path, optional
+        The run; omit it to make one from keyword arguments (see `parts`).
+    rtol : float, optional
+        Relative tolerance, instead of the scenario's ``solver.rtol``.
+    atol : float, optional
+        Absolute tolerance, instead of the scenario's ``solver.atol``.
+    t_eval : array_like, optional
+        Output times (within the time span, increasing), instead of the scenario's grid.
+    reference : callable or auv.reference object, optional
+        A reference that replaces the scenario's: a callable ``f(t) -> (value, rate, accel)``
+        returning the flat outputs ``(x, y, z, x6)`` and their first two derivatives (eq. 4.1),
+        e.g. :class:`auv.reference.FlatReference`, called with the GIL (an exception it raises
+        propagates unchanged); or a built-in reference object.
+    ignore_errors : bool, optional
+        Return the partial :class:`Result` (``success=False``) instead of raising when the run
+        ends early (as python-control).
+    **parts
+        Without `scenario`: the keyword arguments of :func:`make_scenario` (``controller``,
+        ``q0`` or ``chained``, ``t_span``, ``step``, ...).
+
+    Returns
+    -------
+    result : Result
+        ``t`` (n,), ``q`` (n, 6), ``v`` (n, 4), ``x`` (n, 6), ``u`` (n, 4), ``zeta`` (n, k),
+        ``q_ref``, ``v_ref``, ``x_ref``, ``u_ref``, ``q_error = q − q_ref`` (angles wrapped),
+        ``x_error``, ``u_error``, ``stats`` (``nfev``, ``naccept``, ``nreject``), ``status``
+        (0 finished, -1 failed), ``message``, ``success``. For a point stabilizer (§4.5) the
+        reference is the origin (zeros).
+
+    Raises
+    ------
+    auv.SingularityError
+        When the run reaches a singularity (e.g. ``ζ₁ → 0`` of the compensator, eq. 4.27);
+        ``err.result`` is the partial :class:`Result`.
+    auv.IntegrationError
+        When the integrator fails; ``err.result`` is the partial :class:`Result`.
+    auv.ScenarioError
+        For an invalid scenario.
+    ValueError
+        For an invalid override (``rtol <= 0``, `t_eval` outside the time span, ...).
+
+    See Also
+    --------
+    simulate_many : many runs in parallel.
+    make_scenario : a scenario from Python objects.
+
+    Examples
+    --------
+    >>> import auv
+    >>> r = auv.simulate(auv.Scenario.builtin("book-4.3"))
+    >>> r.q.shape, r.success
+    ((1001, 6), True)
+    >>> bool(abs(r.x_error[-1]).max() < 1e-3)
+    True
+    """
+    if scenario is None:
+        if reference is not None and not hasattr(reference, "to_dict"):
+            placeholder = {"kind": "sinusoid", "amplitude": 0.0, "omega": 1.0}
+            scenario = make_scenario(reference=placeholder, **parts)
+        else:
+            scenario = make_scenario(reference=reference, **parts)
+            reference = None
+    elif parts:
+        raise TypeError(
+            "simulate() got unexpected keyword arguments with a scenario: "
+            + ", ".join(sorted(parts))
+        )
+    sc = _as_scenario(scenario)
+    if reference is not None and hasattr(reference, "to_dict"):
+        spec = sc.to_dict()
+        spec["reference"] = reference.to_dict()
+        sc = Scenario.from_dict(spec)
+        reference = None
+    return _auv.simulate(
+        sc,
+        rtol=rtol,
+        atol=atol,
+        t_eval=t_eval,
+        reference=reference,
+        ignore_errors=ignore_errors,
+    )
+
+
+def _simulate_task(
+    scenario: ScenarioLike, rtol: float | None, atol: float | None, t_eval: Any
+) -> Result | BaseException:
+    """One run of :func:`simulate_many` on an executor (module-level: picklable)."""
+    try:
+        return simulate(scenario, rtol=rtol, atol=atol, t_eval=t_eval)
+    except Exception as e:  # noqa: BLE001 - the exception is the slot's value
+        return e
+
+
+def simulate_many(
+    scenarios: Iterable[ScenarioLike],
+    *,
+    threads: int | None = None,
+    executor: Any = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    t_eval: npt.ArrayLike | None = None,
+) -> list[Result | BaseException]:
+    """Run many scenarios (a sweep of chapter 4's closed loops, eqs. 4.11-4.45) in parallel.
+
+    Parameters
+    ----------
+    scenarios : iterable of Scenario, dict or path
+        The runs (a list or a generator).
+    threads : int, optional
+        Number of Rust threads (default: the machine's parallelism). Ignored with `executor`.
+    executor : concurrent.futures.Executor-like, optional
+        Anything with ``submit(fn, *args)`` returning futures with ``result()``:
+        ``concurrent.futures.ThreadPoolExecutor``/``ProcessPoolExecutor`` or a
+        ``dask.distributed.Client`` (scenarios are pickled through their TOML text).
+    rtol : float, optional
+        Relative tolerance for every run (see :func:`simulate`).
+    atol : float, optional
+        Absolute tolerance for every run.
+    t_eval : array_like, optional
+        Output times for every run.
+
+    Returns
+    -------
+    results : list of Result or exception
+        In input order; a run that failed has its exception (e.g. a
+        :class:`auv.SingularityError` with ``.result``) in its slot instead of raising.
+
+    Raises
+    ------
+    ValueError
+        For ``threads < 1``.
+    TypeError
+        When `scenarios` is not iterable.
+
+    See Also
+    --------
+    simulate : one run.
+
+    Examples
+    --------
+    >>> import auv
+    >>> base = auv.Scenario.builtin("book-4.3").to_dict()
+    >>> sweep = [dict(base, controller={"kind": "approximate-linearization",
+    ...                                 "poles": [p] * 6}) for p in (-1.0, -2.0, -3.0)]
+    >>> [r.success for r in auv.simulate_many(sweep, threads=3)]
+    [True, True, True]
+    """
+    items = list(scenarios)
+    if executor is not None:
+        futures = [executor.submit(_simulate_task, s, rtol, atol, t_eval) for s in items]
+        out: list[Result | BaseException] = []
+        for f in futures:
+            try:
+                out.append(f.result())
+            except Exception as e:  # noqa: BLE001 - the exception is the slot's value
+                out.append(e)
+        return out
+    if threads is not None and threads < 1:
+        raise ValueError(f"threads must be at least 1, got {threads}")
+    parsed: list[Scenario | BaseException] = []
+    for s in items:
+        try:
+            parsed.append(_as_scenario(s))
+        except Exception as e:  # noqa: BLE001 - the exception is the slot's value
+            parsed.append(e)
+    good = [s for s in parsed if isinstance(s, Scenario)]
+    ran = iter(_auv.simulate_many(good, threads=threads, rtol=rtol, atol=atol, t_eval=t_eval))
+    return [next(ran) if isinstance(s, Scenario) else s for s in parsed]
