@@ -172,6 +172,8 @@ class TimeVaryingPointStabilization(_Controller):
         self.c2 = float(c2)
         self.epsilon = float(epsilon)
         self.delta = float(delta)
+        if form not in ("corrected", "printed"):
+            raise ValueError(f"form: must be 'corrected' or 'printed', got {form!r}")
         self.form = str(form)
         self._check()
 

@@ -1,0 +1,371 @@
+"""Scenarios and closed-loop runs: auv.Scenario, auv.simulate, auv.simulate_many."""
+
+from __future__ import annotations
+
+import pickle
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import auv
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SINGULAR = ROOT / "tests" / "scenarios" / "singular-compensator.toml"
+BOOK_FILES = sorted((ROOT / "examples" / "scenarios").glob("*.toml"))
+
+
+@pytest.fixture(scope="module")
+def book43() -> auv.Scenario:
+    return auv.Scenario.builtin("book-4.3")
+
+
+# ---------------------------------------------------------------------------------------------
+# scenarios
+
+
+def test_builtins_are_listed_and_load() -> None:
+    names = auv.scenarios()
+    assert "book-4.3-approximate-linearization" in names and len(names) == 4
+    for name in names:
+        assert auv.Scenario.builtin(name).name == name
+
+
+@pytest.mark.parametrize("path", BOOK_FILES, ids=lambda p: p.stem)
+def test_book_scenario_files_load_and_equal_the_builtins(path: Path) -> None:
+    s = auv.Scenario.from_toml(path)
+    assert s == auv.Scenario.builtin(s.name)
+    assert auv.Scenario.from_toml(str(path)) == s
+
+
+def test_dict_and_toml_round_trip(book43: auv.Scenario) -> None:
+    d = book43.to_dict()
+    assert d["controller"]["kind"] == "approximate-linearization"
+    assert auv.Scenario.from_dict(d) == book43
+    assert auv.Scenario.from_toml_str(book43.to_toml()) == book43
+    assert auv.Scenario.from_toml_str(auv.Scenario.from_dict(d).to_toml()) == book43
+    # numpy values and tuples are accepted
+    d["initial"]["chained"] = np.array(d["initial"]["chained"])
+    d["reference"]["origin"] = tuple(d["reference"]["origin"])
+    assert auv.Scenario.from_dict(d) == book43
+
+
+def test_scenarios_pickle_through_toml(book43: auv.Scenario) -> None:
+    assert pickle.loads(pickle.dumps(book43)) == book43
+
+
+def test_bad_dict_raises_scenario_error_with_key(book43: auv.Scenario) -> None:
+    d = book43.to_dict()
+    d["controller"]["poles"] = [1.0] * 6
+    with pytest.raises(auv.ScenarioError) as info:
+        auv.Scenario.from_dict(d)
+    assert info.value.key == "controller.poles"
+    d = book43.to_dict()
+    d["controller"]["polls"] = [1.0] * 6
+    with pytest.raises(auv.ScenarioError) as info:
+        auv.Scenario.from_dict(d)
+    assert "polls" in str(info.value)
+    with pytest.raises(TypeError):
+        auv.Scenario.from_dict({"name": object()})
+
+
+def test_missing_file_and_unknown_builtin() -> None:
+    with pytest.raises(auv.ScenarioError) as info:
+        auv.Scenario.from_toml("/nonexistent/x.toml")
+    assert info.value.path == "/nonexistent/x.toml"
+    with pytest.raises(auv.ScenarioError, match="book-4.3"):
+        auv.Scenario.builtin("nope")
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate
+
+
+@pytest.mark.parametrize("name", auv.scenarios())
+def test_book_scenarios_run(name: str) -> None:
+    r = auv.simulate(auv.Scenario.builtin(name))
+    n = r.t.size
+    assert n > 100 and r.success and r.status == 0
+    for attr, cols in [("q", 6), ("v", 4), ("x", 6), ("u", 4), ("q_ref", 6), ("x_ref", 6)]:
+        assert getattr(r, attr).shape == (n, cols), attr
+    assert set(r.stats) == {"nfev", "naccept", "nreject"}
+    assert r.stats["nfev"] > 0
+    np.testing.assert_allclose(r.x_error, r.x - r.x_ref)
+    if name.startswith("book-4.5"):
+        # point stabilization in power form: slow (|p| shrinks); the printed eq. 4.40 diverges
+        p = auv.transforms.to_power(r.x)
+        first, last = np.linalg.norm(p[0]), np.linalg.norm(p[-1])
+        assert (last > 0.5 * first) if name.endswith("as-printed") else (last < 0.15 * first)
+    else:
+        assert np.abs(r.x_error[-1]).max() < 1e-2, name
+
+
+def test_compensator_and_angle_wrapping() -> None:
+    r = auv.simulate(auv.Scenario.builtin("book-4.4"))
+    assert r.zeta.shape == (r.t.size, 2)
+    assert auv.simulate(auv.Scenario.builtin("book-4.3")).zeta.shape[1] == 0
+    d = r.q - r.q_ref
+    np.testing.assert_allclose(r.q_error[:, :3], d[:, :3])
+    assert np.all(np.abs(r.q_error[:, 3:]) <= np.pi)
+
+
+def test_point_stabilizer_reference_is_the_origin() -> None:
+    r = auv.simulate(auv.Scenario.builtin("book-4.5-point-stabilization"))
+    assert not r.tracking
+    assert not r.q_ref.any() and not r.x_ref.any()
+    np.testing.assert_allclose(r.x_error, r.x)
+
+
+def test_overrides(book43: auv.Scenario) -> None:
+    plain = auv.simulate(book43)
+    tight = auv.simulate(book43, rtol=1e-10, atol=1e-12)
+    assert tight.stats["nfev"] > plain.stats["nfev"]
+    grid = np.linspace(0.0, 10.0, 11)
+    r = auv.simulate(book43, t_eval=grid[::2])
+    np.testing.assert_array_equal(r.t, grid[::2])
+    with pytest.raises(ValueError, match="rtol"):
+        auv.simulate(book43, rtol=-1.0)
+    with pytest.raises(ValueError, match="t_eval"):
+        auv.simulate(book43, t_eval=[0.0, 20.0])
+
+
+def test_simulate_accepts_paths_and_dicts(book43: auv.Scenario) -> None:
+    a = auv.simulate(book43)
+    b = auv.simulate(book43.to_dict())
+    c = auv.simulate(ROOT / "examples" / "scenarios" / "book-4.3-approximate-linearization.toml")
+    np.testing.assert_array_equal(a.q, b.q)
+    np.testing.assert_array_equal(a.q, c.q)
+    with pytest.raises(TypeError):
+        auv.simulate(3)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="unexpected"):
+        auv.simulate(book43, controler=None)
+
+
+def test_singularity_raises_with_the_partial_result() -> None:
+    with pytest.raises(auv.SingularityError) as info:
+        auv.simulate(auv.Scenario.from_toml(SINGULAR))
+    e = info.value
+    assert e.kind == "zeta1_zero"
+    assert e.time is not None and 0.0 < e.time < 10.0
+    r = e.result
+    assert isinstance(r, auv.Result) and not r.success and r.status == -1
+    assert r.t.size > 0 and r.t[-1] <= e.time
+    partial = auv.simulate(auv.Scenario.from_toml(SINGULAR), ignore_errors=True)
+    assert not partial.success
+    np.testing.assert_array_equal(partial.q, r.q)
+
+
+def test_result_pickles(book43: auv.Scenario) -> None:
+    r = auv.simulate(book43, t_eval=[0.0, 1.0])
+    r2 = pickle.loads(pickle.dumps(r))
+    np.testing.assert_array_equal(r2.q, r.q)
+    assert r2.stats == r.stats and r2.message == r.message
+
+
+# ---------------------------------------------------------------------------------------------
+# Python objects instead of files
+
+
+def sinusoid_flat(t: float) -> tuple[list[float], list[float], list[float]]:
+    a, w = 1.0, np.pi
+    return (
+        [t, a * np.sin(w * t), 1.0, 0.0],
+        [1.0, a * w * np.cos(w * t), 0.0, 0.0],
+        [0.0, -a * w * w * np.sin(w * t), 0.0, 0.0],
+    )
+
+
+def test_python_reference_reproduces_the_builtin_sinusoid(book43: auv.Scenario) -> None:
+    builtin = auv.simulate(book43)
+    ours = auv.simulate(book43, reference=auv.reference.FlatReference(sinusoid_flat))
+    np.testing.assert_allclose(ours.q_ref, builtin.q_ref, atol=1e-9)
+    np.testing.assert_allclose(ours.q, builtin.q, atol=1e-6)
+    plain = auv.simulate(book43, reference=sinusoid_flat)
+    np.testing.assert_array_equal(plain.q, ours.q)
+
+
+class Boom(Exception):
+    pass
+
+
+def test_python_reference_exception_propagates(book43: auv.Scenario) -> None:
+    def bad(t: float) -> Any:
+        if t > 1.0:
+            raise Boom("t > 1")
+        return sinusoid_flat(t)
+
+    with pytest.raises(Boom, match="t > 1"):
+        auv.simulate(book43, reference=bad)
+    with pytest.raises(ValueError, match="reference"):
+        auv.simulate(book43, reference=lambda t: ([0.0] * 3, [1.0] * 4, [0.0] * 4))
+    with pytest.raises(TypeError):
+        auv.simulate(book43, reference=lambda t: 3.0)
+    with pytest.raises(TypeError):
+        auv.reference.FlatReference(3)  # type: ignore[arg-type]
+
+
+def test_simulate_from_objects_equals_the_file(book43: auv.Scenario) -> None:
+    r = auv.simulate(
+        controller=auv.controllers.ApproximateLinearization(poles=[-2.0] * 6),
+        reference=auv.reference.Sinusoid(1.0, np.pi, origin=[0.0, 0.0, 1.0]),
+        chained=[1.0, np.pi, 2.0, 0.0, 3.0, 0.0],
+        t_span=(0.0, 10.0),
+    )
+    np.testing.assert_array_equal(r.q, auv.simulate(book43).q)
+    s = auv.make_scenario(
+        controller=auv.controllers.DynamicFeedbackLinearization(kv=4.0, kp=[4.0] * 4),
+        reference=auv.reference.Helix(radius=1.0, omega=0.5, speed=1.0),
+        q0=[0.5, 1.5, 0.2, 0.0, 0.0, 0.3],
+        t_span=(0.0, 8.0),
+    )
+    assert auv.simulate(s).success
+    line = auv.simulate(
+        controller=auv.controllers.ApproximateLinearization(poles=[-1.0] * 6),
+        reference=auv.reference.StraightLine([0.0, 0.0, 1.0], [1.0, 0.5, 0.0]),
+        q0=[0.5, -0.5, 1.5, 0.0, 0.0, 0.2],
+        t_span=(0.0, 10.0),
+    )
+    assert np.abs(line.q_error[-1]).max() < 1e-2
+    callable_ref = auv.simulate(
+        controller=auv.controllers.ApproximateLinearization(poles=[-2.0] * 6),
+        reference=sinusoid_flat,
+        chained=[1.0, np.pi, 2.0, 0.0, 3.0, 0.0],
+        t_span=(0.0, 10.0),
+    )
+    np.testing.assert_allclose(callable_ref.q, r.q, atol=1e-6)
+    stab = auv.simulate(
+        controller=auv.controllers.TimeVaryingPointStabilization(2.0, 2.0, 0.25, 0.5),
+        chained=[-5.0, -2.0, 0.0, -7.0, 0.0, -5.0],
+        t_span=(0.0, 120.0),
+        step=0.05,
+    )
+    np.testing.assert_array_equal(
+        stab.q, auv.simulate(auv.Scenario.builtin("book-4.5-point-stabilization")).q
+    )
+
+
+@pytest.mark.parametrize(
+    ("make", "name"),
+    [
+        (lambda: auv.reference.Sinusoid(1.0, float("nan")), "omega"),
+        (lambda: auv.reference.Sinusoid(1.0, 1.0, speed=0.0), "speed"),
+        (lambda: auv.reference.Sinusoid(1.0, 1.0, origin=[0.0, 0.0]), "origin"),
+        (lambda: auv.reference.Helix(-1.0, 1.0, 1.0), "radius"),
+        (lambda: auv.reference.StraightLine([0, 0, np.inf], [1, 0, 0]), "start"),
+        (lambda: auv.controllers.ApproximateLinearization(poles=[1.0] * 6), "poles"),
+        (lambda: auv.controllers.ApproximateLinearization(), "poles"),
+        (lambda: auv.controllers.ApproximateLinearization(gains=[1.0] * 5), "gains"),
+        (lambda: auv.controllers.DynamicFeedbackLinearization(kv=-1.0, kp=1.0), "kv"),
+        (lambda: auv.controllers.DynamicFeedbackLinearization(kv=1.0, kp=[1.0, 2.0]), "kp"),
+        (lambda: auv.controllers.TimeVaryingPointStabilization(-2, 2, 0.25, 0.5), "c1"),
+        (
+            lambda: auv.controllers.TimeVaryingPointStabilization(2, 2, 0.25, 0.5, form="x"),
+            "form",
+        ),
+    ],
+)
+def test_constructors_validate_and_name_the_parameter(make: Any, name: str) -> None:
+    with pytest.raises(ValueError, match=rf"^{name}\b"):
+        make()
+
+
+def test_make_scenario_needs_one_initial_state() -> None:
+    ctl = auv.controllers.ApproximateLinearization(poles=[-2.0] * 6)
+    with pytest.raises(ValueError, match="q0"):
+        auv.make_scenario(controller=ctl, reference=auv.reference.Sinusoid(1.0, 1.0))
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate_many
+
+
+def sweep(n: int = 6) -> list[dict[str, Any]]:
+    base = auv.Scenario.builtin("book-4.3").to_dict()
+    out = []
+    for i in range(n):
+        d = dict(base, name=f"p{i}")
+        d["controller"] = {"kind": "approximate-linearization", "poles": [-1.0 - 0.5 * i] * 6}
+        out.append(d)
+    return out
+
+
+def test_simulate_many_is_ordered_and_deterministic() -> None:
+    items = sweep()
+    one = [auv.simulate(s) for s in items]
+    for threads in (1, 3, None):
+        many = auv.simulate_many(items, threads=threads)
+        assert [r.name for r in many] == [f"p{i}" for i in range(6)]
+        for a, b in zip(one, many):
+            np.testing.assert_array_equal(a.q, b.q)
+
+
+def test_simulate_many_accepts_a_generator_and_puts_errors_in_their_slot() -> None:
+    bad_dict = dict(sweep(1)[0], controller={"kind": "nope"})
+
+    def gen() -> Any:
+        yield auv.Scenario.builtin("book-4.3")
+        yield auv.Scenario.from_toml(SINGULAR)
+        yield bad_dict
+        yield auv.Scenario.builtin("book-4.4")
+
+    out = auv.simulate_many(gen(), threads=2)
+    assert isinstance(out[0], auv.Result) and out[0].success
+    assert isinstance(out[1], auv.SingularityError) and not out[1].result.success
+    assert isinstance(out[2], auv.ScenarioError)
+    assert isinstance(out[3], auv.Result) and out[3].success
+    assert auv.simulate_many([]) == []
+    with pytest.raises(ValueError, match="threads"):
+        auv.simulate_many(sweep(1), threads=0)
+
+
+def test_simulate_releases_the_gil() -> None:
+    # While a long run is in Rust, a Python thread keeps running.
+    s = auv.Scenario.builtin("book-4.5-point-stabilization")
+    ticks = 0
+    done = threading.Event()
+
+    def count() -> None:
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        before = ticks
+        auv.simulate_many([s] * 4, threads=1)
+        during = ticks - before
+    finally:
+        done.set()
+        t.join()
+    assert during > 1000
+
+
+def test_simulate_many_with_a_thread_pool_executor() -> None:
+    items = sweep(4) + [auv.Scenario.from_toml(SINGULAR)]
+    with ThreadPoolExecutor(max_workers=3) as ex:
+        out = auv.simulate_many(items, executor=ex)
+    direct = auv.simulate_many(items)
+    for a, b in zip(out[:4], direct[:4]):
+        np.testing.assert_array_equal(a.q, b.q)
+    assert isinstance(out[4], auv.SingularityError)
+
+
+def test_simulate_many_on_a_dask_local_cluster() -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    items = sweep(3) + [auv.Scenario.from_toml(SINGULAR)]
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        out = auv.simulate_many(items, executor=client)
+    direct = auv.simulate_many(items)
+    for a, b in zip(out[:3], direct[:3]):
+        assert isinstance(a, auv.Result)
+        np.testing.assert_array_equal(a.q, b.q)
+    assert isinstance(out[3], auv.SingularityError)
+    assert out[3].kind == "zeta1_zero" and not out[3].result.success
