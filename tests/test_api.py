@@ -16,13 +16,39 @@ from typing import Any, Callable
 
 import auv
 import auv._auv
+import auv.controllers
 import auv.errors
+import auv.ivp
+import auv.plot
+import auv.reference
+import auv.simulation
 import auv.transforms
 import numpy as np
 import pytest
 
-PUBLIC_MODULES = [auv, auv.errors, auv.transforms]
+PUBLIC_MODULES = [
+    auv,
+    auv.errors,
+    auv.transforms,
+    auv.ivp,
+    auv.simulation,
+    auv.reference,
+    auv.controllers,
+    auv.plot,
+]
 FUNCTIONS = [getattr(auv.transforms, name) for name in auv.transforms.__all__]
+# Public functions beyond the transforms: full numpydoc, every parameter documented.
+DOCUMENTED = [auv.integrate, auv.simulate, auv.simulate_many, auv.make_scenario]
+PARTS = [
+    auv.reference.Sinusoid,
+    auv.reference.StraightLine,
+    auv.reference.Helix,
+    auv.reference.FlatReference,
+    auv.controllers.ApproximateLinearization,
+    auv.controllers.DynamicFeedbackLinearization,
+    auv.controllers.TimeVaryingPointStabilization,
+]
+PLOTS = [getattr(auv.plot, name) for name in auv.plot.__all__ if callable(getattr(auv.plot, name))]
 
 
 @pytest.mark.parametrize("module", PUBLIC_MODULES, ids=lambda m: m.__name__)
@@ -80,11 +106,85 @@ def test_python_signature_matches_the_extension(f: Callable[..., Any]) -> None:
     assert list(inspect.signature(compiled).parameters) == list(inspect.signature(f).parameters)
 
 
+def documented_names(section: str) -> set[str]:
+    names = set()
+    for m in re.finditer(r"^(\*{0,2}\w+)(?:, (\w+))* : ", section, flags=re.MULTILINE):
+        names.add(m.group(1))
+    for line in section.splitlines():
+        if re.match(r"^\*\*\w+$", line):
+            names.add(line)
+    return names
+
+
+def parameter_names(f: Callable[..., Any]) -> list[str]:
+    out = []
+    for p in inspect.signature(f).parameters.values():
+        if p.name == "self":
+            continue
+        out.append(("**" if p.kind is p.VAR_KEYWORD else "") + p.name)
+    return out
+
+
+@pytest.mark.parametrize("f", DOCUMENTED, ids=lambda f: f.__name__)
+def test_other_public_functions_have_full_numpydoc(f: Callable[..., Any]) -> None:
+    doc = inspect.getdoc(f)
+    assert doc, f
+    found = sections(doc)
+    for title in ("Parameters", "Returns", "Raises", "See Also", "Examples"):
+        assert title in found, f"{f.__name__} lacks {title}"
+    documented = documented_names(found["Parameters"])
+    for name in parameter_names(f):
+        assert name in documented, f"{f.__name__}: {name} is not documented"
+
+
+@pytest.mark.parametrize("cls", PARTS, ids=lambda c: c.__name__)
+def test_scenario_parts_document_their_parameters(cls: type) -> None:
+    doc = inspect.getdoc(cls)
+    assert doc
+    found = sections(doc)
+    for title in ("Parameters", "Raises", "Examples"):
+        assert title in found, f"{cls.__name__} lacks {title}"
+    documented = documented_names(found["Parameters"])
+    for name in parameter_names(cls.__init__):
+        assert name in documented, f"{cls.__name__}: {name} is not documented"
+    assert re.search(r"(§|eqs?\. )\(?\d\.\d", inspect.getdoc(cls) or ""), cls
+
+
+@pytest.mark.parametrize("f", PLOTS, ids=lambda f: f.__name__)
+def test_plot_functions_document_parameters_and_returns(f: Callable[..., Any]) -> None:
+    found = sections(inspect.getdoc(f) or "")
+    assert "Parameters" in found and "Returns" in found, f
+    documented = documented_names(found["Parameters"])
+    assert set(parameter_names(f)) <= documented, f
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: auv.integrate(lambda t, y: y, (0, 1), [1.0], rtoll=1e-3),
+        lambda: auv.simulate_many([], thread=2),
+        lambda: auv.make_scenario(controler=None),
+        lambda: auv.simulate(controller=None, bogus=1),
+        lambda: auv._auv.simulate(auv.Scenario.builtin("book-4.3"), rtoll=1.0),
+    ],
+)
+def test_unknown_keyword_arguments_raise(call: Callable[[], Any]) -> None:
+    with pytest.raises(TypeError):
+        call()
+
+
+def test_help_of_simulate_reads_well() -> None:
+    text = pydoc.plain(pydoc.render_doc(auv.simulate))
+    assert "simulate(scenario" in text and "SingularityError" in text and "Examples" in text
+
+
 @pytest.mark.parametrize("module", PUBLIC_MODULES, ids=lambda m: m.__name__)
 def test_docstring_examples_run(module: ModuleType) -> None:
+    if module is auv.plot:
+        pytest.importorskip("matplotlib").use("Agg")
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0
-    if module is not auv.errors:
+    if module not in (auv.errors, auv.plot):
         assert result.attempted > 0
 
 

@@ -1,0 +1,328 @@
+"""The book's figures (Wadoo & Kachroo, chapter 4, Figures 4.1-4.34) from a :class:`auv.Result`.
+
+One function per figure family; each returns the :class:`matplotlib.figure.Figure` (draw more
+on its axes, or ``fig.savefig(...)``). matplotlib is imported when a function is first
+called, so ``import auv`` does not need it (install it with ``pip install auv[plot]``).
+
+=============================  =========================================================
+function                       figure family
+=============================  =========================================================
+:func:`chained_errors`         chained-form errors ``x − x_d`` (eq. 4.10)
+:func:`chained_inputs`         chained inputs ``u1 … u4`` (eq. 3.25)
+:func:`chained_states`         actual vs desired chained variables ``x``, ``x_d`` (eq. 4.2)
+:func:`chained_inputs_desired` actual vs desired chained inputs ``u``, ``u_d`` (eq. 4.3)
+:func:`pose_errors`            position and attitude errors ``q − q_d``
+:func:`position`               actual vs desired ``x, y, z``
+:func:`attitude`               actual vs desired ``ψ, θ, φ``
+:func:`body_inputs`            body inputs ``v1 … v4`` (eq. 3.25 inverted)
+:func:`path_3d`                3-D path, actual vs reference
+=============================  =========================================================
+
+For a point stabilizer (§4.5) the "desired" curves are the origin and are not drawn.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from auv._auv import Result
+
+__all__ = [
+    "FIGURES",
+    "attitude",
+    "body_inputs",
+    "chained_errors",
+    "chained_inputs",
+    "chained_inputs_desired",
+    "chained_states",
+    "figures",
+    "path_3d",
+    "pose_errors",
+    "position",
+]
+
+CHAINED = ["$x_1$", "$x_2$", "$x_3$", "$x_4$", "$x_5$", "$x_6$"]
+INPUTS = ["$u_1$", "$u_2$", "$u_3$", "$u_4$"]
+BODY = ["$v_1$ (surge, m/s)", "$v_2$ (roll rate, rad/s)", "$v_3$ (pitch rate, rad/s)",
+        "$v_4$ (yaw rate, rad/s)"]  # fmt: skip
+POSE = ["$x$ (m)", "$y$ (m)", "$z$ (m)", r"$\phi$ (rad)", r"$\theta$ (rad)", r"$\psi$ (rad)"]
+
+
+def _pyplot() -> Any:
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "auv.plot needs matplotlib: pip install 'auv[plot]' (or matplotlib)"
+        ) from e
+    return plt
+
+
+def _grid(
+    t: np.ndarray,
+    actual: np.ndarray,
+    labels: Sequence[str],
+    title: str,
+    desired: np.ndarray | None = None,
+    ncols: int = 2,
+) -> Figure:
+    plt = _pyplot()
+    n = actual.shape[1]
+    nrows = -(-n // ncols)
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(5.0 * ncols, 2.2 * nrows + 0.8), sharex=True, squeeze=False
+    )
+    for i, ax in enumerate(axes.flat):
+        if i >= n:
+            ax.set_visible(False)
+            continue
+        ax.plot(t, actual[:, i], color="C0", lw=1.4, label="actual")
+        if desired is not None:
+            ax.plot(t, desired[:, i], color="C3", lw=1.2, ls="--", label="desired")
+        ax.set_ylabel(labels[i])
+        ax.grid(True, alpha=0.3)
+        _floor_range(ax, actual[:, i], None if desired is None else desired[:, i])
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    if desired is not None:
+        axes.flat[0].legend(loc="best", fontsize="small")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def _floor_range(ax: Any, *series: np.ndarray | None) -> None:
+    """Keep rounding noise (a curve flat to ~1e-7) from filling a panel."""
+    values = np.concatenate([np.ravel(s) for s in series if s is not None])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return
+    lo, hi = float(values.min()), float(values.max())
+    if hi - lo < 1e-3:
+        mid = 0.5 * (lo + hi)
+        ax.set_ylim(mid - 0.05, mid + 0.05)
+
+
+def _name(result: Result) -> str:
+    return f" — {result.name}" if result.name else ""
+
+
+def chained_errors(result: Result) -> Figure:
+    """Chained-form tracking errors ``x_i − x_di`` against time (eq. 4.10).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Six panels, one per chained coordinate.
+
+    Examples
+    --------
+    >>> import auv, auv.plot
+    >>> fig = auv.plot.chained_errors(auv.simulate(auv.Scenario.builtin("book-4.3")))
+    >>> len(fig.axes)
+    6
+    """
+    return _grid(result.t, result.x_error, [f"{c} error" for c in CHAINED],
+                 "Chained-form errors" + _name(result))  # fmt: skip
+
+
+def chained_inputs(result: Result) -> Figure:
+    """Chained inputs ``u1 … u4`` against time (eq. 3.25).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Four panels.
+    """
+    return _grid(result.t, result.u, INPUTS, "Chained inputs" + _name(result))
+
+
+def chained_states(result: Result) -> Figure:
+    """Actual and desired chained variables ``x`` and ``x_d`` (eq. 4.2).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Six panels, actual (solid) and desired (dashed, tracking runs only).
+    """
+    desired = result.x_ref if result.tracking else None
+    title = "Chained variables, actual vs desired" if result.tracking else "Chained variables"
+    return _grid(result.t, result.x, CHAINED, title + _name(result), desired)
+
+
+def chained_inputs_desired(result: Result) -> Figure:
+    """Actual and desired chained inputs ``u`` and ``u_d`` (eq. 4.3).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Four panels.
+    """
+    desired = result.u_ref if result.tracking else None
+    return _grid(result.t, result.u, INPUTS,
+                 "Chained inputs, actual vs desired" + _name(result), desired)  # fmt: skip
+
+
+def pose_errors(result: Result) -> Figure:
+    """Position errors ``x − x_d, y − y_d, z − z_d`` and attitude errors (angles wrapped).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Six panels: position (left column) and attitude (right column).
+    """
+    order = [0, 3, 1, 4, 2, 5]
+    labels = [f"{POSE[i]} error" for i in order]
+    return _grid(result.t, result.q_error[:, order], labels,
+                 "Position and attitude errors" + _name(result))  # fmt: skip
+
+
+def position(result: Result) -> Figure:
+    """Actual and desired position ``x, y, z``.
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Three panels.
+    """
+    desired = result.q_ref[:, :3] if result.tracking else None
+    return _grid(result.t, result.q[:, :3], POSE[:3],
+                 "Position, actual vs desired" + _name(result), desired, ncols=1)  # fmt: skip
+
+
+def attitude(result: Result) -> Figure:
+    """Actual and desired attitude ``ψ, θ, φ``.
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Three panels (yaw, pitch, roll).
+    """
+    order = [5, 4, 3]
+    desired = result.q_ref[:, order] if result.tracking else None
+    return _grid(result.t, result.q[:, order], [POSE[i] for i in order],
+                 "Attitude, actual vs desired" + _name(result), desired, ncols=1)  # fmt: skip
+
+
+def body_inputs(result: Result) -> Figure:
+    """Body inputs ``v1 … v4`` = surge speed and roll, pitch, yaw rates (eq. 3.25 inverted).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Four panels, with the reference inputs ``v_d`` (eq. 4.5) dashed for tracking runs.
+    """
+    desired = result.v_ref if result.tracking else None
+    return _grid(result.t, result.v, BODY, "Body inputs" + _name(result), desired)
+
+
+def path_3d(result: Result) -> Figure:
+    """The vehicle's 3-D path and the reference path (z down, as in North-East-Down).
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        One 3-D axes.
+    """
+    plt = _pyplot()
+    fig = plt.figure(figsize=(7.0, 6.0))
+    ax = fig.add_subplot(projection="3d")
+    q = result.q
+    ax.plot(q[:, 0], q[:, 1], q[:, 2], color="C0", lw=1.6, label="actual")
+    ax.scatter(*q[0, :3], color="C0", marker="o", label="start")
+    if result.tracking:
+        r = result.q_ref
+        ax.plot(r[:, 0], r[:, 1], r[:, 2], color="C3", lw=1.2, ls="--", label="reference")
+    else:
+        ax.scatter(0.0, 0.0, 0.0, color="C3", marker="x", s=60, label="target (origin)")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m, down)")
+    ax.invert_zaxis()
+    ax.legend(loc="upper left", fontsize="small")
+    ax.set_title("Path" + _name(result))
+    fig.tight_layout()
+    return fig
+
+
+FIGURES = {
+    "chained_errors": chained_errors,
+    "chained_inputs": chained_inputs,
+    "chained_states": chained_states,
+    "chained_inputs_desired": chained_inputs_desired,
+    "pose_errors": pose_errors,
+    "position": position,
+    "attitude": attitude,
+    "body_inputs": body_inputs,
+    "path_3d": path_3d,
+}
+
+
+def figures(result: Result, names: Sequence[str] | None = None) -> dict[str, Figure]:
+    """Several figures of one run at once.
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate`.
+    names : sequence of str, optional
+        Keys of :data:`FIGURES` (default: all).
+
+    Returns
+    -------
+    figures : dict of str to matplotlib.figure.Figure
+        In the order of `names`.
+    """
+    chosen = list(FIGURES) if names is None else list(names)
+    return {n: FIGURES[n](result) for n in chosen}
