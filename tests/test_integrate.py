@@ -231,3 +231,57 @@ def test_empty_state_and_large_state() -> None:
     a = -np.linspace(0.1, 2.0, n)
     ours, theirs = both(lambda t, y: a * y, (0.0, 3.0), np.ones(n))
     same_steps(ours, theirs)
+
+
+# ---------------------------------------------------------------------------------------------
+# no input panics, crashes or hangs
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from hypothesis.extra import numpy as hnp  # noqa: E402
+
+ALLOWED = (auv.AuvError, ValueError, TypeError)
+floats_any = st.floats(allow_nan=True, allow_infinity=True)
+arrays_any = hnp.arrays(
+    dtype=st.sampled_from([np.float64, np.float32, np.int64, np.bool_, np.complex128]),
+    shape=hnp.array_shapes(min_dims=0, max_dims=3, max_side=4),
+    elements=None,
+)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    y0=arrays_any,
+    t0=floats_any,
+    tf=floats_any,
+    rtol=floats_any,
+    atol=st.one_of(floats_any, arrays_any),
+    first_step=st.one_of(st.none(), floats_any),
+    max_step=floats_any,
+)
+def test_integrate_never_panics(
+    y0: Any, t0: float, tf: float, rtol: float, atol: Any, first_step: Any, max_step: float
+) -> None:
+    try:
+        r = auv.integrate(
+            lambda t, y: -y,
+            (t0, tf),
+            y0,
+            rtol=rtol,
+            atol=atol,
+            first_step=first_step,
+            max_step=max_step,
+        )
+    except ALLOWED:
+        return
+    assert r.status in (-1, 0, 1)
+    assert np.isfinite(r.y).all()
+
+
+@settings(max_examples=40, deadline=None)
+@given(out=st.one_of(arrays_any, st.none(), st.text(max_size=3), floats_any))
+def test_integrate_survives_any_return_value_of_fun(out: Any) -> None:
+    try:
+        auv.integrate(lambda t, y: out, (0.0, 1.0), [1.0, 2.0])
+    except ALLOWED:
+        pass

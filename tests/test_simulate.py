@@ -369,3 +369,54 @@ def test_simulate_many_on_a_dask_local_cluster() -> None:
         np.testing.assert_array_equal(a.q, b.q)
     assert isinstance(out[3], auv.SingularityError)
     assert out[3].kind == "zeta1_zero" and not out[3].result.success
+
+
+# ---------------------------------------------------------------------------------------------
+# no input panics, crashes or hangs
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+ALLOWED = (auv.AuvError, ValueError, TypeError)
+any_float = st.floats(allow_nan=True, allow_infinity=True)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    rtol=st.one_of(st.none(), any_float),
+    atol=st.one_of(st.none(), any_float),
+    t_eval=st.one_of(st.none(), st.lists(any_float, max_size=4)),
+)
+def test_simulate_overrides_never_panic(rtol: Any, atol: Any, t_eval: Any) -> None:
+    s = auv.Scenario.builtin("book-4.3")
+    try:
+        r = auv.simulate(s, rtol=rtol, atol=atol, t_eval=t_eval)
+    except ALLOWED:
+        return
+    assert np.isfinite(r.q).all()
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    value=st.one_of(
+        any_float,
+        st.integers(min_value=-(2**70), max_value=2**70),
+        st.text(max_size=4),
+        st.lists(any_float, max_size=7),
+        st.none(),
+        st.booleans(),
+    ),
+    table=st.sampled_from(["controller", "reference", "initial", "time", "solver"]),
+    key=st.sampled_from(["poles", "amplitude", "chained", "end", "rtol", "kind", "q", "x"]),
+)
+def test_any_scenario_dict_value_is_validated(value: Any, table: str, key: str) -> None:
+    d = auv.Scenario.builtin("book-4.3").to_dict()
+    d[table][key] = value
+    try:
+        s = auv.Scenario.from_dict(d)
+    except ALLOWED:
+        return
+    try:
+        auv.simulate(s, t_eval=[0.0, 0.5])
+    except ALLOWED:
+        pass
