@@ -10,15 +10,15 @@ use std::sync::Mutex;
 use auv_core::Error;
 use auv_core::integrate::Status;
 use auv_core::reference::{FlatOutputs, FlatTrajectory, ReferencePoint};
-use auv_core::scenario::{RunOverrides, ScenarioSample};
+use auv_core::scenario::{MAX_COMPENSATOR, RunOverrides, ScenarioSample};
 use auv_core::simulate::RunSummary;
 use nalgebra::{Vector4, Vector6};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{rows_to_numpy, vector, vector_of_len};
+use crate::convert::{vector, vector_of_len};
 use crate::errors::to_pyerr;
 use crate::scenario::Scenario;
 
@@ -256,6 +256,9 @@ fn zero_reference(t: f64) -> ReferencePoint {
     }
 }
 
+// `build_result` stores every row in a `[f64; 6]`.
+const _: () = assert!(MAX_COMPENSATOR <= 6);
+
 fn build_result(
     py: Python<'_>,
     name: &str,
@@ -271,9 +274,15 @@ fn build_result(
             ..*s
         })
         .collect();
-    let col = |f: &dyn Fn(&ScenarioSample) -> Vec<f64>, n: usize| -> PyResult<Py<PyAny>> {
-        let rows: Vec<Vec<f64>> = filled.iter().map(f).collect();
-        Ok(rows_to_numpy(py, &rows, n)?.unbind())
+    let col = |f: &dyn Fn(&ScenarioSample) -> [f64; 6], n: usize| -> PyResult<Py<PyAny>> {
+        let mut flat = Vec::with_capacity(filled.len() * n);
+        for s in &filled {
+            flat.extend_from_slice(&f(s)[..n]);
+        }
+        Ok(PyArray1::from_vec(py, flat)
+            .reshape([filled.len(), n])?
+            .into_any()
+            .unbind())
     };
     let reference = |s: &ScenarioSample| s.reference.unwrap_or_else(|| zero_reference(s.t));
     let status = match summary.status {
@@ -282,8 +291,8 @@ fn build_result(
         Status::TerminalEvent => 1,
     };
     let t: Vec<f64> = filled.iter().map(|s| s.t).collect();
-    let v6 = |v: Vector6<f64>| v.as_slice().to_vec();
-    let v4 = |v: Vector4<f64>| v.as_slice().to_vec();
+    let v6 = |v: Vector6<f64>| -> [f64; 6] { v.into() };
+    let v4 = |v: Vector4<f64>| -> [f64; 6] { [v[0], v[1], v[2], v[3], 0.0, 0.0] };
     Ok(SimResult {
         name: name.to_owned(),
         t: PyArray1::from_vec(py, t).into_any().unbind(),
@@ -292,7 +301,13 @@ fn build_result(
         x: col(&|s| v6(s.x), 6)?,
         u: col(&|s| v4(s.u), 4)?,
         zeta: col(
-            &|s| s.zeta.as_slice()[..compensator_dim].to_vec(),
+            &|s| {
+                let mut a = [0.0; 6];
+                for (d, z) in a.iter_mut().zip(s.zeta.iter()) {
+                    *d = *z;
+                }
+                a
+            },
             compensator_dim,
         )?,
         q_ref: col(&|s| v6(reference(s).q), 6)?,
