@@ -94,7 +94,7 @@ def integrate(
     Differences from scipy: ``y`` is transposed (see above); a right-hand side returning NaN or
     infinity ends the integration with ``status = -1`` (scipy retries a smaller step); a
     failed step does not raise, it returns ``success = False`` with the steps done so far, as
-    scipy.
+    scipy; without events, ``t_events`` and ``y_events`` are empty lists (scipy: None).
 
     Examples
     --------
