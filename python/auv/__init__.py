@@ -18,7 +18,7 @@ reference
 controllers
     The controllers of §4.3-§4.5.
 plot
-    The book's figures (matplotlib, imported when used).
+    The book's figures (matplotlib is imported by the first plot, not by ``import auv``).
 
 Examples
 --------
@@ -28,7 +28,7 @@ Examples
 (3, 6)
 """
 
-from auv import controllers, errors, ivp, reference, simulation, transforms
+from auv import controllers, errors, ivp, plot, reference, simulation, transforms
 from auv._auv import __version__
 from auv.errors import (
     SINGULARITY_KINDS,
@@ -67,6 +67,7 @@ __all__ = [
     "integrate",
     "ivp",
     "make_scenario",
+    "plot",
     "reference",
     "scenarios",
     "simulate",
