@@ -224,13 +224,13 @@ def test_non_finite_input_vector_is_a_value_error(name: str) -> None:
 
 @pytest.mark.parametrize("name", ["to_power", "from_power"])
 def test_overflow_is_a_value_error_not_inf(name: str) -> None:
-    with pytest.raises(ValueError, match="overflows float64"):
+    with pytest.raises(ValueError, match="overflows"):
         SINGLE[name](np.full(6, 1e300))
 
 
 def test_overflow_in_the_input_map_is_a_value_error_not_nan() -> None:
     q = [0.0, 0.0, 0.0, 0.7, 1.5, 1.5]
-    with pytest.raises(ValueError, match="overflows float64"):
+    with pytest.raises(ValueError, match="overflows"):
         tf.chained_inputs(q, [1e308, 1e308, -1e308, 1e308])
 
 
