@@ -1,17 +1,19 @@
-//! Feedback controllers for the AUV kinematics (book ch. 4), each in its own file, behind the
-//! common [`Controller`] trait.
+//! Feedback controllers for the AUV (book ch. 4–5), each in its own file, behind the common
+//! [`Controller`] trait.
 //!
 //! Every controller computes the *chained* inputs `u`; the closed loop applies them to the
 //! nonlinear vehicle through the exact inverse input map `v = F(q)⁻¹u`
 //! ([`crate::transforms::body_inputs`]).
 
 mod approx_linearization;
+mod backstepping;
 mod dynamic_linearization;
 mod place;
 mod saturation;
 mod time_varying;
 
 pub use approx_linearization::{ApproxLinearization, ApproxLinearizationGains};
+pub use backstepping::Backstepping;
 pub use dynamic_linearization::{DynamicLinearization, PdGains};
 pub use place::{Pole, place_chained};
 pub use saturation::Saturation;

@@ -1,5 +1,6 @@
 //! A smooth saturation function for the time-varying stabilizer (book eq. 4.40).
 
+use crate::scalar::Real;
 use crate::{Error, Result};
 
 /// A smooth, odd, nondecreasing saturation `σ: ℝ → (−δ, δ)` that is the identity on `[−ε, ε]`
@@ -63,13 +64,23 @@ impl Saturation {
     /// σ(z).
     #[must_use]
     pub fn eval(&self, z: f64) -> f64 {
-        let a = z.abs();
-        if a <= self.epsilon {
+        self.eval_generic(z)
+    }
+
+    /// σ(z) over a generic scalar, so that derivatives of laws using σ are exact (dual
+    /// numbers): the branch is chosen on the real part.
+    #[must_use]
+    pub fn eval_generic<T: Real>(&self, z: T) -> T {
+        let zr = z.re();
+        if zr.abs() <= self.epsilon {
             return z;
         }
+        let sign = T::from(1.0_f64.copysign(zr));
+        let a = z * sign;
         let w = self.delta - self.epsilon;
         let s = (a - self.epsilon) / w;
-        let h = s / (1.0 + s * s * s * s).sqrt().sqrt();
-        (self.epsilon + w * h).copysign(z)
+        let s2 = s * s;
+        let h = s / (s2 * s2 + 1.0).sqrt().sqrt();
+        (h * w + self.epsilon) * sign
     }
 }

@@ -5,6 +5,7 @@ use nalgebra::{SVector, Vector4, Vector6};
 use super::Controller;
 use super::saturation::Saturation;
 use crate::reference::ReferencePoint;
+use crate::scalar::Real;
 use crate::transforms::power_form::to_power;
 use crate::{Error, Result};
 
@@ -90,9 +91,16 @@ impl TimeVaryingStabilizer {
         &self.params
     }
 
-    /// The power-form inputs `u` at time `t` and power-form state `p`.
+    /// The power-form inputs `u = H(p, t)` at time `t` and power-form state `p`.
     #[must_use]
     pub fn law(&self, t: f64, p: &Vector6<f64>) -> Vector4<f64> {
+        Vector4::from(self.law_generic(t, &p.data.0[0]))
+    }
+
+    /// [`law`](Self::law) over a generic scalar (time included), so that `∂H/∂p` and `∂H/∂t`
+    /// are exact with dual numbers (backstepping, eq. 5.31, needs both).
+    #[must_use]
+    pub fn law_generic<T: Real>(&self, t: T, p: &[T; 6]) -> [T; 4] {
         let TimeVaryingStabilizerParams {
             c1,
             c2,
@@ -106,12 +114,12 @@ impl TimeVaryingStabilizer {
             StabilizerForm::Printed => 1.0,
             StabilizerForm::Corrected => -1.0,
         };
-        Vector4::new(
-            -y1 + sat.eval(rho) * (c - s),
-            -y2 + sign * c1 * sat.eval(z1) * c,
-            -y3 + sign * c2 * sat.eval(z2) * c,
+        [
+            -y1 + sat.eval_generic(rho) * (c - s),
+            -y2 + sat.eval_generic(z1) * c * (sign * c1),
+            -y3 + sat.eval_generic(z2) * c * (sign * c2),
             -y4,
-        )
+        ]
     }
 }
 

@@ -1,4 +1,5 @@
-//! Driftless control-affine models q̇ = G(q)v and their Pfaffian constraints (book ch. 2–3).
+//! Driftless control-affine models q̇ = G(q)v and their Pfaffian constraints (book ch. 2–3),
+//! and the reduced dynamic model of chapter 5.
 //!
 //! One vehicle per file; the common interface is [`DriftlessSystem`] (input vector fields
 //! written once over a generic scalar, so they can be differentiated exactly) and
@@ -6,6 +7,7 @@
 
 mod auv_kinematic;
 mod car;
+mod reduced_dynamics;
 mod system;
 mod unicycle;
 
@@ -13,5 +15,6 @@ pub(crate) use system::{check_finite, check_result};
 
 pub use auv_kinematic::AuvKinematic;
 pub use car::Car;
+pub use reduced_dynamics::ReducedDynamics;
 pub use system::{DriftlessSystem, Pfaffian};
 pub use unicycle::Unicycle;
