@@ -7,7 +7,9 @@
 
 mod auv_kinematic;
 mod car;
+mod marine_craft;
 mod reduced_dynamics;
+mod remus100;
 mod system;
 mod unicycle;
 
@@ -15,6 +17,8 @@ pub(crate) use system::{check_finite, check_result};
 
 pub use auv_kinematic::AuvKinematic;
 pub use car::Car;
+pub use marine_craft::{MarineCraft, MarineCraftParams, TorpedoHydrodynamics};
 pub use reduced_dynamics::ReducedDynamics;
+pub use remus100::{REMUS100_TOML, Remus100Set, remus100};
 pub use system::{DriftlessSystem, Pfaffian};
 pub use unicycle::Unicycle;
