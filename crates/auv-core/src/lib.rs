@@ -36,6 +36,8 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod models;
+#[cfg(feature = "mcap")]
+pub mod record;
 pub mod reference;
 pub mod scalar;
 pub mod scenario;

@@ -1,0 +1,27 @@
+//! Errors of the recorder.
+
+use std::path::PathBuf;
+
+/// A recording could not be written.
+///
+/// # How to fix
+/// Check that the output path is a writable file in an existing directory (not a directory
+/// itself) and that the disk is not full.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// The output file could not be created or written.
+    #[error("cannot write `{}`: {source}", .path.display())]
+    Io {
+        /// The output file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The MCAP writer failed (most often an I/O error underneath).
+    #[error("cannot write the MCAP recording: {0}")]
+    Mcap(#[from] mcap::McapError),
+    /// A message could not be encoded as JSON.
+    #[error("cannot encode a message as JSON: {0}")]
+    Json(#[from] serde_json::Error),
+}

@@ -1,0 +1,590 @@
+//! The streaming recorder: one MCAP file per run.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Attachment, Compression, WriteOptions, Writer};
+use serde::Serialize;
+
+use super::error::RecordError;
+use super::messages::{self, FrameTransform, Log, Pose, PoseInFrame, PosesInFrame, State, Time};
+use super::path::DecimatedPath;
+use super::schemas::{self, MESSAGE_ENCODING, SchemaDef};
+use super::{Level, Outcome, RecordSettings, RecordSummary, frames, topics};
+use crate::Error;
+use crate::scenario::{Scenario, ScenarioSample};
+
+/// Channel ids, in the order the channels are added.
+#[derive(Debug, Clone, Copy)]
+struct Channels {
+    tf: u16,
+    pose: u16,
+    path: u16,
+    reference_path: u16,
+    events: u16,
+    state: u16,
+}
+
+/// The writer with its scratch buffer and counters.
+struct Sink<W: Write + Seek> {
+    writer: Writer<W>,
+    buf: Vec<u8>,
+    sequence: u32,
+    messages: u64,
+    file: Option<PathBuf>,
+}
+
+impl<W: Write + Seek> Sink<W> {
+    fn error(&self, e: mcap::McapError) -> RecordError {
+        match (e, &self.file) {
+            (mcap::McapError::Io(source), Some(path)) => RecordError::Io {
+                path: path.clone(),
+                source,
+            },
+            (e, _) => RecordError::Mcap(e),
+        }
+    }
+
+    fn write(&mut self, channel_id: u16, ns: u64, msg: &impl Serialize) -> Result<(), RecordError> {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, msg)?;
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = MessageHeader {
+            channel_id,
+            sequence: self.sequence,
+            log_time: ns,
+            publish_time: ns,
+        };
+        self.writer
+            .write_to_known_channel(&header, &self.buf)
+            .map_err(|e| self.error(e))?;
+        self.messages += 1;
+        Ok(())
+    }
+}
+
+/// Records a scenario run to an MCAP file that opens in Foxglove, one sample at a time
+/// (memory stays flat however long the run).
+///
+/// Log and publish times are simulation time in nanoseconds (`t = 0` is time 0; a scenario
+/// starting before 0 is shifted so that its start is time 0). See the [module
+/// documentation](super) for the channels.
+///
+/// Call [`finish`](Self::finish) on every exit path: it writes the run's end event and the
+/// summary section. A recorder dropped without `finish` (a panic) still finalizes the file
+/// through the MCAP writer's `Drop`, without the end event.
+///
+/// # Example
+/// ```
+/// use auv_core::record::{Outcome, RecordSettings, Recorder};
+/// use auv_core::scenario::Scenario;
+///
+/// let scenario = Scenario::builtin("book-4.3")?;
+/// let mut out = std::io::Cursor::new(Vec::new());
+/// let mut recorder = Recorder::new(&mut out, &scenario, RecordSettings::default())?;
+/// let mut failed = None;
+/// let result = scenario.run_streaming(|s| {
+///     if failed.is_none() {
+///         failed = recorder.sample(s).err();
+///     }
+/// });
+/// assert!(failed.is_none());
+/// let summary = recorder.finish(&Outcome::of_streaming(&result))?;
+/// assert_eq!(summary.samples, 1001);
+/// assert!(out.get_ref().starts_with(mcap::MAGIC));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct Recorder<W: Write + Seek = BufWriter<File>> {
+    sink: Sink<W>,
+    channels: Channels,
+    settings: RecordSettings,
+    compensator_dim: usize,
+    origin: f64,
+    start: f64,
+    path: DecimatedPath,
+    reference_path: DecimatedPath,
+    scratch: Vec<Pose>,
+    last_path_t: Option<f64>,
+    since_path: usize,
+    last: Option<ScenarioSample>,
+    last_ns: u64,
+    samples: usize,
+}
+
+impl Recorder<BufWriter<File>> {
+    /// Creates the file at `path` and writes the file header, the schemas and channels, the
+    /// scenario metadata and attachment, and the static `enu → ned` transform.
+    ///
+    /// # Errors
+    /// [`RecordError::Io`] naming the path when the file cannot be created (a missing
+    /// directory, a directory given as the path, no permission).
+    pub fn create(
+        path: impl AsRef<Path>,
+        scenario: &Scenario,
+        settings: RecordSettings,
+    ) -> Result<Self, RecordError> {
+        let path = path.as_ref();
+        let io = |source| RecordError::Io {
+            path: path.to_owned(),
+            source,
+        };
+        if path.is_dir() {
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "is a directory",
+            )));
+        }
+        let file = File::create(path).map_err(io)?;
+        Self::with_file(
+            BufWriter::with_capacity(1 << 16, file),
+            Some(path),
+            scenario,
+            settings,
+        )
+    }
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// A recorder writing to `writer` (a file, or a `Cursor<Vec<u8>>` for bytes in memory);
+    /// see [`create`](Recorder::create).
+    ///
+    /// # Errors
+    /// [`RecordError`] when the writer fails.
+    pub fn new(
+        writer: W,
+        scenario: &Scenario,
+        settings: RecordSettings,
+    ) -> Result<Self, RecordError> {
+        Self::with_file(writer, None, scenario, settings)
+    }
+
+    fn with_file(
+        writer: W,
+        file: Option<&Path>,
+        scenario: &Scenario,
+        settings: RecordSettings,
+    ) -> Result<Self, RecordError> {
+        let options = WriteOptions::new()
+            .compression(Some(Compression::Zstd))
+            .compression_level(settings.compression_level)
+            .library(format!(
+                "auv-core/{} ({})",
+                env!("CARGO_PKG_VERSION"),
+                mcap::LIBRARY_IDENTIFIER
+            ));
+        let mut sink = Sink {
+            writer: Writer::with_options(writer, options).map_err(RecordError::Mcap)?,
+            buf: Vec::with_capacity(2048),
+            sequence: 0,
+            messages: 0,
+            file: file.map(Path::to_owned),
+        };
+        let channels = add_channels(&mut sink)?;
+        let spec = scenario.spec();
+        let origin = spec.time.start.min(0.0);
+        let max = settings.path_max_poses;
+        let mut recorder = Self {
+            sink,
+            channels,
+            compensator_dim: scenario.compensator_dim(),
+            origin,
+            start: spec.time.start,
+            path: DecimatedPath::new(max),
+            reference_path: DecimatedPath::new(max),
+            scratch: Vec::new(),
+            last_path_t: None,
+            since_path: 0,
+            last: None,
+            last_ns: 0,
+            samples: 0,
+            settings,
+        };
+        let start = recorder.ns(spec.time.start);
+        recorder.last_ns = start;
+        recorder.write_scenario(scenario, start)?;
+        let ned_in_enu = FrameTransform {
+            timestamp: Time::from_ns(start),
+            parent_frame_id: frames::ENU,
+            child_frame_id: frames::NED,
+            translation: messages::Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            },
+            // A rotation by π about (1, 1, 0)/√2 swaps x and y and flips z: NED → ENU.
+            rotation: messages::Quaternion {
+                x: std::f64::consts::FRAC_1_SQRT_2,
+                y: std::f64::consts::FRAC_1_SQRT_2,
+                z: 0.0,
+                w: 0.0,
+            },
+        };
+        recorder.sink.write(channels.tf, start, &ned_in_enu)?;
+        Ok(recorder)
+    }
+
+    /// Log time of simulation time `t` (ns; monotone even when two times round alike).
+    fn ns(&self, t: f64) -> u64 {
+        let ns = ((t - self.origin) * 1e9).round();
+        // Saturating float-to-int conversion: negative or NaN → 0, huge → u64::MAX.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let ns = ns as u64;
+        ns.max(self.last_ns)
+    }
+
+    fn write_scenario(&mut self, scenario: &Scenario, start: u64) -> Result<(), RecordError> {
+        let spec = scenario.spec();
+        let toml = scenario.to_toml();
+        let mut m = BTreeMap::new();
+        m.insert("name".to_owned(), spec.name.clone());
+        m.insert("description".to_owned(), spec.description.clone());
+        m.insert("toml".to_owned(), toml.clone());
+        m.insert("json".to_owned(), serde_json::to_string(spec)?);
+        m.insert(
+            "auv_version".to_owned(),
+            env!("CARGO_PKG_VERSION").to_owned(),
+        );
+        m.insert(
+            "integrator".to_owned(),
+            "RK45 (Dormand-Prince 5(4), scipy semantics)".to_owned(),
+        );
+        m.insert("rtol".to_owned(), spec.solver.rtol.to_string());
+        m.insert("atol".to_owned(), spec.solver.atol.to_string());
+        let opt = |v: Option<f64>| v.map_or_else(|| "auto".to_owned(), |v| v.to_string());
+        m.insert("max_step".to_owned(), opt(spec.solver.max_step));
+        m.insert("first_step".to_owned(), opt(spec.solver.first_step));
+        m.insert(
+            "max_steps".to_owned(),
+            spec.solver
+                .max_steps
+                .map_or_else(|| "default".to_owned(), |n| n.to_string()),
+        );
+        m.insert(
+            "singularity_margin".to_owned(),
+            spec.solver.singularity_margin.to_string(),
+        );
+        m.insert("time_start".to_owned(), spec.time.start.to_string());
+        m.insert("time_end".to_owned(), spec.time.end.to_string());
+        m.insert("time_step".to_owned(), opt(spec.time.step));
+        m.insert(
+            "compensator_dim".to_owned(),
+            self.compensator_dim.to_string(),
+        );
+        m.insert(
+            "log_time".to_owned(),
+            format!("simulation time in ns; log time 0 is t = {}", self.origin),
+        );
+        m.insert(
+            "world_frame".to_owned(),
+            "ned: x north, y east, z down (book 3.1.1); enu is its z-up parent".to_owned(),
+        );
+        for (k, v) in &self.settings.metadata {
+            m.insert(k.clone(), v.clone());
+        }
+        let metadata = Metadata {
+            name: super::METADATA_SCENARIO.to_owned(),
+            metadata: m,
+        };
+        self.sink
+            .writer
+            .write_metadata(&metadata)
+            .map_err(|e| self.sink.error(e))?;
+        let attachment = Attachment {
+            log_time: start,
+            create_time: start,
+            name: super::ATTACHMENT_SCENARIO.to_owned(),
+            media_type: "application/toml".to_owned(),
+            data: std::borrow::Cow::Owned(toml.into_bytes()),
+        };
+        self.sink
+            .writer
+            .attach(&attachment)
+            .map_err(|e| self.sink.error(e))
+    }
+
+    /// Records one sample: `/tf` (vehicle, and reference when tracking), `/auv/pose`,
+    /// `/auv/state`, and now and then `/auv/path` and `/auv/reference_path`.
+    ///
+    /// # Errors
+    /// [`RecordError`] when writing fails; the recorder should then be dropped (the file is
+    /// finalized as far as possible).
+    pub fn sample(&mut self, s: &ScenarioSample) -> Result<(), RecordError> {
+        let ns = self.ns(s.t);
+        self.last_ns = ns;
+        let timestamp = Time::from_ns(ns);
+        let ch = self.channels;
+        let pose = Pose::of_configuration(&s.q);
+        self.sink.write(
+            ch.tf,
+            ns,
+            &FrameTransform {
+                timestamp,
+                parent_frame_id: frames::NED,
+                child_frame_id: frames::VEHICLE,
+                translation: pose.position,
+                rotation: pose.orientation,
+            },
+        )?;
+        if let Some(r) = &s.reference {
+            let rp = Pose::of_configuration(&r.q);
+            self.sink.write(
+                ch.tf,
+                ns,
+                &FrameTransform {
+                    timestamp,
+                    parent_frame_id: frames::NED,
+                    child_frame_id: frames::REFERENCE,
+                    translation: rp.position,
+                    rotation: rp.orientation,
+                },
+            )?;
+            self.reference_path.push(rp);
+        }
+        self.sink.write(
+            ch.pose,
+            ns,
+            &PoseInFrame {
+                timestamp,
+                frame_id: frames::NED,
+                pose,
+            },
+        )?;
+        let zeta = &s.zeta.as_slice()[..self.compensator_dim.min(s.zeta.len())];
+        self.sink
+            .write(ch.state, ns, &State::new(timestamp, s, zeta))?;
+        self.path.push(pose);
+        self.samples += 1;
+        self.since_path += 1;
+        self.last = Some(*s);
+        let due = self.last_path_t.is_none_or(|t0| {
+            s.t - t0 >= self.settings.path_period
+                && self.since_path * 4 >= self.path.len().max(self.reference_path.len())
+        });
+        if due {
+            self.publish_paths(ns)?;
+            self.last_path_t = Some(s.t);
+        }
+        Ok(())
+    }
+
+    fn publish_paths(&mut self, ns: u64) -> Result<(), RecordError> {
+        let timestamp = Time::from_ns(ns);
+        for (path, channel) in [
+            (&self.path, self.channels.path),
+            (&self.reference_path, self.channels.reference_path),
+        ] {
+            if path.is_empty() {
+                continue;
+            }
+            path.snapshot(&mut self.scratch);
+            self.sink.write(
+                channel,
+                ns,
+                &PosesInFrame {
+                    timestamp,
+                    frame_id: frames::NED,
+                    poses: &self.scratch,
+                },
+            )?;
+        }
+        self.since_path = 0;
+        Ok(())
+    }
+
+    /// Records a message on `/auv/events` at the time of the latest sample.
+    ///
+    /// # Errors
+    /// [`RecordError`] when writing fails.
+    pub fn event(&mut self, level: Level, message: &str) -> Result<(), RecordError> {
+        let ns = self.last_ns;
+        self.sink.write(
+            self.channels.events,
+            ns,
+            &Log {
+                timestamp: Time::from_ns(ns),
+                level: level as u8,
+                message,
+                name: "auv",
+                file: "",
+                line: 0,
+            },
+        )
+    }
+
+    /// Number of samples recorded so far.
+    #[must_use]
+    pub const fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// The latest sample recorded.
+    #[must_use]
+    pub const fn last_sample(&self) -> Option<&ScenarioSample> {
+        self.last.as_ref()
+    }
+
+    /// Ends the recording: the last path messages, an event saying how the run ended, a
+    /// `result` metadata record, then the MCAP summary section (indexes, statistics, CRCs).
+    ///
+    /// # Errors
+    /// [`RecordError`] when writing fails.
+    pub fn finish(self, outcome: &Outcome<'_>) -> Result<RecordSummary, RecordError> {
+        self.finish_into_inner(outcome).map(|(s, _)| s)
+    }
+
+    /// As [`finish`](Self::finish), and hands back the underlying writer (flushed).
+    ///
+    /// # Errors
+    /// [`RecordError`] when writing fails.
+    pub fn finish_into_inner(
+        mut self,
+        outcome: &Outcome<'_>,
+    ) -> Result<(RecordSummary, W), RecordError> {
+        if self.since_path > 0 {
+            self.publish_paths(self.last_ns)?;
+        }
+        let mut t = self.last.map_or(self.start, |s| s.t);
+        if let Outcome::Failed { error, .. } = outcome
+            && let Some(te) = failure_time(error)
+            && te > t
+        {
+            // The event happens at the failure, after the last output time.
+            t = te;
+            self.last_ns = self.ns(te);
+        }
+        let (level, message) = end_event(outcome, t, self.samples);
+        self.event(level, &message)?;
+        let result = self.result_metadata(outcome, t, &message);
+        self.sink
+            .writer
+            .write_metadata(&result)
+            .map_err(|e| self.sink.error(e))?;
+        self.sink.writer.finish().map_err(|e| self.sink.error(e))?;
+        let summary = RecordSummary {
+            samples: self.samples,
+            messages: self.sink.messages,
+            last: self.last,
+            end_message: message,
+        };
+        let file = self.sink.file.clone();
+        let mut inner = self.sink.writer.into_inner();
+        inner.flush().map_err(|source| match file {
+            Some(path) => RecordError::Io { path, source },
+            None => RecordError::Mcap(mcap::McapError::Io(source)),
+        })?;
+        Ok((summary, inner))
+    }
+
+    fn result_metadata(&self, outcome: &Outcome<'_>, t: f64, message: &str) -> Metadata {
+        let mut m = BTreeMap::new();
+        let status = match outcome {
+            Outcome::Completed { .. } => "completed",
+            Outcome::Failed { .. } => "failed",
+            Outcome::Interrupted => "interrupted",
+        };
+        m.insert("status".to_owned(), status.to_owned());
+        m.insert("message".to_owned(), message.to_owned());
+        m.insert("t_end".to_owned(), t.to_string());
+        m.insert("samples".to_owned(), self.samples.to_string());
+        m.insert("messages".to_owned(), self.sink.messages.to_string());
+        if let Some(stats) = outcome.stats() {
+            m.insert("nfev".to_owned(), stats.nfev.to_string());
+            m.insert("naccept".to_owned(), stats.naccept.to_string());
+            m.insert("nreject".to_owned(), stats.nreject.to_string());
+        }
+        if let Outcome::Failed { error, .. } = outcome {
+            m.insert("error".to_owned(), error.to_string());
+            m.insert("error_kind".to_owned(), error_kind(error).to_owned());
+        }
+        if let Some(s) = &self.last {
+            let e = messages::errors(s);
+            if let Ok(json) = serde_json::to_string(&e) {
+                m.insert("final_error".to_owned(), json);
+            }
+            m.insert("final_position_error".to_owned(), e.position.to_string());
+            m.insert("final_chained_error".to_owned(), e.chained_norm.to_string());
+        }
+        Metadata {
+            name: super::METADATA_RESULT.to_owned(),
+            metadata: m,
+        }
+    }
+}
+
+/// The time of a failure, when the error knows it.
+#[must_use]
+pub fn failure_time(error: &Error) -> Option<f64> {
+    use crate::integrate::IntegrationError as E;
+    match error {
+        Error::Singularity(e) => e.t,
+        Error::Integration(
+            E::StepSizeTooSmall { t, .. }
+            | E::NonFinite { t, .. }
+            | E::MaxSteps { t, .. }
+            | E::Rhs { t, .. },
+        ) => Some(*t),
+        _ => None,
+    }
+}
+
+/// A stable snake_case name of an error's kind (the singularity's own name for singularities).
+#[must_use]
+pub(crate) fn error_kind(error: &Error) -> &'static str {
+    match error {
+        Error::Singularity(e) => e.kind.name(),
+        Error::Domain(_) => "domain",
+        Error::Integration(_) => "integration",
+        Error::Scenario(_) => "scenario",
+        Error::InvalidParameter { .. } => "invalid_parameter",
+    }
+}
+
+fn end_event(outcome: &Outcome<'_>, t: f64, samples: usize) -> (Level, String) {
+    match outcome {
+        Outcome::Completed { stats } => (
+            Level::Info,
+            format!(
+                "run completed at t = {t}: {samples} samples, nfev = {}",
+                stats.nfev
+            ),
+        ),
+        Outcome::Failed { error, .. } => {
+            let what = match error {
+                Error::Singularity(e) => format!("singularity `{}`", e.kind.name()),
+                Error::Integration(_) => "integration failure".to_owned(),
+                other => format!("`{}` error", error_kind(other)),
+            };
+            (
+                Level::Error,
+                format!("run ended early at t = {t} ({samples} samples): {what}: {error}"),
+            )
+        }
+        Outcome::Interrupted => (
+            Level::Warning,
+            format!("run interrupted at t = {t} ({samples} samples recorded)"),
+        ),
+    }
+}
+
+fn add_channels<W: Write + Seek>(sink: &mut Sink<W>) -> Result<Channels, RecordError> {
+    let mut add = |schema: SchemaDef, topic: &str| -> Result<u16, RecordError> {
+        let id = sink
+            .writer
+            .add_schema(schema.name, schema.encoding, schema.data.as_bytes())
+            .map_err(|e| sink.error(e))?;
+        sink.writer
+            .add_channel(id, topic, MESSAGE_ENCODING, &BTreeMap::new())
+            .map_err(|e| sink.error(e))
+    };
+    Ok(Channels {
+        tf: add(schemas::FRAME_TRANSFORM, topics::TF)?,
+        pose: add(schemas::POSE_IN_FRAME, topics::POSE)?,
+        path: add(schemas::POSES_IN_FRAME, topics::PATH)?,
+        reference_path: add(schemas::POSES_IN_FRAME, topics::REFERENCE_PATH)?,
+        events: add(schemas::LOG, topics::EVENTS)?,
+        state: add(schemas::STATE, topics::STATE)?,
+    })
+}

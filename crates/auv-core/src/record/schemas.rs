@@ -1,0 +1,58 @@
+//! The message schemas: Foxglove's well-known schemas (JSON encoding, jsonschema) and the
+//! recorder's own `auv.State`.
+//!
+//! The Foxglove schemas are those of the Foxglove SDK (`schemas/jsonschema/*.json`), without
+//! the optional provenance fields (`message_id`, `lineage`) this recorder never writes.
+
+/// A schema: its name, its encoding and its text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SchemaDef {
+    /// The schema name, e.g. `"foxglove.FrameTransform"` (Foxglove recognizes panels by it).
+    pub name: &'static str,
+    /// The schema encoding: always `"jsonschema"`.
+    pub encoding: &'static str,
+    /// The JSON schema text.
+    pub data: &'static str,
+}
+
+/// The encoding of every schema.
+pub const SCHEMA_ENCODING: &str = "jsonschema";
+/// The encoding of every message.
+pub const MESSAGE_ENCODING: &str = "json";
+
+/// `foxglove.FrameTransform`: a child frame's pose in its parent frame.
+pub const FRAME_TRANSFORM: SchemaDef = SchemaDef {
+    name: "foxglove.FrameTransform",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/FrameTransform.json"),
+};
+
+/// `foxglove.PoseInFrame`: a timestamped pose.
+pub const POSE_IN_FRAME: SchemaDef = SchemaDef {
+    name: "foxglove.PoseInFrame",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/PoseInFrame.json"),
+};
+
+/// `foxglove.PosesInFrame`: a timestamped array of poses (a path).
+pub const POSES_IN_FRAME: SchemaDef = SchemaDef {
+    name: "foxglove.PosesInFrame",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/PosesInFrame.json"),
+};
+
+/// `foxglove.Log`: a log message with a level.
+pub const LOG: SchemaDef = SchemaDef {
+    name: "foxglove.Log",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/Log.json"),
+};
+
+/// `auv.State`: the closed loop at one output time (configuration, inputs, chained
+/// coordinates, reference and errors), named for Foxglove Plot paths such as
+/// `/auv/state.error.y`.
+pub const STATE: SchemaDef = SchemaDef {
+    name: "auv.State",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/State.json"),
+};
