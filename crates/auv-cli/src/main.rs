@@ -1,19 +1,42 @@
-//! `auv`: the command-line front end of auv-core.
+//! `auv`: run AUV scenarios and record them to MCAP files that open in Foxglove.
+//!
+//! `main` only parses the arguments, runs the command and turns its result into the exit
+//! code; see [`ExitStatus`].
+
+mod args;
+mod commands;
+mod error;
+mod exit;
+mod overrides;
+mod printer;
+mod reader;
+mod settings;
+
+use std::process::ExitCode;
 
 use clap::Parser;
 
-/// Modeling, control design and simulation of autonomous underwater vehicles.
-///
-/// Scenario runs recorded to MCAP are added by the `run` command (issue #5); this release
-/// provides the library and the Python module.
-#[derive(Debug, Parser)]
-#[command(name = "auv", version, about, long_about)]
-struct Cli {}
+use crate::args::Cli;
+use crate::exit::ExitStatus;
 
-fn main() {
-    let _cli = Cli::parse();
-    println!(
-        "auv {}: no command given; see `auv --help`.",
-        env!("CARGO_PKG_VERSION")
-    );
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // --help and --version print and succeed; usage errors exit 2 (clap's own code).
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() {
+                ExitStatus::Error as u8
+            } else {
+                ExitStatus::Success as u8
+            });
+        }
+    };
+    match commands::run(cli) {
+        Ok(status) => status.into(),
+        Err(e) => {
+            error::report(&e);
+            ExitStatus::Error.into()
+        }
+    }
 }

@@ -1,0 +1,237 @@
+//! `auv run SCENARIO`: run a scenario and record it.
+//!
+//! The samples stream from the core to the recorder: memory stays flat however long the run.
+//! SIGINT/SIGTERM set a flag; the next sample sees it, finalizes the recording (its summary
+//! section is written, so the file is valid), prints the summary and exits with 130. The
+//! core's `run_streaming` cannot be stopped from its callback, so the process exits from
+//! there, after the file is closed.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use auv_core::Error;
+use auv_core::record::{Outcome, RecordSettings, RecordSummary, Recorder};
+use auv_core::scenario::ScenarioSample;
+
+use crate::args::RunArgs;
+use crate::error::{CliError, report};
+use crate::exit::ExitStatus;
+use crate::printer::Printer;
+use crate::settings::{RunSettings, Source};
+
+/// Samples between two progress-bar updates.
+const PROGRESS_EVERY: u64 = 64;
+
+/// Runs the scenario and records it.
+pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
+    let settings = RunSettings::resolve(args)?;
+    let printer = Printer::new(settings.quiet);
+    let scenario = &settings.scenario;
+    let mut record = RecordSettings::default();
+    record.metadata.insert(
+        "source".to_owned(),
+        match &settings.source {
+            Source::File(p) => p.display().to_string(),
+            Source::Builtin(n) => format!("built-in {n}"),
+        },
+    );
+    record
+        .metadata
+        .insert("overrides".to_owned(), settings.overrides.join(" "));
+    let recorder = Recorder::create(&settings.output, scenario, record)?;
+    let stop = install_signal_handler();
+
+    let time = scenario.spec().time;
+    let millis = |t: f64| ((t - time.start).max(0.0) * 1e3) as u64;
+    let bar = printer.progress(millis(time.end));
+    let wall = Instant::now();
+    let mut recorder = Some(recorder);
+    let mut write_error = None;
+    let mut count = 0u64;
+    let result = scenario.run_streaming(|s| {
+        if stop.load(Ordering::Relaxed) {
+            if let Some(bar) = &bar {
+                bar.finish_and_clear();
+            }
+            interrupted(recorder.take(), &settings, printer, wall);
+        }
+        let Some(rec) = recorder.as_mut() else {
+            return;
+        };
+        if write_error.is_some() {
+            return;
+        }
+        if let Err(e) = rec.sample(s) {
+            write_error = Some(e);
+            return;
+        }
+        count += 1;
+        if let Some(bar) = &bar
+            && count.is_multiple_of(PROGRESS_EVERY)
+        {
+            bar.set_position(millis(s.t));
+            bar.set_message(format!("{:.2} s", s.t));
+        }
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let Some(recorder) = recorder else {
+        return Err(CliError::new("internal error: the recorder was lost"));
+    };
+    if let Some(e) = write_error {
+        // Dropping the writer finalizes what it can.
+        drop(recorder);
+        return Err(e.into());
+    }
+    let summary = recorder.finish(&Outcome::of_streaming(&result))?;
+    match result {
+        Ok(run) => {
+            printer.summary(&summary_line(
+                &settings,
+                &summary,
+                &format!("completed at t = {}", fmt_t(run.t)),
+                Some(run.stats.nfev),
+                wall,
+            ));
+            Ok(ExitStatus::Success)
+        }
+        Err(failed) => {
+            let t = auv_core::record::failure_time(&failed.error)
+                .or(summary.last.as_ref().map(|s| s.t))
+                .unwrap_or(time.start);
+            printer.summary(&summary_line(
+                &settings,
+                &summary,
+                &format!("ended early at t = {}", fmt_t(t)),
+                Some(failed.partial.stats.nfev),
+                wall,
+            ));
+            match failed.error {
+                Error::Scenario(_) | Error::InvalidParameter { .. } => {
+                    Err(CliError::new(failed.error.to_string()))
+                }
+                error => {
+                    eprintln!(
+                        "auv: run ended early: {} (the recording `{}` holds the run up to it)",
+                        describe(&error),
+                        settings.output.display(),
+                    );
+                    Ok(ExitStatus::Failure)
+                }
+            }
+        }
+    }
+}
+
+/// The run's error, naming a singularity by its stable name.
+fn describe(error: &Error) -> String {
+    match error {
+        Error::Singularity(e) => format!("singularity `{}`: {e}", e.kind.name()),
+        Error::Integration(e) => format!("integration failure: {e}"),
+        other => other.to_string(),
+    }
+}
+
+/// Finalizes the recording after SIGINT/SIGTERM and exits with 130.
+fn interrupted(
+    recorder: Option<Recorder>,
+    settings: &RunSettings,
+    printer: Printer,
+    wall: Instant,
+) -> ! {
+    let Some(recorder) = recorder else {
+        std::process::exit(ExitStatus::Interrupted as i32);
+    };
+    match recorder.finish(&Outcome::Interrupted) {
+        Ok(summary) => {
+            let t = summary.last.as_ref().map_or(f64::NAN, |s| s.t);
+            printer.summary(&summary_line(
+                settings,
+                &summary,
+                &format!("interrupted at t = {}", fmt_t(t)),
+                None,
+                wall,
+            ));
+            eprintln!(
+                "auv: interrupted; the recording `{}` is complete up to t = {}",
+                settings.output.display(),
+                fmt_t(t)
+            );
+            std::process::exit(ExitStatus::Interrupted as i32);
+        }
+        Err(e) => {
+            report(&e.into());
+            std::process::exit(ExitStatus::Error as i32);
+        }
+    }
+}
+
+/// SIGINT, SIGTERM (and SIGHUP) set the returned flag; a second signal exits at once.
+fn install_signal_handler() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    let installed = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            eprintln!("auv: interrupted twice; exiting without finalizing the recording");
+            std::process::exit(ExitStatus::Interrupted as i32);
+        }
+    });
+    if let Err(e) = installed {
+        eprintln!("auv: warning: Ctrl-C will not finalize the recording: {e}");
+    }
+    stop
+}
+
+fn fmt_t(t: f64) -> String {
+    format!("{t:.6}")
+        .trim_end_matches('0')
+        .trim_end_matches('.')
+        .to_owned()
+        + " s"
+}
+
+fn final_errors(last: Option<&ScenarioSample>) -> String {
+    let Some(s) = last else {
+        return "no samples".to_owned();
+    };
+    match (s.q_error(), s.x_error()) {
+        (Some(eq), Some(ex)) => format!(
+            "|p - p_d| = {:.3e} m, |q - q_d| = {:.3e}, |x - x_d| = {:.3e}",
+            eq.fixed_rows::<3>(0).norm(),
+            eq.norm(),
+            ex.norm()
+        ),
+        _ => format!(
+            "|p| = {:.3e} m, |q| = {:.3e}, |x| = {:.3e} (target: the origin)",
+            s.q.fixed_rows::<3>(0).norm(),
+            s.q.norm(),
+            s.x.norm()
+        ),
+    }
+}
+
+fn summary_line(
+    settings: &RunSettings,
+    summary: &RecordSummary,
+    how: &str,
+    nfev: Option<usize>,
+    wall: Instant,
+) -> String {
+    let nfev = nfev.map_or_else(|| "nfev n/a".to_owned(), |n| format!("nfev {n}"));
+    format!(
+        "{}: {how}; final {}; {nfev}; {} samples, {} messages; {:.2} s wall -> {}\n",
+        settings.scenario.name(),
+        final_errors(summary.last.as_ref()),
+        summary.samples,
+        summary.messages,
+        wall.elapsed().as_secs_f64(),
+        display(&settings.output)
+    )
+}
+
+fn display(p: &Path) -> String {
+    p.display().to_string()
+}
