@@ -77,7 +77,7 @@ fn every_builtin_scenario_records_a_valid_file() {
         assert!(!rec.on("/auv/path").is_empty());
         assert_eq!(rec.on("/auv/reference_path").is_empty(), !tracking);
         for p in rec.on("/auv/path") {
-            assert!(p.json["poses"].as_array().unwrap().len() <= 1001);
+            assert!(p.json["poses"].as_array().unwrap().len() <= 501);
         }
         // The last path ends at the last pose.
         let last_path = rec.on("/auv/path").last().unwrap().json["poses"].clone();

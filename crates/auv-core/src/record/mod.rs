@@ -99,14 +99,19 @@ pub const METADATA_RESULT: &str = "result";
 /// Name of the attachment holding the scenario's TOML text.
 pub const ATTACHMENT_SCENARIO: &str = "scenario.toml";
 
+/// Poses a path message may carry per recorded sample, on average (per path): path messages
+/// wait until the samples since the last one have earned their length, so the paths cost
+/// O(1) per sample however long the run.
+pub const PATH_POSES_PER_SAMPLE: f64 = 4.0;
+
 /// Settings of a recording.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordSettings {
     /// Least simulated time between two `/auv/path` messages, in seconds (default `0.5`).
-    /// Each path message also waits for at least a quarter of its pose count in new samples,
-    /// so the paths cost at most about half a pose per sample however long the run.
+    /// A path message also waits until it fits the budget of [`PATH_POSES_PER_SAMPLE`], so
+    /// on long runs the paths update about every `path_max_poses / 8` to `/ 4` samples.
     pub path_period: f64,
-    /// Most poses kept in a path message (default `1000`); older poses are decimated evenly.
+    /// Most poses kept in a path message (default `500`); older poses are decimated evenly.
     pub path_max_poses: usize,
     /// zstd compression level (default `0`, zstd's own default, 3).
     pub compression_level: u32,
@@ -118,7 +123,7 @@ impl Default for RecordSettings {
     fn default() -> Self {
         Self {
             path_period: 0.5,
-            path_max_poses: 1000,
+            path_max_poses: 500,
             compression_level: 0,
             metadata: BTreeMap::new(),
         }

@@ -109,6 +109,7 @@ pub struct Recorder<W: Write + Seek = BufWriter<File>> {
     scratch: Vec<Pose>,
     last_path_t: Option<f64>,
     since_path: usize,
+    path_credit: f64,
     last: Option<ScenarioSample>,
     last_ns: u64,
     samples: usize,
@@ -197,6 +198,7 @@ impl<W: Write + Seek> Recorder<W> {
             scratch: Vec::new(),
             last_path_t: None,
             since_path: 0,
+            path_credit: max as f64,
             last: None,
             last_ns: 0,
             samples: 0,
@@ -359,11 +361,16 @@ impl<W: Write + Seek> Recorder<W> {
         self.samples += 1;
         self.since_path += 1;
         self.last = Some(*s);
-        let due = self.last_path_t.is_none_or(|t0| {
-            s.t - t0 >= self.settings.path_period
-                && self.since_path * 4 >= self.path.len().max(self.reference_path.len())
-        });
+        let len = self.path.len().max(self.reference_path.len()) as f64;
+        // Token bucket: each sample earns PATH_POSES_PER_SAMPLE poses, a path message costs
+        // its length (capped, so a long wait cannot buy a burst).
+        self.path_credit = (self.path_credit + super::PATH_POSES_PER_SAMPLE)
+            .min(2.0 * self.settings.path_max_poses as f64);
+        let due = self
+            .last_path_t
+            .is_none_or(|t0| s.t - t0 >= self.settings.path_period && self.path_credit >= len);
         if due {
+            self.path_credit -= len;
             self.publish_paths(ns)?;
             self.last_path_t = Some(s.t);
         }

@@ -1,0 +1,212 @@
+//! The MCAP recorder as a library (what the Python binding calls): `write_run_to` of a
+//! computed run, the streaming recorder, bounded paths, and the recorder's throughput.
+
+#![cfg(feature = "mcap")]
+
+use std::io::Cursor;
+use std::time::Instant;
+
+use auv_core::record::{self, Outcome, RecordSettings, Recorder, schemas, topics};
+use auv_core::scenario::{Scenario, ScenarioSample};
+use mcap::MessageStream;
+use serde_json::Value;
+
+fn messages(bytes: &[u8]) -> Vec<(String, String, u64, Value)> {
+    MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            let schema = m
+                .channel
+                .schema
+                .as_ref()
+                .map(|s| s.name.clone())
+                .unwrap_or_default();
+            (
+                m.channel.topic.clone(),
+                schema,
+                m.log_time,
+                serde_json::from_slice(&m.data).unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn write_run_to_records_a_computed_run() {
+    let scenario = Scenario::builtin("book-4.4").unwrap();
+    let run = scenario.run().unwrap();
+    let (summary, out) = record::write_run_to(
+        Cursor::new(Vec::new()),
+        &scenario,
+        &run,
+        None,
+        RecordSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(summary.samples, run.samples.len());
+    let bytes = out.into_inner();
+    let msgs = messages(&bytes);
+    assert_eq!(msgs.len() as u64, summary.messages);
+    let states: Vec<_> = msgs.iter().filter(|m| m.0 == topics::STATE).collect();
+    assert_eq!(states.len(), run.samples.len());
+    for ((_, schema, ns, json), s) in states.iter().zip(&run.samples) {
+        assert_eq!(schema, schemas::STATE.name);
+        assert_eq!(*ns, (s.t * 1e9).round() as u64);
+        // The numbers are the run's, exactly (JSON round-trips f64).
+        assert_eq!(json["t"].as_f64(), Some(s.t));
+        assert_eq!(json["q"]["y"].as_f64(), Some(s.q[1]));
+        assert_eq!(json["x"]["x6"].as_f64(), Some(s.x[5]));
+        assert_eq!(json["zeta"].as_array().unwrap().len(), 2);
+        assert_eq!(json["zeta"][0].as_f64(), Some(s.zeta[0]));
+        let e = s.q_error().unwrap();
+        assert_eq!(json["error"]["y"].as_f64(), Some(e[1]));
+        assert_eq!(
+            json["reference"]["q"]["x"].as_f64(),
+            Some(s.reference.unwrap().q[0])
+        );
+    }
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert_eq!(summary.channels.len(), topics::ALL.len());
+    assert_eq!(summary.metadata_indexes.len(), 2);
+    assert_eq!(summary.attachment_indexes.len(), 1);
+}
+
+#[test]
+fn failed_runs_record_the_error_event() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/scenarios/singular-compensator.toml"
+    );
+    let scenario = Scenario::from_path(path).unwrap();
+    let failed = scenario.run().unwrap_err();
+    let (_, out) = record::write_run_to(
+        Cursor::new(Vec::new()),
+        &scenario,
+        &failed.partial,
+        Some(&failed.error),
+        RecordSettings::default(),
+    )
+    .unwrap();
+    let msgs = messages(out.get_ref());
+    let event = msgs.iter().rfind(|m| m.0 == topics::EVENTS).unwrap();
+    assert_eq!(event.3["level"], 4);
+    assert!(event.3["message"].as_str().unwrap().contains("zeta1_zero"));
+    let t_fail = record::failure_time(&failed.error).unwrap();
+    assert_eq!(event.2, (t_fail * 1e9).round() as u64);
+}
+
+#[test]
+fn write_run_reports_unwritable_paths() {
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let run = scenario.run().unwrap();
+    let e = record::write_run(
+        "/proc/nope/x.mcap",
+        &scenario,
+        &run,
+        None,
+        RecordSettings::default(),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("cannot write `/proc/nope/x.mcap`"),
+        "{e}"
+    );
+    let e =
+        record::write_run("/tmp", &scenario, &run, None, RecordSettings::default()).unwrap_err();
+    assert!(e.to_string().contains("is a directory"), "{e}");
+}
+
+/// Synthetic samples: a helix-like motion (no simulation cost).
+fn synthetic(k: usize, template: &ScenarioSample) -> ScenarioSample {
+    let t = k as f64 * 0.01;
+    let mut s = *template;
+    s.t = t;
+    s.q[0] = t;
+    s.q[1] = t.sin();
+    s.q[2] = 1.0 + 0.1 * t.cos();
+    s.q[5] = 0.3 * t.cos();
+    s.x[0] = t;
+    if let Some(r) = s.reference.as_mut() {
+        r.q[0] = t;
+        r.q[1] = t.sin();
+    }
+    s
+}
+
+#[test]
+fn paths_stay_bounded_on_long_runs() {
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let template = scenario.run().unwrap().samples[0];
+    let settings = RecordSettings {
+        path_max_poses: 64,
+        path_period: 0.1,
+        ..RecordSettings::default()
+    };
+    let mut rec = Recorder::new(Cursor::new(Vec::new()), &scenario, settings).unwrap();
+    let n = 50_000;
+    for k in 0..n {
+        rec.sample(&synthetic(k, &template)).unwrap();
+    }
+    let (summary, out) = rec.finish_into_inner(&Outcome::Interrupted).unwrap();
+    assert_eq!(summary.samples, n);
+    let msgs = messages(out.get_ref());
+    let paths: Vec<_> = msgs.iter().filter(|m| m.0 == topics::PATH).collect();
+    assert!(paths.len() > 100, "{}", paths.len());
+    let mut poses = 0;
+    for p in &paths {
+        let len = p.3["poses"].as_array().unwrap().len();
+        assert!(len <= 65, "{len}");
+        poses += len;
+    }
+    // Paths cost at most PATH_POSES_PER_SAMPLE poses per sample, plus the initial credit
+    // and the final message.
+    let budget = record::PATH_POSES_PER_SAMPLE * n as f64 + 64.0 * 3.0;
+    assert!(poses as f64 <= budget, "{poses} poses for {n} samples");
+    let last = paths.last().unwrap().3["poses"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .clone();
+    assert_eq!(last["position"]["x"].as_f64(), Some((n - 1) as f64 * 0.01));
+}
+
+/// Throughput of the recorder alone (no simulation): `cargo test --release -p auv-core
+/// --test record -- --ignored --nocapture recorder_throughput`.
+#[test]
+#[ignore = "a measurement; run it with --release"]
+fn recorder_throughput() {
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let template = scenario.run().unwrap().samples[0];
+    let n = 360_000; // 3600 s at 100 Hz
+    let dir = std::env::temp_dir().join(format!("auv-record-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bench.mcap");
+    let start = Instant::now();
+    // AUV_BENCH_PATH_MAX_POSES and AUV_BENCH_ZSTD_LEVEL vary the settings.
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
+    let mut settings = RecordSettings::default();
+    if let Some(m) = env("AUV_BENCH_PATH_MAX_POSES") {
+        settings.path_max_poses = usize::try_from(m).unwrap();
+    }
+    if let Some(l) = env("AUV_BENCH_ZSTD_LEVEL") {
+        settings.compression_level = u32::try_from(l).unwrap();
+    }
+    let mut rec = Recorder::create(&path, &scenario, settings).unwrap();
+    for k in 0..n {
+        rec.sample(&synthetic(k, &template)).unwrap();
+    }
+    let summary = rec.finish(&Outcome::Interrupted).unwrap();
+    let secs = start.elapsed().as_secs_f64();
+    let size = std::fs::metadata(&path).unwrap().len();
+    println!(
+        "recorder alone: {n} samples, {} messages in {secs:.3} s = {:.0} messages/s ({:.0} samples/s), {:.1} MB",
+        summary.messages,
+        summary.messages as f64 / secs,
+        n as f64 / secs,
+        size as f64 / 1e6
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
