@@ -192,3 +192,42 @@ fn export_writes_flat_csv_columns() {
             .starts_with("log_time_ns,message,pose,position.x")
     );
 }
+
+#[test]
+fn the_foxglove_layout_plots_fields_that_exist() {
+    let layout: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(common::root().join("examples/foxglove/auv-layout.json")).unwrap(),
+    )
+    .unwrap();
+    let schema: serde_json::Value =
+        serde_json::from_str(auv_core::record::schemas::STATE.data).unwrap();
+    let mut n = 0;
+    for (id, panel) in layout["configById"].as_object().unwrap() {
+        let Some(paths) = panel["paths"].as_array() else {
+            continue;
+        };
+        for p in paths {
+            let path = p["value"].as_str().unwrap();
+            let field = path
+                .strip_prefix("/auv/state.")
+                .unwrap_or_else(|| panic!("{id}: {path}"));
+            let mut s = &schema;
+            for part in field.split('.') {
+                s = &s["properties"][part];
+                assert!(s.is_object(), "{id}: {path} is not in auv.State");
+            }
+            assert_eq!(s["type"], "number", "{path}");
+            n += 1;
+        }
+    }
+    assert!(n >= 10);
+    // Every topic the layout names is recorded.
+    let topics = auv_core::record::topics::ALL;
+    for t in layout["configById"]["3D!auv"]["topics"]
+        .as_object()
+        .unwrap()
+        .keys()
+    {
+        assert!(topics.contains(&t.as_str()), "{t}");
+    }
+}
