@@ -72,7 +72,8 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
             && count.is_multiple_of(PROGRESS_EVERY)
         {
             bar.set_position(millis(s.t));
-            bar.set_message(format!("{:.2} s", s.t));
+            let speed = (s.t - time.start) / wall.elapsed().as_secs_f64().max(1e-9);
+            bar.set_message(format!("{:.2} s, {speed:.0}x real time", s.t));
         }
     });
     if let Some(bar) = &bar {
