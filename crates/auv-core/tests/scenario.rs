@@ -126,6 +126,15 @@ fn unknown_and_missing_keys_are_located() {
         "{e}"
     );
 
+    let text = GOOD.replace("end = 10.0", "end = \"ten\"");
+    let e = err(&text);
+    assert_eq!(e.key.as_deref(), Some("time.end"), "{e}");
+    assert_eq!(
+        e.line,
+        Some(text.lines().position(|l| l.starts_with("end")).unwrap() + 1),
+        "{e}"
+    );
+
     let e = err("name = \"x\"\n[controller\n");
     assert_eq!(e.line, Some(2), "{e}");
 }

@@ -329,7 +329,14 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
         .span()
         .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
     let message = e.message().trim().to_owned();
-    let field = message.split('`').nth(1).map(str::to_owned);
+    // The offending field: named in the message (unknown/missing field), or else the key
+    // assigned on the line the error points at (a wrong type or value).
+    let key_on_line = line
+        .and_then(|l| text.lines().nth(l - 1))
+        .and_then(|l| l.split_once('='))
+        .map(|(k, _)| k.trim().to_owned())
+        .filter(|k| !k.is_empty() && !k.starts_with('[') && !k.starts_with('#'));
+    let field = message.split('`').nth(1).map(str::to_owned).or(key_on_line);
     let table = line.and_then(|l| table_at_line(text, l)).map(str::to_owned);
     let key = match (table, field) {
         (Some(t), Some(f)) if !message.starts_with("unknown variant") => Some(format!("{t}.{f}")),
@@ -338,7 +345,11 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
     };
     // Tagged tables are parsed as a whole, so the span points at the table; find the key's own
     // line when it is there.
-    let line = key.as_deref().and_then(|k| find_key_line(text, k)).or(line);
+    let line = key
+        .as_deref()
+        .filter(|k| k.contains('.'))
+        .and_then(|k| find_key_line(text, k))
+        .or(line);
     ScenarioError {
         path: None,
         line,
