@@ -420,3 +420,10 @@ def test_any_scenario_dict_value_is_validated(value: Any, table: str, key: str) 
         auv.simulate(s, t_eval=[0.0, 0.5])
     except ALLOWED:
         pass
+
+
+def test_integer_too_large_for_toml_is_a_value_error() -> None:
+    d = auv.Scenario.builtin("book-4.3").to_dict()
+    d["controller"]["poles"] = 2**63
+    with pytest.raises(ValueError, match="controller.poles"):
+        auv.Scenario.from_dict(d)
