@@ -15,8 +15,7 @@ out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 
 echo "== recorder alone (synthetic samples)"
-cargo test --release -q -p auv-core --test record -- --ignored --nocapture recorder_throughput 2>&1 \
-    | grep 'recorder alone'
+cargo bench -q -p auv-core --bench record_throughput 2>&1 | grep 'recorder alone'
 
 for end in 360 3600; do
     echo "== auv run book-4.3 --set time.end=$end --set time.step=0.01"

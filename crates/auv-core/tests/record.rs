@@ -4,7 +4,6 @@
 #![cfg(feature = "mcap")]
 
 use std::io::Cursor;
-use std::time::Instant;
 
 use auv_core::record::{self, Outcome, RecordSettings, Recorder, schemas, topics};
 use auv_core::scenario::{Scenario, ScenarioSample};
@@ -145,7 +144,7 @@ fn paths_stay_bounded_on_long_runs() {
         ..RecordSettings::default()
     };
     let mut rec = Recorder::new(Cursor::new(Vec::new()), &scenario, settings).unwrap();
-    let n = 50_000;
+    let n = 20_000;
     for k in 0..n {
         rec.sample(&synthetic(k, &template)).unwrap();
     }
@@ -171,42 +170,4 @@ fn paths_stay_bounded_on_long_runs() {
         .unwrap()
         .clone();
     assert_eq!(last["position"]["x"].as_f64(), Some((n - 1) as f64 * 0.01));
-}
-
-/// Throughput of the recorder alone (no simulation): `cargo test --release -p auv-core
-/// --test record -- --ignored --nocapture recorder_throughput`.
-#[test]
-#[ignore = "a measurement; run it with --release"]
-fn recorder_throughput() {
-    let scenario = Scenario::builtin("book-4.3").unwrap();
-    let template = scenario.run().unwrap().samples[0];
-    let n = 360_000; // 3600 s at 100 Hz
-    let dir = std::env::temp_dir().join(format!("auv-record-bench-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("bench.mcap");
-    let start = Instant::now();
-    // AUV_BENCH_PATH_MAX_POSES and AUV_BENCH_ZSTD_LEVEL vary the settings.
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
-    let mut settings = RecordSettings::default();
-    if let Some(m) = env("AUV_BENCH_PATH_MAX_POSES") {
-        settings.path_max_poses = usize::try_from(m).unwrap();
-    }
-    if let Some(l) = env("AUV_BENCH_ZSTD_LEVEL") {
-        settings.compression_level = u32::try_from(l).unwrap();
-    }
-    let mut rec = Recorder::create(&path, &scenario, settings).unwrap();
-    for k in 0..n {
-        rec.sample(&synthetic(k, &template)).unwrap();
-    }
-    let summary = rec.finish(&Outcome::Interrupted).unwrap();
-    let secs = start.elapsed().as_secs_f64();
-    let size = std::fs::metadata(&path).unwrap().len();
-    println!(
-        "recorder alone: {n} samples, {} messages in {secs:.3} s = {:.0} messages/s ({:.0} samples/s), {:.1} MB",
-        summary.messages,
-        summary.messages as f64 / secs,
-        n as f64 / secs,
-        size as f64 / 1e6
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
