@@ -5,6 +5,7 @@
 //! is called with the GIL, and an exception it raises is stashed and re-raised unchanged after
 //! the run.
 
+use std::path::PathBuf;
 use std::sync::Mutex;
 
 use auv_core::Error;
@@ -143,10 +144,69 @@ pub struct SimResult {
     nfev: usize,
     naccept: usize,
     nreject: usize,
+    /// What `to_mcap` records: the scenario, the samples and how the run ended (absent in a
+    /// `Result` restored from a pickle).
+    recording: Option<Recording>,
+}
+
+/// The core objects of a run, kept for recording it.
+struct Recording {
+    scenario: auv_core::scenario::Scenario,
+    run: auv_core::scenario::ScenarioRun,
+    error: Option<Error>,
 }
 
 #[pymethods]
 impl SimResult {
+    /// Records the run to an MCAP file that opens in Foxglove (the recorder of the ``auv run``
+    /// command: ``/tf``, ``/auv/pose``, ``/auv/path``, ``/auv/reference_path``, ``/auv/events``,
+    /// ``/auv/state``; times are simulation time in ns; see ``docs/foxglove.md``).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file to write (overwritten).
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``{"path": str, "samples": int, "messages": int}``.
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     The file cannot be written.
+    /// ValueError
+    ///     The ``Result`` was restored from a pickle and holds no samples to record.
+    fn to_mcap<'py>(&self, py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+        let rec = self.recording.as_ref().ok_or_else(|| {
+            PyValueError::new_err(
+                "this Result was restored from a pickle and holds no samples to record; \
+                 run auv.simulate again to record it",
+            )
+        })?;
+        let written = py.detach(|| {
+            auv_core::record::write_run(
+                &path,
+                &rec.scenario,
+                &rec.run,
+                rec.error.as_ref(),
+                auv_core::record::RecordSettings::default(),
+            )
+        });
+        let summary = written.map_err(|e| match e {
+            auv_core::record::RecordError::Io { .. } => {
+                pyo3::exceptions::PyOSError::new_err(e.to_string())
+            }
+            other => PyValueError::new_err(other.to_string()),
+        })?;
+        let d = PyDict::new(py);
+        d.set_item("path", path.display().to_string())?;
+        d.set_item("samples", summary.samples)?;
+        d.set_item("messages", summary.messages)?;
+        Ok(d)
+    }
+
     /// Whether the run reached the end of its time span.
     #[getter]
     fn success(&self) -> bool {
@@ -213,6 +273,7 @@ impl SimResult {
             nfev: get("nfev")?.extract()?,
             naccept: get("naccept")?.extract()?,
             nreject: get("nreject")?.extract()?,
+            recording: None,
         })
     }
 
@@ -323,6 +384,7 @@ fn build_result(
         nfev: summary.stats.nfev,
         naccept: summary.stats.naccept,
         nreject: summary.stats.nreject,
+        recording: None,
     })
 }
 
@@ -374,13 +436,25 @@ fn finish(
     outcome: Outcome,
     ignore_errors: bool,
 ) -> PyResult<Py<PyAny>> {
-    let result = build_result(
+    let compensator_dim = scenario.inner.compensator_dim();
+    let mut result = build_result(
         py,
         scenario.inner.name(),
         &outcome.samples,
-        scenario.inner.compensator_dim(),
+        compensator_dim,
         &outcome.summary,
     )?;
+    result.recording = Some(Recording {
+        scenario: scenario.inner.clone(),
+        run: auv_core::scenario::ScenarioRun {
+            samples: outcome.samples,
+            compensator_dim,
+            stats: outcome.summary.stats,
+            status: outcome.summary.status,
+            message: outcome.summary.message.clone(),
+        },
+        error: outcome.error.clone(),
+    });
     let result = Py::new(py, result)?.into_any();
     match outcome.error {
         None => Ok(result),
