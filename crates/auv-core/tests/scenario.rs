@@ -182,6 +182,20 @@ fn invalid_values_name_the_key_and_line() {
     let e = err(&stab.replace("delta = 0.5", "delta = 0.1"));
     assert_eq!(e.key.as_deref(), Some("controller.delta"), "{e}");
 
+    // Dotted core parameter names keep their path; a bad value of an initial vector names it.
+    let line = include_str!("../../../examples/scenarios/book-4.3-approximate-linearization.toml")
+        .replace(
+            "kind = \"sinusoid\"\namplitude = 1.0\nomega = 3.141592653589793\nspeed = 1.0\norigin = [0.0, 0.0, 1.0]",
+            "kind = \"line\"\nstart = [0.0, 0.0, 1.0]\nvelocity = [0.0, 1.0, 0.0]",
+        );
+    let e = err(&line);
+    assert_eq!(e.key.as_deref(), Some("reference.velocity.x"), "{e}");
+    let e = err(&GOOD.replace(
+        "chained = [1.0, 3.141592653589793, 2.0, 0.0, 3.0, 0.0]",
+        "q = [0.0, 0.0, 0.0, 0.0, 0.0, nan]",
+    ));
+    assert_eq!(e.key.as_deref(), Some("initial.q"), "{e}");
+
     let path = scenario_dir().join("does-not-exist.toml");
     let e = Scenario::from_path(&path).unwrap_err();
     assert!(

@@ -104,11 +104,18 @@ impl Scenario {
                 value,
                 reason,
             } => {
-                let field = name.split('.').next_back().unwrap_or(name);
-                self.key_error(
-                    &format!("{table}.{field}"),
-                    format!("{value} is invalid: {reason}"),
-                )
+                // `velocity.x` stays dotted; a name that repeats the table is not doubled.
+                let field = name
+                    .strip_prefix(table)
+                    .and_then(|rest| rest.strip_prefix('.'))
+                    .unwrap_or(name);
+                // `initial.q` with a bad `q` is the key `initial.q` itself.
+                let key = if table.rsplit('.').next() == Some(field) {
+                    table.to_owned()
+                } else {
+                    format!("{table}.{field}")
+                };
+                self.key_error(&key, format!("{value} is invalid: {reason}"))
             }
             other => self.key_error(table, other.to_string()),
         }

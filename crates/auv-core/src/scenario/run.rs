@@ -4,6 +4,7 @@ use nalgebra::SVector;
 
 use super::Scenario;
 use super::load::{Built, BuiltController};
+use super::schema::ControllerSpec;
 use crate::controllers::Controller;
 use crate::integrate::{Stats, Status};
 use crate::reference::FlatTrajectory;
@@ -92,9 +93,10 @@ impl Scenario {
     /// The size of the controller's compensator state.
     #[must_use]
     pub fn compensator_dim(&self) -> usize {
-        match self.build().map(|b| b.controller) {
-            Ok(BuiltController::Dynamic(_)) => 2,
-            _ => 0,
+        match self.spec.controller {
+            ControllerSpec::DynamicFeedbackLinearization { .. } => 2,
+            ControllerSpec::ApproximateLinearization { .. }
+            | ControllerSpec::TimeVaryingPointStabilization { .. } => 0,
         }
     }
 
