@@ -50,7 +50,7 @@ pub struct RunArgs {
     /// The scenario: a TOML file, or the name (or unique prefix) of a built-in scenario.
     pub scenario: String,
 
-    /// The output file [default: <scenario name>.mcap in the current directory].
+    /// The output file [default: NAME.mcap in the current directory, NAME the scenario's name].
     #[arg(short, long, value_name = "OUT.mcap")]
     pub output: Option<PathBuf>,
 
