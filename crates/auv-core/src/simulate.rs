@@ -23,7 +23,7 @@ use crate::integrate::{
 };
 use crate::models::{AuvKinematic, DriftlessSystem};
 use crate::reference::{FlatTrajectory, ReferencePoint};
-use crate::transforms::chained_form::to_chained_unchecked;
+use crate::transforms::chained_form::{rotation_by_pi_indicator, to_chained_unchecked};
 use crate::transforms::chained_input::body_inputs_unchecked;
 use crate::transforms::to_chained;
 use crate::{Error, Failed, Result};
@@ -420,11 +420,9 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     }
 }
 
-/// `(1 + tr R)/4 = q₀²` of the attitude in `s[3..6]`.
+/// `(1 + tr R)/4` of the attitude in `s[3..6]`.
 fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
-    let (h_phi, h_th, h_psi) = (0.5 * s[3], 0.5 * s[4], 0.5 * s[5]);
-    let w = h_psi.cos() * h_th.cos() * h_phi.cos() + h_psi.sin() * h_th.sin() * h_phi.sin();
-    w * w
+    rotation_by_pi_indicator(&s.fixed_rows::<6>(0).into_owned())
 }
 
 /// Which factor of `cos ψ cos θ` vanished.

@@ -144,6 +144,14 @@ pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_result("q", h.chained(q))
 }
 
+/// `(1 + tr R)/4 = q₀²` for the attitude `(φ, θ, ψ)` of `q` (zero on the rotation-by-π set,
+/// where the chained coordinate x₆ is undefined).
+#[must_use]
+pub fn rotation_by_pi_indicator(q: &Vector6<f64>) -> f64 {
+    let w = HalfAngles::new(q).quaternion_w();
+    w * w
+}
+
 /// [`to_chained`] without the domain check (hot path; the caller guarantees the domain).
 ///
 /// Evaluated from the three half-angle `sin_cos` only (x₆ = q₁/q₀ from the quaternion of R);
