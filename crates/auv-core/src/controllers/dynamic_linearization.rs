@@ -127,25 +127,60 @@ impl Controller<2> for DynamicLinearization {
     ) -> Result<(Vector4<f64>, SVector<f64, 2>)> {
         let r = require_reference(r)?;
         check_zeta1(t, x, zeta)?;
+        let rr = self.linearizing_input(x, zeta, r);
+        Ok(Self::inputs(x, zeta, &rr))
+    }
+}
+
+impl DynamicLinearization {
+    /// The outputs `z = (x₁, x₃, x₅, x₆)` and their rates `ż = (ζ₁, x₂ζ₁, x₄ζ₁, ζ₂)` as the
+    /// compensator models them.
+    #[must_use]
+    pub fn outputs(x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> (Vector4<f64>, Vector4<f64>) {
         let (z1, z4) = (zeta[0], zeta[1]);
-        let z = Vector4::new(x[0], x[2], x[4], x[5]);
-        let zdot = Vector4::new(z1, x[1] * z1, x[3] * z1, z4);
+        (
+            Vector4::new(x[0], x[2], x[4], x[5]),
+            Vector4::new(z1, x[1] * z1, x[3] * z1, z4),
+        )
+    }
+
+    /// The linearizing input `rᵢ = z̈_dᵢ + k_vᵢ(ż_dᵢ − żᵢ) + k_pᵢ(z_dᵢ − zᵢ)` (eq. 4.30).
+    #[must_use]
+    pub fn linearizing_input(
+        &self,
+        x: &Vector6<f64>,
+        zeta: &SVector<f64, 2>,
+        r: &ReferencePoint,
+    ) -> Vector4<f64> {
+        let (z, zdot) = Self::outputs(x, zeta);
         let (kv, kp) = (&self.gains.kv, &self.gains.kp);
         let f = &r.flat;
-        let rr = Vector4::from_fn(|i, _| {
+        Vector4::from_fn(|i, _| {
             f.accel[i] + kv[i] * (f.rate[i] - zdot[i]) + kp[i] * (f.value[i] - z[i])
-        });
+        })
+    }
+
+    /// The chained inputs and compensator rates that realize `z̈ = rr`:
+    /// `u = (ζ₁, (r₂ − x₂r₁)/ζ₁, (r₃ − x₄r₁)/ζ₁, ζ₂)`, `ζ̇ = (r₁, r₄)` (ζ₁ ≠ 0 checked by the
+    /// caller).
+    #[must_use]
+    pub fn inputs(
+        x: &Vector6<f64>,
+        zeta: &SVector<f64, 2>,
+        rr: &Vector4<f64>,
+    ) -> (Vector4<f64>, SVector<f64, 2>) {
+        let (z1, z4) = (zeta[0], zeta[1]);
         let u = Vector4::new(
             z1,
             (rr[1] - x[1] * rr[0]) / z1,
             (rr[2] - x[3] * rr[0]) / z1,
             z4,
         );
-        Ok((u, Vector2::new(rr[0], rr[3])))
+        (u, Vector2::new(rr[0], rr[3]))
     }
 }
 
-fn check_zeta1(t: f64, x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> Result<()> {
+pub(crate) fn check_zeta1(t: f64, x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> Result<()> {
     if zeta[0].abs() < SINGULARITY_TOL || !zeta[0].is_finite() {
         let state = [x.as_slice(), zeta.as_slice()].concat();
         return Err(

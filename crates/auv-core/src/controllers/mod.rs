@@ -1,4 +1,4 @@
-//! Feedback controllers for the AUV (book ch. 4–5), each in its own file, behind the common
+//! Feedback controllers for the AUV (book ch. 4–6), each in its own file, behind the common
 //! [`Controller`] trait.
 //!
 //! Every controller computes the *chained* inputs `u`; the closed loop applies them to the
@@ -8,6 +8,7 @@
 mod approx_linearization;
 mod backstepping;
 mod dynamic_linearization;
+mod lyapunov_redesign;
 mod place;
 mod saturation;
 mod time_varying;
@@ -15,6 +16,9 @@ mod time_varying;
 pub use approx_linearization::{ApproxLinearization, ApproxLinearizationGains};
 pub use backstepping::Backstepping;
 pub use dynamic_linearization::{DynamicLinearization, PdGains};
+pub use lyapunov_redesign::{
+    PointStabilizerRedesign, REDESIGN_RESIDUAL, RedesignBound, TrackingRedesign,
+};
 pub use place::{Pole, place_chained};
 pub use saturation::Saturation;
 pub use time_varying::{StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams};
