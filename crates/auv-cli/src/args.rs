@@ -34,6 +34,70 @@ pub enum Command {
     Inspect(InspectArgs),
     /// Export an MCAP recording as one CSV file per channel.
     Export(ExportArgs),
+    /// Run many perturbed copies of a scenario in parallel and report error statistics.
+    MonteCarlo(MonteCarloArgs),
+}
+
+/// Run a Monte Carlo study of a scenario: many runs with perturbed initial states, inertia and
+/// random-disturbance seeds, in parallel. Deterministic for a given --seed whatever --threads.
+///
+/// Prints the statistics of the final configuration error ‖q − q_d‖ (q_d = 0 for point
+/// stabilization), of ∫‖e‖²dt and of the effort ∫‖v‖²dt; with --compare-nominal, the same
+/// study of the nominal controller (the scenario without its robust terms) under the same
+/// perturbations. A failed run (singularity, integrator failure) is counted, never fatal.
+/// Exit code 1 when any run failed.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  auv monte-carlo book-6.2-robust-backstepping-both --runs 200 --compare-nominal\n  auv monte-carlo book-6.1-tracking-redesign --runs 1000 --spread-position 0.2 --csv runs.csv\n  auv monte-carlo my.toml --seed 7 --threads 2 --mass-spread 0.2"
+)]
+pub struct MonteCarloArgs {
+    /// The scenario: a TOML file, or the name (or unique prefix) of a built-in scenario.
+    pub scenario: String,
+
+    /// Number of runs.
+    #[arg(long, default_value_t = 100)]
+    pub runs: usize,
+
+    /// Seed of the study.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+
+    /// Worker threads [default: one per core].
+    #[arg(long)]
+    pub threads: Option<usize>,
+
+    /// Half-width of the uniform perturbation of the initial position x, y, z (m).
+    #[arg(long, default_value_t = 0.1, value_name = "M")]
+    pub spread_position: f64,
+
+    /// Half-width of the uniform perturbation of the initial roll, pitch, yaw (rad).
+    #[arg(long, default_value_t = 0.05, value_name = "RAD")]
+    pub spread_attitude: f64,
+
+    /// Relative half-width of the perturbation of the reduced model's inertia (0.2 = ±20 %).
+    #[arg(long, default_value_t = 0.0, value_name = "F")]
+    pub mass_spread: f64,
+
+    /// Keep the scenario's random-disturbance seeds in every run (default: a new seed per run).
+    #[arg(long)]
+    pub same_noise: bool,
+
+    /// Also run the nominal controller (the scenario without redesign terms) on the same
+    /// perturbations, and print both.
+    #[arg(long)]
+    pub compare_nominal: bool,
+
+    /// Write the per-run metrics to a CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+
+    /// Override a scenario value, as for `auv run`. Repeatable.
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+
+    /// Print nothing but the table and errors (no progress bar).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Run a scenario and record it to an MCAP file.

@@ -53,4 +53,20 @@ impl Printer {
         );
         Some(bar)
     }
+
+    /// A progress bar counting `len` runs of `name`, on a terminal only and unless quiet.
+    pub fn counter(self, len: u64, name: &str) -> Option<ProgressBar> {
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return None;
+        }
+        let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr_with_hz(10));
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} runs of {msg} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_message(name.to_owned());
+        Some(bar)
+    }
 }

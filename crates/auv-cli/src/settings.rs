@@ -86,7 +86,7 @@ impl RunSettings {
 }
 
 /// The scenario text: the file when `arg` names one, else the built-in it names.
-fn read_source(arg: &str) -> Result<(String, Source), CliError> {
+pub fn read_source(arg: &str) -> Result<(String, Source), CliError> {
     let path = Path::new(arg);
     if path.exists() || arg.ends_with(".toml") || arg.contains(std::path::MAIN_SEPARATOR) {
         let text = std::fs::read_to_string(path)
@@ -117,7 +117,7 @@ fn locate(mut e: ScenarioError, source: &Source) -> ScenarioError {
 
 /// Parses and validates the scenario with the overrides applied. Errors in the file itself
 /// keep its line numbers; errors about an overridden key name the `--set`.
-fn build(text: &str, source: &Source, sets: &[Override]) -> Result<Scenario, CliError> {
+pub fn build(text: &str, source: &Source, sets: &[Override]) -> Result<Scenario, CliError> {
     if sets.is_empty() {
         return Scenario::from_toml_str(text).map_err(|e| locate(e, source).into());
     }

@@ -21,7 +21,9 @@
 //! | — | adaptive Dormand–Prince 5(4) integrator (scipy `RK45` / MATLAB `ode45` semantics) | [`integrate`] |
 //! | §4.3–4.5, eqs. 4.11–4.41 | approximate linearization, dynamic feedback linearization, time-varying point stabilization | [`controllers`] |
 //! | ch. 4 | the closed loop on the nonlinear vehicle, terminal singularity events | [`simulate`] |
-//! | — | disturbances on the body inputs | [`disturbance`] |
+//! | ch. 6 | disturbances and input uncertainty θ (bias, sinusoid, band-limited random) | [`disturbance`] |
+//! | §5.2, §6.1–6.2, eqs. 5.23–5.39, 6.5–6.64 | backstepping, Lyapunov redesign, robust backstepping | [`controllers`] |
+//! | ch. 6 | Monte Carlo studies (parallel, deterministic per seed) | [`monte_carlo`] |
 //! | — | scenario files (TOML) and the book's scenarios | [`scenario`] |
 //!
 //! ## Conventions
@@ -40,6 +42,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod models;
+pub mod monte_carlo;
 #[cfg(feature = "mcap")]
 pub mod record;
 pub mod reference;

@@ -2,6 +2,7 @@
 
 mod export;
 mod inspect;
+mod monte_carlo;
 mod run;
 mod scenarios;
 
@@ -19,5 +20,6 @@ pub fn run(cli: Cli) -> Result<ExitStatus, CliError> {
         Command::Scenarios(args) => scenarios::scenarios(&args),
         Command::Inspect(args) => inspect::inspect(&args),
         Command::Export(args) => export::export(&args),
+        Command::MonteCarlo(args) => monte_carlo::monte_carlo(&args),
     }
 }

@@ -20,6 +20,30 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "book-4.5-point-stabilization-as-printed",
         include_str!("../../../../examples/scenarios/book-4.5-point-stabilization-as-printed.toml"),
     ),
+    (
+        "book-5.2-backstepping",
+        include_str!("../../../../examples/scenarios/book-5.2-backstepping.toml"),
+    ),
+    (
+        "book-6.1-lyapunov-redesign",
+        include_str!("../../../../examples/scenarios/book-6.1-lyapunov-redesign.toml"),
+    ),
+    (
+        "book-6.1-tracking-redesign",
+        include_str!("../../../../examples/scenarios/book-6.1-tracking-redesign.toml"),
+    ),
+    (
+        "book-6.2-robust-backstepping-matched",
+        include_str!("../../../../examples/scenarios/book-6.2-robust-backstepping-matched.toml"),
+    ),
+    (
+        "book-6.2-robust-backstepping-unmatched",
+        include_str!("../../../../examples/scenarios/book-6.2-robust-backstepping-unmatched.toml"),
+    ),
+    (
+        "book-6.2-robust-backstepping-both",
+        include_str!("../../../../examples/scenarios/book-6.2-robust-backstepping-both.toml"),
+    ),
 ];
 
 impl Scenario {

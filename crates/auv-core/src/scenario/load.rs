@@ -6,24 +6,43 @@ use nalgebra::{Vector3, Vector4, Vector6};
 
 use super::Scenario;
 use super::error::{ScenarioError, find_key_line, table_at_line};
-use super::schema::{ControllerSpec, FormSpec, InitialSpec, ReferenceSpec, ScenarioSpec};
+use super::schema::{
+    ControllerSpec, DisturbanceSpec, FormSpec, InitialSpec, ModelSpec, RedesignSpec, ReferenceSpec,
+    ScenarioSpec,
+};
 use crate::Error;
 use crate::controllers::{
-    ApproxLinearization, ApproxLinearizationGains, DynamicLinearization, PdGains, Pole, Saturation,
-    StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams, place_chained,
+    ApproxLinearization, ApproxLinearizationGains, Backstepping, DynamicLinearization, PdGains,
+    PointStabilizerRedesign, Pole, RedesignBound, Saturation, StabilizerForm,
+    TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, place_chained,
 };
-use crate::disturbance::InputDisturbance;
+use crate::disturbance::{BandLimitedNoise, InputDisturbance};
 use crate::integrate::SolveOptions;
+use crate::models::ReducedDynamics;
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine};
 use crate::simulate::SimulationOptions;
 use crate::transforms::{from_chained, from_power, to_chained};
 
 /// A controller built from its spec.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(clippy::large_enum_variant)] // built once per run; boxing buys nothing
 pub(crate) enum BuiltController {
     Approx(ApproxLinearization),
     Dynamic(DynamicLinearization),
     TimeVarying(TimeVaryingStabilizer),
+    TrackingRedesign(TrackingRedesign),
+    PointRedesign(PointStabilizerRedesign),
+    Backstepping(Backstepping),
+}
+
+impl BuiltController {
+    /// Whether the controller tracks a reference.
+    const fn tracks(&self) -> bool {
+        matches!(
+            self,
+            Self::Approx(_) | Self::Dynamic(_) | Self::TrackingRedesign(_)
+        )
+    }
 }
 
 /// Everything a run needs, validated.
@@ -34,6 +53,8 @@ pub(crate) struct Built {
     pub(crate) t_span: (f64, f64),
     pub(crate) options: SimulationOptions,
     pub(crate) disturbance: Option<InputDisturbance>,
+    /// θ on the chained inputs (`[uncertainty.input]`).
+    pub(crate) input_uncertainty: Option<InputDisturbance>,
 }
 
 impl Scenario {
@@ -127,7 +148,21 @@ impl Scenario {
             return Err(self.key_error("name", "the scenario needs a non-empty name"));
         }
         let controller = self.build_controller(&s.controller)?;
-        let tracks = !matches!(controller, BuiltController::TimeVarying(_));
+        let dynamic = matches!(controller, BuiltController::Backstepping(_));
+        if !dynamic && matches!(s.model, ModelSpec::ReducedDynamics { .. }) {
+            return Err(self.key_error(
+                "model",
+                "the reduced dynamic model is driven by the backstepping controller only: \
+                 use [controller] kind = \"backstepping\" or remove the [model] table",
+            ));
+        }
+        if !dynamic && s.uncertainty.is_some_and(|u| u.force.is_some()) {
+            return Err(self.key_error(
+                "uncertainty.force",
+                "a force uncertainty needs the dynamic model and the backstepping controller",
+            ));
+        }
+        let tracks = controller.tracks();
         let reference = match (&s.reference, tracks) {
             (Some(r), true) => Some(self.build_reference(r)?),
             (None, true) => {
@@ -204,15 +239,14 @@ impl Scenario {
         }
         let disturbance = s
             .disturbance
-            .map(|d| {
-                InputDisturbance::new(
-                    Vector4::from(d.bias),
-                    Vector4::from(d.amplitude),
-                    d.omega,
-                    Vector4::from(d.phase),
-                )
-                .map_err(|e| self.core_error("disturbance", e))
-            })
+            .as_ref()
+            .map(|d| self.build_disturbance("disturbance", d))
+            .transpose()?;
+        let uncertainty = s.uncertainty.unwrap_or_default();
+        let input_uncertainty = uncertainty
+            .input
+            .as_ref()
+            .map(|d| self.build_disturbance("uncertainty.input", d))
             .transpose()?;
         Ok(Built {
             controller,
@@ -224,7 +258,65 @@ impl Scenario {
                 singularity_margin: margin,
             },
             disturbance,
+            input_uncertainty,
         })
+    }
+
+    fn build_disturbance(
+        &self,
+        table: &str,
+        d: &DisturbanceSpec,
+    ) -> Result<InputDisturbance, ScenarioError> {
+        // The core names its parameters `disturbance.*`; report them under this table.
+        let err = |e: Error| match e {
+            Error::InvalidParameter {
+                name,
+                value,
+                reason,
+            } => {
+                let field = name.strip_prefix("disturbance.").unwrap_or(name);
+                self.key_error(
+                    &format!("{table}.{field}"),
+                    format!("{value} is invalid: {reason}"),
+                )
+            }
+            other => self.key_error(table, other.to_string()),
+        };
+        let noise = d
+            .random
+            .map(|r| BandLimitedNoise::new(Vector4::from(r.amplitude), r.cutoff, r.seed))
+            .transpose()
+            .map_err(err)?;
+        Ok(InputDisturbance::new(
+            Vector4::from(d.bias),
+            Vector4::from(d.amplitude),
+            d.omega,
+            Vector4::from(d.phase),
+        )
+        .map_err(err)?
+        .with_noise(noise))
+    }
+
+    fn build_redesign(&self, key: &str, r: &RedesignSpec) -> Result<RedesignBound, ScenarioError> {
+        RedesignBound::new(r.rho, r.kappa0, r.epsilon).map_err(|e| self.core_error(key, e))
+    }
+
+    fn build_stabilizer(
+        &self,
+        c1: f64,
+        c2: f64,
+        epsilon: f64,
+        delta: f64,
+        form: FormSpec,
+    ) -> Result<TimeVaryingStabilizer, ScenarioError> {
+        let err = |e| self.core_error("controller", e);
+        let sat = Saturation::new(epsilon, delta).map_err(err)?;
+        let form = match form {
+            FormSpec::Corrected => StabilizerForm::Corrected,
+            FormSpec::Printed => StabilizerForm::Printed,
+        };
+        let params = TimeVaryingStabilizerParams::new(c1, c2, sat, form).map_err(err)?;
+        Ok(TimeVaryingStabilizer::new(params))
     }
 
     fn build_controller(&self, c: &ControllerSpec) -> Result<BuiltController, ScenarioError> {
@@ -261,9 +353,19 @@ impl Scenario {
                 })?;
                 BuiltController::Approx(ApproxLinearization::new(gains))
             }
-            ControllerSpec::DynamicFeedbackLinearization { kv, kp } => {
+            ControllerSpec::DynamicFeedbackLinearization { kv, kp, redesign } => {
                 let gains = PdGains::new(kv.expand(), kp.expand()).map_err(err)?;
-                BuiltController::Dynamic(DynamicLinearization::new(gains))
+                let nominal = DynamicLinearization::new(gains);
+                match redesign {
+                    None => BuiltController::Dynamic(nominal),
+                    Some(r) => {
+                        let bound = self.build_redesign("controller.redesign", r)?;
+                        BuiltController::TrackingRedesign(
+                            TrackingRedesign::new(nominal, bound)
+                                .map_err(|e| self.core_error("controller.redesign", e))?,
+                        )
+                    }
+                }
             }
             ControllerSpec::TimeVaryingPointStabilization {
                 c1,
@@ -271,14 +373,61 @@ impl Scenario {
                 epsilon,
                 delta,
                 form,
+                redesign,
             } => {
-                let sat = Saturation::new(*epsilon, *delta).map_err(err)?;
-                let form = match form {
-                    FormSpec::Corrected => StabilizerForm::Corrected,
-                    FormSpec::Printed => StabilizerForm::Printed,
+                let nominal = self.build_stabilizer(*c1, *c2, *epsilon, *delta, *form)?;
+                match redesign {
+                    None => BuiltController::TimeVarying(nominal),
+                    Some(r) => BuiltController::PointRedesign(PointStabilizerRedesign::new(
+                        nominal,
+                        self.build_redesign("controller.redesign", r)?,
+                    )),
+                }
+            }
+            ControllerSpec::Backstepping {
+                c1,
+                c2,
+                epsilon,
+                delta,
+                k,
+                initial_inputs,
+                matched,
+                unmatched,
+            } => {
+                let ModelSpec::ReducedDynamics { mass } = self.spec.model else {
+                    return Err(self.key_error(
+                        "model",
+                        "backstepping needs the dynamic model: [model] kind = \"reduced-dynamics\"",
+                    ));
                 };
-                let params = TimeVaryingStabilizerParams::new(*c1, *c2, sat, form).map_err(err)?;
-                BuiltController::TimeVarying(TimeVaryingStabilizer::new(params))
+                let mass = nalgebra::Matrix4::from_fn(|i, j| mass[i][j]);
+                let dynamics =
+                    ReducedDynamics::new(mass).map_err(|e| self.core_error("model", e))?;
+                let stabilizer =
+                    self.build_stabilizer(*c1, *c2, *epsilon, *delta, FormSpec::Corrected)?;
+                let matched = matched
+                    .as_ref()
+                    .map(|r| self.build_redesign("controller.matched", r))
+                    .transpose()?;
+                let unmatched = unmatched
+                    .as_ref()
+                    .map(|r| self.build_redesign("controller.unmatched", r))
+                    .transpose()?;
+                let force = self
+                    .spec
+                    .uncertainty
+                    .and_then(|u| u.force)
+                    .map(|d| self.build_disturbance("uncertainty.force", &d))
+                    .transpose()?;
+                BuiltController::Backstepping(
+                    Backstepping::new(stabilizer, *k, dynamics)
+                        .map_err(|e| self.core_error("controller", e))?
+                        .with_initial_inputs(Vector4::from(*initial_inputs))
+                        .map_err(|e| self.core_error("controller", e))?
+                        .with_matched(matched)
+                        .with_unmatched(unmatched)
+                        .with_force_disturbance(force),
+                )
             }
         })
     }

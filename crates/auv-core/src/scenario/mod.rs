@@ -59,4 +59,33 @@ impl Scenario {
     pub fn name(&self) -> &str {
         &self.spec.name
     }
+
+    /// The initial configuration `q₀`, whichever coordinates the file gives it in.
+    ///
+    /// # Errors
+    /// Cannot occur for a validated scenario (kept typed for scenarios built in code).
+    pub fn initial_configuration(&self) -> crate::Result<nalgebra::Vector6<f64>> {
+        self.build().map(|b| b.q0).map_err(crate::Error::Scenario)
+    }
+
+    /// The same scenario without its robust terms (`redesign`, `matched`, `unmatched`): the
+    /// nominal controller under the same uncertainty, for comparisons.
+    #[must_use]
+    pub fn nominal(&self) -> Self {
+        use schema::ControllerSpec as C;
+        let mut spec = self.spec.clone();
+        match &mut spec.controller {
+            C::DynamicFeedbackLinearization { redesign, .. }
+            | C::TimeVaryingPointStabilization { redesign, .. } => *redesign = None,
+            C::Backstepping {
+                matched, unmatched, ..
+            } => {
+                *matched = None;
+                *unmatched = None;
+            }
+            C::ApproximateLinearization { .. } => {}
+        }
+        spec.name = format!("{}-nominal", spec.name);
+        Self { spec, source: None }
+    }
 }

@@ -6,13 +6,15 @@ use super::Scenario;
 use super::load::{Built, BuiltController};
 use super::schema::ControllerSpec;
 use crate::controllers::Controller;
+use crate::disturbance::UncertainInputs;
 use crate::integrate::{Stats, Status};
 use crate::reference::FlatTrajectory;
 use crate::simulate::{ClosedLoop, RunSummary, Sample};
 use crate::{Error, Failed};
 
-/// The largest compensator of the built-in controllers (dynamic feedback linearization: ζ₁, ζ₂).
-pub const MAX_COMPENSATOR: usize = 2;
+/// The largest compensator of the built-in controllers (backstepping: the four power-form
+/// inputs of the reduced dynamics).
+pub const MAX_COMPENSATOR: usize = 4;
 
 /// A sample of a scenario run: the compensator padded with zeros to [`MAX_COMPENSATOR`]
 /// (see [`ScenarioRun::compensator_dim`]).
@@ -94,6 +96,7 @@ impl Scenario {
     #[must_use]
     pub fn compensator_dim(&self) -> usize {
         match self.spec.controller {
+            ControllerSpec::Backstepping { .. } => 4,
             ControllerSpec::DynamicFeedbackLinearization { .. } => 2,
             ControllerSpec::ApproximateLinearization { .. }
             | ControllerSpec::TimeVaryingPointStabilization { .. } => 0,
@@ -159,9 +162,12 @@ impl Scenario {
         };
         let (b, f) = (&built, &mut on_sample);
         match built.controller {
-            BuiltController::Approx(c) => run_with::<_, 6, 0>(&c, b, reference, f),
-            BuiltController::Dynamic(c) => run_with::<_, 8, 2>(&c, b, reference, f),
-            BuiltController::TimeVarying(c) => run_with::<_, 6, 0>(&c, b, reference, f),
+            BuiltController::Approx(c) => run_uncertain::<_, 6, 0>(c, b, reference, f),
+            BuiltController::Dynamic(c) => run_uncertain::<_, 8, 2>(c, b, reference, f),
+            BuiltController::TimeVarying(c) => run_uncertain::<_, 6, 0>(c, b, reference, f),
+            BuiltController::TrackingRedesign(c) => run_uncertain::<_, 8, 2>(c, b, reference, f),
+            BuiltController::PointRedesign(c) => run_uncertain::<_, 6, 0>(c, b, reference, f),
+            BuiltController::Backstepping(c) => run_uncertain::<_, 10, 4>(c, b, reference, f),
         }
     }
 
@@ -187,6 +193,26 @@ impl Scenario {
                 partial: into_run(partial, samples),
             }),
         }
+    }
+}
+
+/// [`run_with`], the controller's chained inputs reaching the vehicle with the scenario's
+/// `[uncertainty.input]` when it has one.
+#[allow(clippy::result_large_err)]
+fn run_uncertain<C: Controller<NC>, const N: usize, const NC: usize>(
+    controller: C,
+    built: &Built,
+    reference: Option<&dyn FlatTrajectory>,
+    on_sample: &mut impl FnMut(&ScenarioSample),
+) -> Result<RunSummary, Failed<RunSummary>> {
+    match built.input_uncertainty {
+        Some(theta) => run_with::<_, N, NC>(
+            &UncertainInputs::new(controller, theta),
+            built,
+            reference,
+            on_sample,
+        ),
+        None => run_with::<_, N, NC>(&controller, built, reference, on_sample),
     }
 }
 

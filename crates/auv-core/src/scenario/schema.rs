@@ -32,15 +32,43 @@ pub struct ScenarioSpec {
     /// An optional disturbance on the body inputs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disturbance: Option<DisturbanceSpec>,
+    /// Input uncertainty θ of chapter 6 on the chained inputs and on the generalized force.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
 }
 
 /// `[model]`: the vehicle model.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, tag = "kind", rename_all = "kebab-case")]
 pub enum ModelSpec {
     /// The kinematic model q̇ = G(q)v (eqs. 3.6–3.13).
     #[default]
     Kinematic,
+    /// The reduced dynamic model `M u̇ = ū` on the power-form inputs (eqs. 5.6, 5.12) with the
+    /// kinematics; used by the backstepping controller.
+    ReducedDynamics {
+        /// The symmetric positive definite inertia `M` (rows), default the identity.
+        #[serde(default = "identity4")]
+        mass: [[f64; 4]; 4],
+    },
+}
+
+fn identity4() -> [[f64; 4]; 4] {
+    std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))))
+}
+
+/// `[controller.redesign]`, `[controller.matched]`, `[controller.unmatched]`: the uncertainty
+/// bound `‖θ‖ ≤ ρ + κ₀‖v‖` and the smoothing ε of a Lyapunov redesign (§6.1.2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RedesignSpec {
+    /// `ρ ≥ 0`, the bound on the uncertainty.
+    pub rho: f64,
+    /// `0 ≤ κ₀ < 1` (default 0).
+    #[serde(default)]
+    pub kappa0: f64,
+    /// The smoothing `ε > 0`: the disturbance's contribution to V̇ stays below `0.3003 ε`.
+    pub epsilon: f64,
 }
 
 /// `[reference]`: a built-in reference trajectory (§4.2).
@@ -106,6 +134,9 @@ pub enum ControllerSpec {
         kv: Gains4,
         /// Proportional gains `k_p`.
         kp: Gains4,
+        /// Lyapunov redesign for an error on u₂, u₃ (`[controller.redesign]`, §6.1.2).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        redesign: Option<RedesignSpec>,
     },
     /// Time-varying point stabilization (§4.5).
     TimeVaryingPointStabilization {
@@ -120,6 +151,34 @@ pub enum ControllerSpec {
         /// `"corrected"` (default) or `"printed"` (the book's eq. 4.40, which diverges).
         #[serde(default)]
         form: FormSpec,
+        /// Lyapunov redesign for an error on the chained inputs (`[controller.redesign]`,
+        /// eqs. 6.9–6.25, well-posed).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        redesign: Option<RedesignSpec>,
+    },
+    /// Backstepping from the time-varying stabilizer to the reduced dynamics (§5.2.4), robust
+    /// to matched and/or unmatched uncertainty (§6.2) with `[controller.matched]` and
+    /// `[controller.unmatched]`. Needs `[model] kind = "reduced-dynamics"`.
+    Backstepping {
+        /// `c₁ > 0` of the stabilizer.
+        c1: f64,
+        /// `c₂ > 0` of the stabilizer.
+        c2: f64,
+        /// Linear range ε of the saturation.
+        epsilon: f64,
+        /// Bound δ of the saturation.
+        delta: f64,
+        /// The gain `k > 0` on `l = u − H`.
+        k: f64,
+        /// The power-form inputs at the start (default at rest).
+        #[serde(default)]
+        initial_inputs: [f64; 4],
+        /// Redesign for θ on the generalized force (6.45–6.56).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        matched: Option<RedesignSpec>,
+        /// Redesign for θ on the power-form inputs (6.28–6.44).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        unmatched: Option<RedesignSpec>,
     },
 }
 
@@ -234,7 +293,8 @@ fn default_margin() -> f64 {
 }
 
 /// `[disturbance]`: additive disturbance on the body inputs
-/// `d(t) = bias + amplitude ⊙ sin(ω t + phase)` on `[v_x, ω_x, ω_y, ω_z]`.
+/// `d(t) = bias + amplitude ⊙ sin(ω t + phase) + random(t)` on `[v_x, ω_x, ω_y, ω_z]` (and the
+/// same fields for `[uncertainty.input]` and `[uncertainty.force]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceSpec {
@@ -250,4 +310,35 @@ pub struct DisturbanceSpec {
     /// Phases (rad).
     #[serde(default)]
     pub phase: [f64; 4],
+    /// Seeded band-limited random part (`[disturbance.random]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub random: Option<RandomSpec>,
+}
+
+/// `random = { amplitude = [..], cutoff = .., seed = .. }`: a smooth random signal with
+/// `|θᵢ| ≤ amplitudeᵢ` and half-power frequency `cutoff` (rad/s)
+/// ([`crate::disturbance::BandLimitedNoise`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomSpec {
+    /// Per-channel bounds (≥ 0).
+    pub amplitude: [f64; 4],
+    /// Half-power frequency (rad/s).
+    pub cutoff: f64,
+    /// Seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// `[uncertainty]`: the input uncertainty θ of chapter 6, same fields as `[disturbance]`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySpec {
+    /// `[uncertainty.input]`: θ on the chained (power-form) inputs, `ẏ = g(y)(u + θ)` (6.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input: Option<DisturbanceSpec>,
+    /// `[uncertainty.force]`: θ on the generalized force, `M u̇ = ū + θ` (6.45); reduced
+    /// dynamics only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<DisturbanceSpec>,
 }
