@@ -93,11 +93,18 @@ def test_book_scenarios_run(name: str) -> None:
     assert set(r.stats) == {"nfev", "naccept", "nreject"}
     assert r.stats["nfev"] > 0
     np.testing.assert_allclose(r.x_error, r.x - r.x_ref)
-    if name.startswith("book-4.5"):
-        # point stabilization in power form: slow (|p| shrinks); the printed eq. 4.40 diverges
+    if not r.tracking:
+        # point stabilization in power form: slow (|p| shrinks); the printed eq. 4.40 diverges;
+        # the robust designs of chapter 6 end near (not at) the origin under their disturbance
         p = auv.transforms.to_power(r.x)
         first, last = np.linalg.norm(p[0]), np.linalg.norm(p[-1])
-        assert (last > 0.5 * first) if name.endswith("as-printed") else (last < 0.15 * first)
+        if name.endswith("as-printed"):
+            assert last > 0.5 * first
+        else:
+            assert last < (0.15 if name.startswith("book-4.5") else 0.2) * first, name
+    elif name.startswith("book-6"):
+        # tracking under input uncertainty: within the redesign's ultimate bound
+        assert np.abs(r.x_error[-1]).max() < 0.1, name
     else:
         assert np.abs(r.x_error[-1]).max() < 1e-2, name
 

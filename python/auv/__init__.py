@@ -12,7 +12,8 @@ errors
 ivp
     :func:`integrate`: scipy's RK45 in Rust, on a Python right-hand side.
 simulation
-    :class:`Scenario`, :func:`simulate`, :func:`simulate_many`: closed loops of chapter 4.
+    :class:`Scenario`, :func:`simulate`, :func:`simulate_many`, :func:`monte_carlo`: closed
+    loops of chapters 4-6.
 reference
     Reference trajectories of §4.2 (eqs. 4.1-4.7), including a Python-callable one.
 controllers
@@ -41,9 +42,11 @@ from auv.errors import (
 )
 from auv.ivp import OdeResult, OdeSolution, integrate
 from auv.simulation import (
+    MonteCarloResult,
     Result,
     Scenario,
     make_scenario,
+    monte_carlo,
     scenarios,
     simulate,
     simulate_many,
@@ -55,6 +58,7 @@ __all__ = [
     "AuvError",
     "DomainError",
     "IntegrationError",
+    "MonteCarloResult",
     "OdeResult",
     "OdeSolution",
     "Result",
@@ -67,6 +71,7 @@ __all__ = [
     "integrate",
     "ivp",
     "make_scenario",
+    "monte_carlo",
     "plot",
     "reference",
     "scenarios",

@@ -23,12 +23,14 @@ import numpy as np
 import numpy.typing as npt
 
 from auv import _auv
-from auv._auv import Result, Scenario, scenarios
+from auv._auv import MonteCarloResult, Result, Scenario, scenarios
 
 __all__ = [
+    "MonteCarloResult",
     "Result",
     "Scenario",
     "make_scenario",
+    "monte_carlo",
     "scenarios",
     "simulate",
     "simulate_many",
@@ -339,3 +341,77 @@ def simulate_many(
     good = [s for s in parsed if isinstance(s, Scenario)]
     ran = iter(_auv.simulate_many(good, threads=threads, rtol=rtol, atol=atol, t_eval=t_eval))
     return [next(ran) if isinstance(s, Scenario) else s for s in parsed]
+
+
+def monte_carlo(
+    scenario: ScenarioLike,
+    *,
+    runs: int = 100,
+    seed: int = 0,
+    initial_spread: npt.ArrayLike | None = None,
+    mass_spread: float = 0.0,
+    reseed_disturbances: bool = True,
+    threads: int | None = None,
+) -> MonteCarloResult:
+    """Run a Monte Carlo study: `runs` perturbed copies of `scenario`, in parallel in Rust.
+
+    Run ``i`` perturbs the initial configuration q0 uniformly within ``±initial_spread``, the
+    reduced model's inertia (chapter 5, eq. 5.12) as ``M -> D M D`` with
+    ``D = diag(sqrt(1 + d_i))``, ``d_i`` uniform in ``±mass_spread``, and reseeds every
+    band-limited random disturbance; the random numbers are a pure function of ``(seed, i)``,
+    so the result does not depend on `threads`. Compare a robust design with its nominal
+    controller under the same perturbations with ``monte_carlo(s.nominal(), ...)``.
+
+    Parameters
+    ----------
+    scenario : Scenario, dict or path
+        The base scenario.
+    runs : int
+        Number of runs (>= 1).
+    seed : int
+        Seed of the study (0 <= seed < 2**64).
+    initial_spread : array_like of 6 floats, optional
+        Half-widths for ``[x, y, z, roll, pitch, yaw]`` (m, rad); default no perturbation.
+    mass_spread : float
+        Relative half-width of the inertia perturbation, in [0, 1).
+    reseed_disturbances : bool
+        Give each run new random-disturbance seeds (default True).
+    threads : int, optional
+        Worker threads (default: one per core).
+
+    Returns
+    -------
+    MonteCarloResult
+        Per-run arrays ``final_error``, ``max_error``, ``integral_squared_error``,
+        ``control_effort`` (of ``q - q_d`` and of the body inputs), ``q0``, ``t_end``,
+        ``nfev``, ``failed``, the exceptions in ``errors``, and ``summary()``.
+
+    Raises
+    ------
+    ValueError
+        For invalid study parameters. A failing run never raises: its exception is in
+        ``errors``.
+
+    Examples
+    --------
+    >>> import auv
+    >>> s = auv.Scenario.builtin("book-6.1-tracking-redesign")
+    >>> r = auv.monte_carlo(s, runs=4, initial_spread=[0.1] * 3 + [0.02] * 3)
+    >>> r.final_error.shape
+    (4,)
+    """
+    spread = None
+    if initial_spread is not None:
+        a = np.asarray(initial_spread, dtype=np.float64)
+        if a.shape != (6,):
+            raise ValueError(f"initial_spread must have shape (6,), got {a.shape}")
+        spread = [float(x) for x in a]
+    return _auv.monte_carlo(
+        _as_scenario(scenario),
+        runs=runs,
+        seed=seed,
+        initial_spread=spread,
+        mass_spread=mass_spread,
+        reseed_disturbances=reseed_disturbances,
+        threads=threads,
+    )

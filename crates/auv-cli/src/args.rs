@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-/// Run AUV scenarios (Wadoo & Kachroo, chapter 4) and record them to MCAP files that open in
+/// Run AUV scenarios (Wadoo & Kachroo, chapters 4–6) and record them to MCAP files that open in
 /// Foxglove.
 ///
 /// Exit codes: 0 success; 1 the run ended early (singularity or integration failure; the
@@ -15,7 +15,7 @@ use clap::{Args, Parser, Subcommand};
     name = "auv",
     version,
     propagate_version = true,
-    after_help = "Examples:\n  auv scenarios\n  auv run book-4.3 -o tracking.mcap\n  auv scenarios show book-4.3 > my.toml\n  auv run my.toml --set time.end=30 --set controller.poles=[-1,-1,-1,-1,-1,-1]\n  auv inspect tracking.mcap\n  auv export tracking.mcap --csv tracking-csv/"
+    after_help = "Examples:\n  auv scenarios\n  auv run book-4.3 -o tracking.mcap\n  auv scenarios show book-4.3 > my.toml\n  auv run my.toml --set time.end=30 --set controller.poles=[-1,-1,-1,-1,-1,-1]\n  auv inspect tracking.mcap\n  auv export tracking.mcap --csv tracking-csv/\n  auv monte-carlo book-6.2-robust-backstepping-both --runs 200 --compare-nominal"
 )]
 pub struct Cli {
     /// The command.

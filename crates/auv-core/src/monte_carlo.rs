@@ -189,7 +189,8 @@ impl MonteCarlo {
         if p.reseed_disturbances {
             let reseed = |d: &mut Option<DisturbanceSpec>, k: u64| {
                 if let Some(r) = d.as_mut().and_then(|d| d.random.as_mut()) {
-                    r.seed = splitmix64(self.seed ^ splitmix64(index as u64 ^ (k << 56)));
+                    // 63 bits: a TOML integer holds it, so a perturbed scenario still writes itself out.
+                    r.seed = splitmix64(self.seed ^ splitmix64(index as u64 ^ (k << 56))) >> 1;
                 }
             };
             reseed(&mut spec.disturbance, 1);

@@ -447,3 +447,38 @@ fn invalid_noise_parameters_are_rejected() {
     assert!(BandLimitedNoise::new(Vector4::repeat(1.0), 0.0, 0).is_err());
     assert!(BandLimitedNoise::new(Vector4::repeat(1.0), f64::INFINITY, 0).is_err());
 }
+
+/// Eq. (6.43) (and 6.62): with `ẏ = g(y)(u + θ)`, the error `l = u − H̄` obeys
+/// `l̇ = M⁻¹ū − Ḣ̄(t, y, u) − A θ`, `A = ∂H̄/∂y · g(y)`: the uncertainty reaches l̇, which the
+/// book's design (built on `l̇ = u_n`) ignores. Checked by differences along an unmatched run:
+/// the book's l̇ misses by O(‖Aθ‖), ours matches to the difference error.
+#[test]
+fn erratum_eq_6_43_the_uncertainty_enters_l_dot() {
+    let theta = theta_all();
+    let b2 = RedesignBound::new(theta.norm_bound(), 0.0, 0.1).unwrap();
+    let c = Backstepping::new(stabilizer(), 2.0, dynamics())
+        .unwrap()
+        .with_unmatched(Some(b2));
+    let plant = UncertainInputs::new(c, theta);
+    let h = 1e-5;
+    let run = ClosedLoop::<_, 10, 4>::new(&plant, None)
+        .unwrap()
+        .run((0.0, 20.0), &q0_point(), &opts(20.0, 0.1, h))
+        .unwrap();
+    let (mut book_miss, mut ours_miss) = (0.0_f64, 0.0_f64);
+    for pair in run.samples.chunks(2) {
+        let (s0, s1) = (&pair[0], &pair[1]);
+        let (y0, y1) = (to_power(&s0.x).unwrap(), to_power(&s1.x).unwrap());
+        // The vehicle's inputs are u + θ (recorded); the dynamic state is ζ = u.
+        let l = |t: f64, y: &Vector6<f64>, u: &Vector4<f64>| u - c.conceptual(t, y, u).0;
+        let l_dot = (l(s1.t, &y1, &s1.zeta) - l(s0.t, &y0, &s0.zeta)) / h;
+        let u = s0.zeta;
+        let book = dynamics().acceleration(&c.force(s0.t, &y0, &u)) - c.conceptual(s0.t, &y0, &u).1;
+        let th = theta.at(s0.t);
+        let a_theta = c.conceptual(s0.t, &y0, &th).1 - c.conceptual(s0.t, &y0, &Vector4::zeros()).1;
+        book_miss = book_miss.max((l_dot - book).norm());
+        ours_miss = ours_miss.max((l_dot - (book - a_theta)).norm());
+    }
+    assert!(ours_miss < 1e-3, "l̇ off by {ours_miss}");
+    assert!(book_miss > 0.05, "the book's l̇ misses by {book_miss}");
+}

@@ -13,12 +13,14 @@
 //! | `transforms.rs` | chained form, input map, power form |
 //! | `scenario.rs` | `Scenario`: TOML / dict ↔ the core's validated scenario; built-ins |
 //! | `simulate.rs` | `simulate`, `simulate_many`, the run's `Result`; a Python-callable reference |
+//! | `monte_carlo.rs` | `monte_carlo`: the core's parallel Monte Carlo study, metrics as arrays |
 //! | `integrate.rs` | `integrate`: the core's RK45 on a Python callable, any state length |
 
 mod batch;
 mod convert;
 mod errors;
 mod integrate;
+mod monte_carlo;
 mod scenario;
 mod simulate;
 mod transforms;
@@ -35,6 +37,8 @@ mod extension {
     use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
     #[pymodule_export]
     use crate::integrate::{OdeResult, OdeSolution, integrate};
+    #[pymodule_export]
+    use crate::monte_carlo::{MonteCarloResult, monte_carlo};
     #[pymodule_export]
     use crate::scenario::{Scenario, scenarios};
     #[pymodule_export]

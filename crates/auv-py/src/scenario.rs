@@ -80,6 +80,14 @@ impl Scenario {
         from_toml(py, &value)
     }
 
+    /// The same scenario without its robust terms (``redesign``, ``matched``,
+    /// ``unmatched``): the nominal controller under the same uncertainty, for comparisons.
+    fn nominal(&self) -> Self {
+        Self {
+            inner: self.inner.nominal(),
+        }
+    }
+
     /// The scenario as TOML text (the source text if it was read from one).
     fn to_toml(&self) -> String {
         self.inner.to_toml()
