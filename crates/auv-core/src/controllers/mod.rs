@@ -11,6 +11,7 @@ mod dynamic_linearization;
 mod place;
 mod saturation;
 mod time_varying;
+mod velocity_loop;
 
 pub use approx_linearization::{ApproxLinearization, ApproxLinearizationGains};
 pub use backstepping::Backstepping;
@@ -18,6 +19,7 @@ pub use dynamic_linearization::{DynamicLinearization, PdGains};
 pub use place::{Pole, place_chained};
 pub use saturation::Saturation;
 pub use time_varying::{StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams};
+pub use velocity_loop::{ACTUATED, UNACTUATED, VelocityLoop, VelocityLoopGains};
 
 use nalgebra::{SVector, Vector4, Vector6};
 

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
-use crate::geometry::euler::kinematics_6dof;
+use crate::geometry::euler::{kinematics_6dof, rot_x, rot_y, rot_z};
 use crate::geometry::so3::hat;
 use crate::models::check_finite;
 use crate::{Error, Result};
@@ -257,8 +257,57 @@ impl MarineCraft {
         )
     }
 
+    /// `M⁻¹`, computed once by Cholesky factorization when the craft was made.
+    #[must_use]
+    pub const fn inverse_mass_matrix(&self) -> &Matrix6<f64> {
+        &self.m_inv
+    }
+
+    /// The constant ocean current `v_c` (m/s, NED); zero in still water.
+    #[must_use]
+    pub const fn current(&self) -> Vector3<f64> {
+        self.current
+    }
+
+    /// Everything but inertia and control in the equations of motion (book eqs. 5.4–5.5): the
+    /// generalized force `n(η, ν)` with `M ν̇ = τ + n(η, ν)`,
+    ///
+    /// ```text
+    /// n = −C_RB(ν)ν − C_A(ν_r)ν_r − D(ν_r)ν_r − g(η) + M_A ν̇_c,   ν_r = ν − ν_c,
+    /// ```
+    ///
+    /// where `ν_c = [Rᵀv_c; 0]` is the current in the body frame and, for a constant `v_c`,
+    /// `ν̇_c = [ν_c1 × ω; 0]` (so that `M_RB ν̇ + M_A ν̇_r = M ν̇ − M_A ν̇_c`). Only `η[3..6]`
+    /// (the attitude) enters. This is the drift a computed-torque law cancels
+    /// ([`crate::controllers::VelocityLoop`]).
+    #[must_use]
+    pub fn generalized_forces(&self, eta: &Vector6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+        let r = rot_z(eta[5]) * rot_y(eta[4]) * rot_x(eta[3]);
+        self.forces_with_rotation(&r, eta, nu)
+    }
+
+    /// [`generalized_forces`](Self::generalized_forces) with the body-to-NED rotation known.
+    fn forces_with_rotation(
+        &self,
+        r: &Matrix3<f64>,
+        eta: &Vector6<f64>,
+        nu: &Vector6<f64>,
+    ) -> Vector6<f64> {
+        let nu_c1 = r.transpose() * self.current;
+        let nu_c = Vector6::new(nu_c1.x, nu_c1.y, nu_c1.z, 0.0, 0.0, 0.0);
+        let nu_r = nu - nu_c;
+        let w = Vector3::new(nu[3], nu[4], nu[5]);
+        let dnu_c1 = nu_c1.cross(&w);
+        let dnu_c = Vector6::new(dnu_c1.x, dnu_c1.y, dnu_c1.z, 0.0, 0.0, 0.0);
+        -self.coriolis_rigid_body(nu) * nu - self.coriolis_added_mass(&nu_r) * nu_r
+            + self.params.hydrodynamics.force(&nu_r)
+            - self.restoring(eta[3], eta[4])
+            + self.params.added_mass * dnu_c
+    }
+
     /// The state derivative `[η̇; ν̇]` of `s = [η; ν]` (η = [x, y, z, φ, θ, ψ] NED, ν body) under
-    /// the generalized force `τ`.
+    /// the generalized force `τ`: `η̇ = J(η)ν`, `ν̇ = M⁻¹(τ + n(η, ν))` with `n` from
+    /// [`generalized_forces`](Self::generalized_forces).
     ///
     /// # Errors
     /// [`crate::SingularityKind::PitchGimbalLock`] at θ = ±π/2; non-finite input.
@@ -266,20 +315,10 @@ impl MarineCraft {
         check_finite("tau", tau.as_slice())?;
         let angles = Vector3::new(s[3], s[4], s[5]);
         let j = kinematics_6dof(&angles)?;
+        let eta = Vector6::from_fn(|i, _| s[i]);
         let nu = Vector6::from_fn(|i, _| s[6 + i]);
         let r = j.fixed_view::<3, 3>(0, 0).into_owned();
-        let nu_c1 = r.transpose() * self.current;
-        let nu_c = Vector6::new(nu_c1.x, nu_c1.y, nu_c1.z, 0.0, 0.0, 0.0);
-        let nu_r = nu - nu_c;
-        let w = Vector3::new(nu[3], nu[4], nu[5]);
-        let dnu_c1 = nu_c1.cross(&w);
-        let dnu_c = Vector6::new(dnu_c1.x, dnu_c1.y, dnu_c1.z, 0.0, 0.0, 0.0);
-        let forces =
-            tau - self.coriolis_rigid_body(&nu) * nu - self.coriolis_added_mass(&nu_r) * nu_r
-                + self.params.hydrodynamics.force(&nu_r)
-                - self.restoring(s[3], s[4])
-                + self.params.added_mass * dnu_c;
-        let nu_dot = self.m_inv * forces;
+        let nu_dot = self.m_inv * (tau + self.forces_with_rotation(&r, &eta, &nu));
         let eta_dot = j * nu;
         Ok(SVector::from_fn(|i, _| {
             if i < 6 { eta_dot[i] } else { nu_dot[i - 6] }
