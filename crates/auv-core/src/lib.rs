@@ -21,6 +21,7 @@
 //! | — | adaptive Dormand–Prince 5(4) integrator (scipy `RK45` / MATLAB `ode45` semantics) | [`integrate`] |
 //! | §4.3–4.5, eqs. 4.11–4.41 | approximate linearization, dynamic feedback linearization, time-varying point stabilization | [`controllers`] |
 //! | ch. 4 | the closed loop on the nonlinear vehicle, terminal singularity events | [`simulate`] |
+//! | ch. 4 on eqs. 5.4–5.5 | kinematic controllers on the 6-DOF craft through an inner velocity loop (computed torque), sideslip | [`simulate_dynamic`], [`controllers::VelocityLoop`] |
 //! | — | disturbances on the body inputs | [`disturbance`] |
 //! | — | scenario files (TOML) and the book's scenarios | [`scenario`] |
 //!
@@ -46,6 +47,7 @@ pub mod reference;
 pub mod scalar;
 pub mod scenario;
 pub mod simulate;
+pub mod simulate_dynamic;
 pub mod transforms;
 
 pub use error::{DomainError, Error, SINGULARITY_TOL, SingularityError, SingularityKind};

@@ -421,12 +421,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
 }
 
 /// `(1 + tr R)/4` of the attitude in `s[3..6]`.
-fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
+pub(crate) fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
     rotation_by_pi_indicator(&s.fixed_rows::<6>(0).into_owned())
 }
 
 /// Which factor of `cos ψ cos θ` vanished.
-fn classify_attitude<const N: usize>(s: &SVector<f64, N>) -> SingularityKind {
+pub(crate) fn classify_attitude<const N: usize>(s: &SVector<f64, N>) -> SingularityKind {
     if s[4].cos().abs() <= s[5].cos().abs() {
         SingularityKind::PitchGimbalLock
     } else {
@@ -434,7 +434,7 @@ fn classify_attitude<const N: usize>(s: &SVector<f64, N>) -> SingularityKind {
     }
 }
 
-fn with_time(e: Error, t: f64) -> Error {
+pub(crate) fn with_time(e: Error, t: f64) -> Error {
     match e {
         Error::Singularity(s) if s.t.is_none() => s.at_time(t).into(),
         other => other,
@@ -444,7 +444,7 @@ fn with_time(e: Error, t: f64) -> Error {
 /// A right-hand-side failure that is a singularity is reported as the singularity itself; a
 /// trial stage that stepped across a singular surface (out of the chained form's domain, θ or ψ
 /// past ±π/2) is reported as that singularity.
-fn unwrap_rhs(e: Error) -> Error {
+pub(crate) fn unwrap_rhs(e: Error) -> Error {
     match e {
         Error::Integration(IntegrationError::Rhs { t, source }) => match *source {
             Error::Domain(d) if d.quantity == "θ" || d.quantity == "ψ" => {

@@ -1,0 +1,590 @@
+//! A kinematic controller (book ch. 4) on the 6-DOF marine craft (book eqs. 5.4–5.5), through
+//! the inner velocity loop of [`VelocityLoop`].
+//!
+//! The integrated state is `s = [η; ν; ζ]`: the pose `η = q = [x, y, z, φ, θ, ψ]` of the real
+//! vehicle, its body velocity `ν = [u, v, w, p, q, r]` and the kinematic controller's
+//! compensator `ζ` (`NC` states), so `N = 12 + NC`. At every evaluation
+//!
+//! 1. the kinematic controller sees the chained coordinates `x = T(η)` (eq. 3.23) of the real
+//!    pose and returns chained inputs `u` and `ζ̇`;
+//! 2. the command is the body input the kinematic model would need, `v_c = F(η)⁻¹u`
+//!    (inverse of eq. 3.25), `v_c = [v_x, ω_x, ω_y, ω_z]`;
+//! 3. the inner loop computes `τ = [X, 0, 0, K, M, N]` so that `[u, p, q, r]` follow `v_c`;
+//! 4. the plant moves with `M ν̇ = τ + n(η, ν)` and the full kinematics `η̇ = J(η)ν`, sway
+//!    and heave included — not with `q̇ = G(q)v`.
+//!
+//! The sway and heave velocities `v`, `w` are not actuated. The kinematic model assumes them to
+//! be zero (the nonholonomic constraints, eqs. 3.7–3.8); here they arise from the dynamics
+//! (sideslip `β = atan2(v, u)`, angle of attack `α = atan2(w, u)`), and drive the pose off the
+//! path the kinematic controller plans.
+//!
+//! # The command derivative
+//!
+//! The computed torque needs `v̇_c`. The command is a function `v_c(t, η, ζ)` (through the
+//! reference, `T`, the controller and `F⁻¹`) but not of `ν`, and along the motion
+//! `η̇ = J(η)ν`, `ζ̇` are known without `τ`; so the total derivative
+//! `v̇_c = ∂v_c/∂t + ∂v_c/∂η · J(η)ν + ∂v_c/∂ζ · ζ̇` is well defined and free of algebraic
+//! loops. The [`Controller`] trait is written over `f64` only, so it cannot be differentiated
+//! with dual numbers; [`CommandFeedforward::AlongMotion`] takes the directional derivative by
+//! a central difference along that vector field, with step `h` (default `1e-5` s): truncation
+//! error `h²/6 · |d³v_c/dt³|` and rounding `ε|v_c|/h`, both about `1e-11` relative, far below
+//! the integrator's tolerances. The result is a smooth function of the state, so the adaptive
+//! step control is not disturbed. It adds no state and no lag (a first-order command filter
+//! would add a lag `1/Ω` that degrades tracking for reasons unrelated to sideslip).
+//! [`CommandFeedforward::Off`] drops the feedforward, for comparison.
+//!
+//! # Events and failures
+//!
+//! The terminal events are those of [`crate::simulate`]: `cos ψ cos θ` or `(1 + tr R)/4`
+//! falling to the singularity margin, the controller's own singular set, the reference
+//! stopping. A failing run returns the typed error with every sample up to the failure
+//! ([`Failed::partial`]).
+
+use nalgebra::{Const, SVector, Vector4, Vector6};
+
+use crate::controllers::{Controller, VelocityLoop};
+use crate::error::{SingularityError, SingularityKind};
+use crate::geometry::so2::wrap_angle;
+use crate::integrate::{Direction, Event, Stats, Status, solve_ivp_streaming};
+use crate::models::MarineCraft;
+use crate::reference::{FlatTrajectory, ReferencePoint};
+use crate::simulate::{
+    RunSummary, SimulationOptions, classify_attitude, quaternion_w2, unwrap_rhs, with_time,
+};
+use crate::transforms::chained_form::{to_chained, to_chained_unchecked};
+use crate::transforms::chained_input::body_inputs_unchecked;
+use crate::{Error, Failed, Result};
+
+/// How the inner loop gets the derivative `v̇_c` of the command (see the
+/// [module documentation](self)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CommandFeedforward {
+    /// The total derivative along the closed-loop motion, by a central difference with the
+    /// given time step (s) along `(1, J(η)ν, ζ̇)`. Default, with `step = 1e-5`.
+    AlongMotion {
+        /// The difference step `h` (s), finite and positive.
+        step: f64,
+    },
+    /// No feedforward: `v̇_c = 0`, the velocity error is driven only by `K(v_c − ν_a)`.
+    Off,
+}
+
+impl Default for CommandFeedforward {
+    fn default() -> Self {
+        Self::AlongMotion { step: 1e-5 }
+    }
+}
+
+/// Options of a run on the 6-DOF model.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DynamicSimulationOptions {
+    /// Integrator settings and singularity margin, as for the kinematic loop.
+    pub simulation: SimulationOptions,
+    /// How `v̇_c` is obtained (default: along the motion, `h = 1e-5` s).
+    pub feedforward: CommandFeedforward,
+}
+
+/// The closed loop on the 6-DOF model at one output time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicSample<const NC: usize> {
+    /// Time.
+    pub t: f64,
+    /// Pose `η = q = [x, y, z, φ, θ, ψ]`.
+    pub q: Vector6<f64>,
+    /// Body velocity `ν = [u, v, w, p, q, r]` (relative to the ground).
+    pub nu: Vector6<f64>,
+    /// Commanded body inputs `v_c = F(q)⁻¹u = [v_x, ω_x, ω_y, ω_z]`.
+    pub v_c: Vector4<f64>,
+    /// Applied generalized force `τ = [X, 0, 0, K, M, N]` (N, N m).
+    pub tau: Vector6<f64>,
+    /// Chained coordinates `x = T(q)`.
+    pub x: Vector6<f64>,
+    /// Chained inputs `u` from the kinematic controller.
+    pub u: Vector4<f64>,
+    /// Compensator state ζ.
+    pub zeta: SVector<f64, NC>,
+    /// The reference at `t` (tracking controllers).
+    pub reference: Option<ReferencePoint>,
+    /// Sideslip angle `β = atan2(v, u)` (rad) of the ground-relative body velocity (in still
+    /// water also the hydrodynamic one). Near ±π when backing up (`u < 0`).
+    pub sideslip: f64,
+    /// Angle of attack `α = atan2(w, u)` (rad).
+    pub angle_of_attack: f64,
+}
+
+impl<const NC: usize> DynamicSample<NC> {
+    /// `q − q_d`, with the angle errors wrapped to (−π, π].
+    #[must_use]
+    pub fn q_error(&self) -> Option<Vector6<f64>> {
+        self.reference.map(|r| {
+            let mut e = self.q - r.q;
+            for i in 3..6 {
+                e[i] = wrap_angle(e[i]);
+            }
+            e
+        })
+    }
+
+    /// The position error `|p − p_d|` for a tracking controller, and the distance `|p|` to the
+    /// origin (the target of the point stabilizer) without a reference.
+    #[must_use]
+    pub fn position_error(&self) -> f64 {
+        let p = self.q.fixed_rows::<3>(0);
+        self.reference
+            .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
+    }
+
+    /// `x − x_d` in chained coordinates.
+    #[must_use]
+    pub fn x_error(&self) -> Option<Vector6<f64>> {
+        self.reference.map(|r| self.x - r.x)
+    }
+
+    /// The inner loop's tracking error `ν_a − v_c` on `[u, p, q, r]`.
+    #[must_use]
+    pub fn velocity_error(&self) -> Vector4<f64> {
+        VelocityLoop::actuated(&self.nu) - self.v_c
+    }
+
+    /// The unactuated velocity `[v, w]`, which the kinematic model assumes to be zero.
+    #[must_use]
+    pub fn lateral_velocity(&self) -> nalgebra::Vector2<f64> {
+        nalgebra::Vector2::new(self.nu[1], self.nu[2])
+    }
+}
+
+/// A run on the 6-DOF model with all its samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicRun<const NC: usize> {
+    /// The samples at the output grid (or at every step without `t_eval`).
+    pub samples: Vec<DynamicSample<NC>>,
+    /// Integrator work counters.
+    pub stats: Stats,
+    /// How the integration ended.
+    pub status: Status,
+    /// A human-readable message.
+    pub message: String,
+}
+
+/// The kinematic controller's view of a state: everything but the torque.
+struct Command<const NC: usize> {
+    u: Vector4<f64>,
+    zeta_dot: SVector<f64, NC>,
+    v_c: Vector4<f64>,
+    reference: Option<ReferencePoint>,
+}
+
+/// A kinematic controller driving the 6-DOF craft through the inner velocity loop.
+///
+/// `N` is the dimension of the integrated state `[η; ν; ζ]`, `N = 12 + NC` (checked at compile
+/// time). The `plant` is the craft that is simulated (its ocean current included, see
+/// [`MarineCraft::with_current`]); the inner loop carries its own design model, which may
+/// differ (model error).
+///
+/// # Example
+/// ```
+/// use auv_core::controllers::{ApproxLinearization, ApproxLinearizationGains, VelocityLoop,
+///     VelocityLoopGains};
+/// use auv_core::models::{MarineCraft, Remus100Set, remus100};
+/// use auv_core::reference::StraightLine;
+/// use auv_core::simulate_dynamic::{DynamicClosedLoop, DynamicSimulationOptions};
+/// use nalgebra::{Vector3, Vector6};
+/// let craft = MarineCraft::new(remus100(Remus100Set::FieldAdjusted)?)?;
+/// let inner = VelocityLoop::new(craft, VelocityLoopGains::uniform(10.0)?)?;
+/// let line = StraightLine::new(Vector3::new(0.0, 0.0, 5.0), Vector3::new(1.0, 0.0, 0.0))?;
+/// let outer = ApproxLinearization::new(ApproxLinearizationGains::new([2.0, 4.0, 4.0, 4.0, 4.0, 2.0])?);
+/// let cl = DynamicClosedLoop::<_, 12, 0>::new(&outer, Some(&line), &craft, &inner)?;
+/// let q0 = Vector6::new(0.0, 0.5, 5.0, 0.0, 0.0, 0.0);
+/// let run = cl.run((0.0, 10.0), &q0, None, &DynamicSimulationOptions::default())
+///     .map_err(|f| f.error)?;
+/// let last = run.samples.last().unwrap();
+/// assert!(last.position_error() < 0.1);
+/// # Ok::<(), auv_core::Error>(())
+/// ```
+pub struct DynamicClosedLoop<'a, C, const N: usize, const NC: usize> {
+    controller: &'a C,
+    reference: Option<&'a dyn FlatTrajectory>,
+    plant: &'a MarineCraft,
+    inner: &'a VelocityLoop,
+}
+
+impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'a, C, N, NC> {
+    const DIMENSIONS_MATCH: () = assert!(N == 12 + NC, "dynamic closed-loop state is [η; ν; ζ]");
+
+    /// The loop of the kinematic `controller` tracking `reference` (or stabilizing, with
+    /// `None`) on `plant`, through the velocity loop `inner`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when a tracking controller gets no reference.
+    pub fn new(
+        controller: &'a C,
+        reference: Option<&'a dyn FlatTrajectory>,
+        plant: &'a MarineCraft,
+        inner: &'a VelocityLoop,
+    ) -> Result<Self> {
+        let () = Self::DIMENSIONS_MATCH;
+        if controller.tracks_reference() && reference.is_none() {
+            return Err(Error::InvalidParameter {
+                name: "reference",
+                value: f64::NAN,
+                reason: "this controller tracks a reference trajectory; none was given",
+            });
+        }
+        Ok(Self {
+            controller,
+            reference,
+            plant,
+            inner,
+        })
+    }
+
+    fn split(s: &SVector<f64, N>) -> (Vector6<f64>, Vector6<f64>, SVector<f64, NC>) {
+        (
+            s.fixed_rows::<6>(0).into_owned(),
+            s.fixed_rows::<6>(6).into_owned(),
+            SVector::from_fn(|i, _| s[12 + i]),
+        )
+    }
+
+    fn reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
+        self.reference.map(|r| r.reference_point(t)).transpose()
+    }
+
+    /// The kinematic controller at `(t, q, ζ)`, chained coordinates unchecked (a trial stage
+    /// may land just across a singular surface; the events catch real crossings).
+    fn command(&self, t: f64, q: &Vector6<f64>, zeta: &SVector<f64, NC>) -> Result<Command<NC>> {
+        let x = to_chained_unchecked(q);
+        let reference = self.reference_at(t)?;
+        let (u, zeta_dot) = self.controller.control(t, &x, zeta, reference.as_ref())?;
+        Ok(Command {
+            u,
+            zeta_dot,
+            v_c: body_inputs_unchecked(q, &u),
+            reference,
+        })
+    }
+
+    /// `v̇_c` along the motion `(1, J(η)ν, ζ̇)`.
+    fn command_rate(
+        &self,
+        t: f64,
+        q: &Vector6<f64>,
+        q_dot: &Vector6<f64>,
+        zeta: &SVector<f64, NC>,
+        zeta_dot: &SVector<f64, NC>,
+        feedforward: CommandFeedforward,
+    ) -> Result<Vector4<f64>> {
+        match feedforward {
+            CommandFeedforward::Off => Ok(Vector4::zeros()),
+            CommandFeedforward::AlongMotion { step: h } => {
+                let plus = self.command(t + h, &(q + q_dot * h), &(zeta + zeta_dot * h))?;
+                let minus = self.command(t - h, &(q - q_dot * h), &(zeta - zeta_dot * h))?;
+                Ok((plus.v_c - minus.v_c) / (2.0 * h))
+            }
+        }
+    }
+
+    /// Everything at `(t, s)`: the command, `τ` and `ṡ`.
+    fn evaluate(
+        &self,
+        t: f64,
+        s: &SVector<f64, N>,
+        feedforward: CommandFeedforward,
+    ) -> Result<(Command<NC>, Vector6<f64>, SVector<f64, N>)> {
+        let (q, nu, zeta) = Self::split(s);
+        let c = self.command(t, &q, &zeta)?;
+        let plant_state = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+        // η̇ = J(η)ν does not depend on τ: the derivative under τ = 0 gives it.
+        let q_dot = self
+            .plant
+            .derivative(&plant_state, &Vector6::zeros())?
+            .fixed_rows::<6>(0)
+            .into_owned();
+        let v_c_dot = self.command_rate(t, &q, &q_dot, &zeta, &c.zeta_dot, feedforward)?;
+        let tau = self.inner.torque(&q, &nu, &c.v_c, &v_c_dot)?;
+        let d = self.plant.derivative(&plant_state, &tau)?;
+        let s_dot = SVector::from_fn(|i, _| if i < 12 { d[i] } else { c.zeta_dot[i - 12] });
+        Ok((c, tau, s_dot))
+    }
+
+    /// The initial closed-loop state `[q₀; ν₀; ζ₀]` at `t0`. Without `nu0` the vehicle starts on
+    /// the command: `[u, p, q, r] = v_c(t₀)` and `v = w = 0`.
+    ///
+    /// # Errors
+    /// A singular `q₀`, reference or compensator at `t0`; a non-finite `nu0`.
+    pub fn initial_state(
+        &self,
+        t0: f64,
+        q0: &Vector6<f64>,
+        nu0: Option<&Vector6<f64>>,
+    ) -> Result<SVector<f64, N>> {
+        let x0 = to_chained(q0)?;
+        let r0 = self.reference_at(t0)?;
+        let zeta0 = self.controller.initial_compensator(t0, &x0, r0.as_ref())?;
+        let nu0 = match nu0 {
+            Some(nu) => {
+                crate::models::check_finite("nu0", nu.as_slice())?;
+                *nu
+            }
+            None => {
+                let v = self.command(t0, q0, &zeta0)?.v_c;
+                Vector6::new(v[0], 0.0, 0.0, v[1], v[2], v[3])
+            }
+        };
+        Ok(SVector::from_fn(|i, _| match i {
+            0..6 => q0[i],
+            6..12 => nu0[i - 6],
+            _ => zeta0[i - 12],
+        }))
+    }
+
+    /// The closed loop at `(t, s)`: every recorded quantity.
+    ///
+    /// # Errors
+    /// A singular state, reference or controller.
+    pub fn sample(
+        &self,
+        t: f64,
+        s: &SVector<f64, N>,
+        feedforward: CommandFeedforward,
+    ) -> Result<DynamicSample<NC>> {
+        let (q, nu, zeta) = Self::split(s);
+        let x = to_chained(&q)?;
+        let (c, tau, _) = self.evaluate(t, s, feedforward)?;
+        Ok(DynamicSample {
+            t,
+            q,
+            nu,
+            v_c: c.v_c,
+            tau,
+            x,
+            u: c.u,
+            zeta,
+            reference: c.reference,
+            sideslip: nu[1].atan2(nu[0]),
+            angle_of_attack: nu[2].atan2(nu[0]),
+        })
+    }
+
+    /// The right-hand side `ṡ = [J(η)ν; M⁻¹(τ + n(η, ν)); ζ̇]` with `τ` from the inner loop.
+    ///
+    /// # Errors
+    /// A singular reference, controller or attitude.
+    pub fn rhs(
+        &self,
+        t: f64,
+        s: &SVector<f64, N>,
+        feedforward: CommandFeedforward,
+    ) -> Result<SVector<f64, N>> {
+        self.evaluate(t, s, feedforward).map(|(_, _, d)| d)
+    }
+
+    /// Runs the closed loop from pose `q0` (and body velocity `nu0`, or on the command without
+    /// it; see [`initial_state`](Self::initial_state)) over `t_span`, handing each sample to
+    /// `on_sample` as it is computed.
+    ///
+    /// # Errors
+    /// On invalid options, a singularity or an integrator failure, the error with the partial
+    /// summary; every sample up to the failure has been delivered.
+    #[allow(clippy::result_large_err)]
+    pub fn run_streaming(
+        &self,
+        t_span: (f64, f64),
+        q0: &Vector6<f64>,
+        nu0: Option<&Vector6<f64>>,
+        options: &DynamicSimulationOptions,
+        mut on_sample: impl FnMut(&DynamicSample<NC>),
+    ) -> Result<RunSummary, Failed<RunSummary>> {
+        let mut summary = RunSummary {
+            t: t_span.0,
+            samples: 0,
+            stats: Stats::default(),
+            status: Status::Failed,
+            message: String::new(),
+        };
+        let fail = |mut summary: RunSummary, error: Error| {
+            summary.status = Status::Failed;
+            summary.message = error.to_string();
+            Err(Failed {
+                error,
+                partial: summary,
+            })
+        };
+        let margin = options.simulation.singularity_margin;
+        if !(margin.is_finite() && margin > 0.0 && margin < 0.5) {
+            let e = Error::InvalidParameter {
+                name: "singularity_margin",
+                value: margin,
+                reason: "must be in (0, 0.5)",
+            };
+            return fail(summary, e);
+        }
+        let feedforward = options.feedforward;
+        if let CommandFeedforward::AlongMotion { step } = feedforward
+            && !(step.is_finite() && step > 0.0)
+        {
+            let e = Error::InvalidParameter {
+                name: "feedforward.step",
+                value: step,
+                reason: "the difference step of the command derivative must be finite and positive",
+            };
+            return fail(summary, e);
+        }
+        let s0 = match self.initial_state(t_span.0, q0, nu0) {
+            Ok(s0) => s0,
+            Err(e) => return fail(summary, with_time(e, t_span.0)),
+        };
+
+        let kinds = self.event_kinds();
+        let mut events = self.events(t_span.0, &s0, margin);
+        let mut sample_error: Option<Error> = None;
+        let mut count = 0usize;
+        let result = solve_ivp_streaming(
+            |t, s| self.rhs(t, s, feedforward),
+            t_span,
+            s0,
+            &options.simulation.solve,
+            &mut events,
+            |t, s| {
+                if sample_error.is_some() {
+                    return;
+                }
+                match self.sample(t, s, feedforward) {
+                    Ok(sample) => {
+                        count += 1;
+                        on_sample(&sample);
+                    }
+                    Err(e) => sample_error = Some(with_time(e, t)),
+                }
+            },
+        );
+        drop(events);
+        summary.samples = count;
+        match result {
+            Ok(end) => {
+                summary.t = end.t;
+                summary.stats = end.stats;
+                summary.status = end.status;
+                summary.message = end.message;
+                if let Some(e) = sample_error {
+                    return fail(summary, e);
+                }
+                if end.status == Status::TerminalEvent {
+                    let fired = end
+                        .t_events
+                        .iter()
+                        .position(|ts| !ts.is_empty())
+                        .unwrap_or(0);
+                    let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
+                    let (quantity, value) = self.indicator(kind, end.t, &end.y);
+                    let e = SingularityError::new(kind, quantity, value, end.y.as_slice())
+                        .at_time(end.t);
+                    return fail(summary, e.into());
+                }
+                Ok(summary)
+            }
+            Err(failed) => {
+                summary.t = failed.partial.t;
+                summary.stats = failed.partial.stats;
+                fail(summary, unwrap_rhs(failed.error))
+            }
+        }
+    }
+
+    /// Runs the closed loop and collects every sample.
+    ///
+    /// # Errors
+    /// As [`run_streaming`](Self::run_streaming), with the partial [`DynamicRun`].
+    #[allow(clippy::result_large_err)]
+    pub fn run(
+        &self,
+        t_span: (f64, f64),
+        q0: &Vector6<f64>,
+        nu0: Option<&Vector6<f64>>,
+        options: &DynamicSimulationOptions,
+    ) -> Result<DynamicRun<NC>, Failed<DynamicRun<NC>>> {
+        let capacity = options
+            .simulation
+            .solve
+            .t_eval
+            .as_ref()
+            .map_or(256, Vec::len);
+        let mut samples = Vec::with_capacity(capacity);
+        let result = self.run_streaming(t_span, q0, nu0, options, |s| samples.push(*s));
+        match result {
+            Ok(s) => Ok(DynamicRun {
+                samples,
+                stats: s.stats,
+                status: s.status,
+                message: s.message,
+            }),
+            Err(Failed { error, partial }) => Err(Failed {
+                error,
+                partial: DynamicRun {
+                    samples,
+                    stats: partial.stats,
+                    status: partial.status,
+                    message: partial.message,
+                },
+            }),
+        }
+    }
+
+    /// Kind of each event (`None`: the attitude event, classified when it fires).
+    fn event_kinds(&self) -> Vec<Option<SingularityKind>> {
+        let mut kinds = vec![None, Some(SingularityKind::RotationByPi)];
+        if let Some(kind) = self.controller.singularity() {
+            kinds.push(Some(kind));
+        }
+        if self.reference.is_some() {
+            kinds.push(Some(SingularityKind::StoppedReference));
+        }
+        kinds
+    }
+
+    /// The terminal events, in the order of [`event_kinds`](Self::event_kinds); sign-changing
+    /// indicators (ζ₁, u_d1) are oriented by their sign at the start.
+    fn events(&self, t0: f64, s0: &SVector<f64, N>, margin: f64) -> Vec<Event<'_, Const<N>>> {
+        let attitude = Event::new(move |_t, s: &SVector<f64, N>| s[4].cos() * s[5].cos() - margin);
+        let by_pi = Event::new(move |_t, s: &SVector<f64, N>| quaternion_w2(s) - margin);
+        let mut events = vec![attitude, by_pi];
+        if self.controller.singularity().is_some() {
+            let sign = self
+                .controller
+                .singularity_indicator(&Self::split(s0).2)
+                .signum();
+            events.push(Event::new(move |_t, s: &SVector<f64, N>| {
+                sign * self.controller.singularity_indicator(&Self::split(s).2) - margin
+            }));
+        }
+        if let Some(r) = self.reference {
+            let sign = r.flat_outputs(t0).map_or(1.0, |f| f.rate[0].signum());
+            events.push(Event::new(move |t, _s: &SVector<f64, N>| {
+                r.flat_outputs(t)
+                    .map_or(f64::NAN, |f| sign * f.rate[0] - margin)
+            }));
+        }
+        events
+            .into_iter()
+            .map(|e| e.terminal().direction(Direction::Decreasing))
+            .collect()
+    }
+
+    fn indicator(&self, kind: SingularityKind, t: f64, s: &SVector<f64, N>) -> (&'static str, f64) {
+        match kind {
+            SingularityKind::PitchGimbalLock => ("cos θ", s[4].cos()),
+            SingularityKind::CosPsiCosThetaZero => ("cos ψ cos θ", s[4].cos() * s[5].cos()),
+            SingularityKind::RotationByPi => ("(1 + tr R)/4", quaternion_w2(s)),
+            SingularityKind::StoppedReference => (
+                "u_d1 = ẋ_d",
+                self.reference
+                    .and_then(|r| r.flat_outputs(t).ok())
+                    .map_or(f64::NAN, |f| f.rate[0]),
+            ),
+            SingularityKind::Zeta1Zero | SingularityKind::SteeringJammed => (
+                "ζ₁",
+                self.controller.singularity_indicator(&Self::split(s).2),
+            ),
+        }
+    }
+}
