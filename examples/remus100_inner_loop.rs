@@ -27,6 +27,7 @@ struct Metrics {
     final_error: f64,
     max_error_second_half: f64,
     max_sideslip_deg: f64,
+    max_velocity_error: f64,
     max_v: f64,
     max_w: f64,
     max_x: f64,
@@ -42,6 +43,7 @@ fn metrics<const NC: usize>(samples: &[DynamicSample<NC>], t_half: f64) -> Metri
             .map_or(f64::NAN, DynamicSample::position_error),
         max_error_second_half: 0.0,
         max_sideslip_deg: 0.0,
+        max_velocity_error: 0.0,
         max_v: 0.0,
         max_w: 0.0,
         max_x: 0.0,
@@ -53,10 +55,12 @@ fn metrics<const NC: usize>(samples: &[DynamicSample<NC>], t_half: f64) -> Metri
         if s.t >= t_half {
             m.max_error_second_half = m.max_error_second_half.max(s.position_error());
         }
-        // β only where the vehicle moves forward (it is ±π when backing up).
-        if s.nu[0] > 0.0 {
+        // β over the second half, past the start-up transient (where u may be small and the
+        // point stabilizer backs up, β → ±π).
+        if s.t >= t_half && s.nu[0] > 0.0 {
             m.max_sideslip_deg = m.max_sideslip_deg.max(s.sideslip.abs().to_degrees());
         }
+        m.max_velocity_error = m.max_velocity_error.max(s.velocity_error().amax());
         m.max_v = m.max_v.max(s.nu[1].abs());
         m.max_w = m.max_w.max(s.nu[2].abs());
         m.max_x = m.max_x.max(s.tau[0].abs());
@@ -102,9 +106,9 @@ fn main() -> Result<(), BoxError> {
         "book-4.5-point-stabilization",
     ];
     println!(
-        "| scenario | model | final error (m) | max error, 2nd half (m) | max β (°) | max |v| (m/s) | max |w| (m/s) | max |X| (N) | max |(K, M, N)| (N m) |"
+        "| scenario | model | final error (m) | max error, 2nd half (m) | max β, 2nd half (°) | max \\|v\\| (m/s) | max \\|w\\| (m/s) | max \\|ν_a − v_c\\| | max \\|X\\| (N) | max \\|(K, M, N)\\| (N m) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for name in names {
         let scenario = Scenario::builtin(name)?;
         let spec = scenario.spec();
@@ -126,7 +130,9 @@ fn main() -> Result<(), BoxError> {
                     .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
             })
             .fold(0.0, f64::max);
-        println!("| {name} | kinematic | {kin_final:.3e} | {kin_max:.3e} | 0 | 0 | 0 | — | — |");
+        println!(
+            "| {name} | kinematic | {kin_final:.3e} | {kin_max:.3e} | 0 | 0 | 0 | 0 | — | — |"
+        );
         let q0 = kinematic.samples[0].q;
         let grid: Vec<f64> = kinematic.samples.iter().map(|s| s.t).collect();
         let options = DynamicSimulationOptions {
@@ -208,17 +214,21 @@ fn main() -> Result<(), BoxError> {
                 }
             };
             println!(
-                "| {name} | {label} | {:.3e} | {:.3e} | {:.1} | {:.3} | {:.3} | {:.1} | {:.1} |",
+                "| {name} | {label} | {:.3e} | {:.3e} | {:.1} | {:.3} | {:.3} | {:.1e} | {:.1} | {:.1} |",
                 m.final_error,
                 m.max_error_second_half,
                 m.max_sideslip_deg,
                 m.max_v,
                 m.max_w,
+                m.max_velocity_error,
                 m.max_x,
                 m.max_moment
             );
             if let Some(e) = m.failure {
-                println!("|  | (stopped at t = {:.2}: {e}) | | | | | | | |", m.t_end);
+                println!(
+                    "|  | (stopped at t = {:.2}: {e}) | | | | | | | | |",
+                    m.t_end
+                );
             }
         }
     }
