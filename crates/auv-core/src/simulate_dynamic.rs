@@ -198,7 +198,9 @@ struct Command<const NC: usize> {
 /// let run = cl.run((0.0, 10.0), &q0, None, &DynamicSimulationOptions::default())
 ///     .map_err(|f| f.error)?;
 /// let last = run.samples.last().unwrap();
-/// assert!(last.position_error() < 0.1);
+/// // The actuated velocities follow the command; the unactuated ones leave an error.
+/// assert!(last.velocity_error().amax() < 1e-3);
+/// assert!(last.position_error() < 0.5 * run.samples[0].position_error());
 /// # Ok::<(), auv_core::Error>(())
 /// ```
 pub struct DynamicClosedLoop<'a, C, const N: usize, const NC: usize> {

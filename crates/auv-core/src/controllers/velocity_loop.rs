@@ -101,8 +101,13 @@ impl VelocityLoopGains {
     }
 }
 
-/// Computed-torque velocity tracking for a craft actuated in surge, roll, pitch and yaw (see the
-/// [module documentation](self) for the derivation).
+/// Computed-torque velocity tracking for a craft actuated in surge, roll, pitch and yaw.
+///
+/// With `ν_a = [u, p, q, r]` and the unactuated `ν_n = [v, w]`, eliminating `ν̇_n` from the
+/// unactuated rows of `M ν̇ = τ + n(η, ν)` (eqs. 5.4–5.5) leaves `S ν̇_a = τ_a + n_a − M_an M_nn⁻¹ n_n`
+/// with the Schur complement `S = M_aa − M_an M_nn⁻¹ M_na = ((M⁻¹)_aa)⁻¹`; the law
+/// `τ_a = S (v̇_c + K(v_c − ν_a) − (M⁻¹n)_a)` gives `ė = −K e` for `e = ν_a − v_c` on the design
+/// model. The sway–heave internal dynamics `ν̇_n = M_nn⁻¹(n_n − M_na ν̇_a)` is left free.
 ///
 /// # Example
 /// ```
