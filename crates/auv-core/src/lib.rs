@@ -21,6 +21,7 @@
 //! | — | adaptive Dormand–Prince 5(4) integrator (scipy `RK45` / MATLAB `ode45` semantics) | [`integrate`] |
 //! | §4.3–4.5, eqs. 4.11–4.41 | approximate linearization, dynamic feedback linearization, time-varying point stabilization | [`controllers`] |
 //! | ch. 4 | the closed loop on the nonlinear vehicle, terminal singularity events | [`simulate`] |
+//! | ch. 4 on eqs. 5.4–5.5 | kinematic controllers on the 6-DOF craft through an inner velocity loop (computed torque), sideslip | [`simulate_dynamic`], [`controllers::VelocityLoop`] |
 //! | ch. 6 | disturbances and input uncertainty θ (bias, sinusoid, band-limited random) | [`disturbance`] |
 //! | §5.2, §6.1–6.2, eqs. 5.23–5.39, 6.5–6.64 | backstepping, Lyapunov redesign, robust backstepping | [`controllers`] |
 //! | ch. 6 | Monte Carlo studies (parallel, deterministic per seed) | [`monte_carlo`] |
@@ -49,6 +50,7 @@ pub mod reference;
 pub mod scalar;
 pub mod scenario;
 pub mod simulate;
+pub mod simulate_dynamic;
 pub mod transforms;
 
 pub use error::{DomainError, Error, SINGULARITY_TOL, SingularityError, SingularityKind};

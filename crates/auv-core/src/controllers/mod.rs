@@ -12,6 +12,7 @@ mod lyapunov_redesign;
 mod place;
 mod saturation;
 mod time_varying;
+mod velocity_loop;
 
 pub use approx_linearization::{ApproxLinearization, ApproxLinearizationGains};
 pub use backstepping::Backstepping;
@@ -22,6 +23,7 @@ pub use lyapunov_redesign::{
 pub use place::{Pole, place_chained};
 pub use saturation::Saturation;
 pub use time_varying::{StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams};
+pub use velocity_loop::{ACTUATED, UNACTUATED, VelocityLoop, VelocityLoopGains};
 
 use nalgebra::{SVector, Vector4, Vector6};
 
