@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import auv
 import numpy as np
 import pytest
-
-import auv
 
 ROBUST = [n for n in auv.scenarios() if n.startswith("book-6")]
 

@@ -28,7 +28,8 @@ def book43() -> auv.Scenario:
 
 def test_builtins_are_listed_and_load() -> None:
     names = auv.scenarios()
-    assert "book-4.3-approximate-linearization" in names and len(names) == 4
+    assert "book-4.3-approximate-linearization" in names
+    assert sorted(names) == sorted(p.stem for p in BOOK_FILES)
     for name in names:
         assert auv.Scenario.builtin(name).name == name
 

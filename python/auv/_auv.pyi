@@ -204,6 +204,7 @@ def simulate(
     reference: Callable[[float], Any] | None = None,
     ignore_errors: bool = False,
 ) -> Result: ...
+
 @final
 class MonteCarloResult:
     @property
