@@ -114,3 +114,49 @@ def test_monte_carlo_rejects_bad_studies() -> None:
         auv.monte_carlo(s, runs=2, initial_spread=[0.1, 0.1])
     with pytest.raises(ValueError):
         auv.monte_carlo(s, runs=2, threads=0)
+
+
+def test_python_controller_classes_mirror_the_scenarios() -> None:
+    c = auv.controllers
+    s = auv.Scenario.builtin("book-6.2-robust-backstepping-both")
+    d = s.to_dict()
+    ctl = d["controller"]
+    made = auv.make_scenario(
+        controller=c.Backstepping(
+            ctl["c1"],
+            ctl["c2"],
+            ctl["epsilon"],
+            ctl["delta"],
+            k=ctl["k"],
+            mass=d["model"]["mass"],
+            matched=c.Redesign(rho=2.0, epsilon=0.1),
+            unmatched=c.Redesign(rho=0.5, epsilon=0.1),
+        ),
+        chained=[-1.0, -0.5, 0.0, -0.5, 0.0, -0.5],
+        t_span=(0.0, 300.0),
+        step=0.1,
+        rtol=1e-7,
+        atol=1e-9,
+        name=s.name,
+        description=s.description,
+        uncertainty=d["uncertainty"],
+    )
+    assert made == s
+    dfl = c.DynamicFeedbackLinearization(4.0, 4.0, redesign=c.Redesign(0.79, 0.01))
+    assert dfl.to_dict()["redesign"] == {"rho": 0.79, "kappa0": 0.0, "epsilon": 0.01}
+    tv = c.TimeVaryingPointStabilization(2.0, 2.0, 0.25, 0.5, redesign=c.Redesign(0.7, 0.1))
+    assert tv.to_dict()["redesign"]["rho"] == 0.7
+
+
+def test_python_controller_classes_validate() -> None:
+    c = auv.controllers
+    with pytest.raises(ValueError, match="kappa0"):
+        c.Redesign(rho=0.5, epsilon=0.1, kappa0=1.0)
+    with pytest.raises(ValueError, match="epsilon"):
+        c.Redesign(rho=0.5, epsilon=0.0)
+    with pytest.raises(ValueError, match="mass"):
+        c.Backstepping(2.0, 2.0, 0.25, 0.5, k=2.0, mass=-np.eye(4))
+    with pytest.raises(ValueError, match="k"):
+        c.Backstepping(2.0, 2.0, 0.25, 0.5, k=-1.0)
+    with pytest.raises(TypeError):
+        c.DynamicFeedbackLinearization(4.0, 4.0, redesign={"rho": 1.0})  # type: ignore[arg-type]

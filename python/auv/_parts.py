@@ -15,7 +15,13 @@ _TRACKING_CONTROLLER = {"kind": "approximate-linearization", "poles": [-1.0] * 6
 _REFERENCE = {"kind": "sinusoid", "amplitude": 1.0, "omega": 1.0}
 
 
-def check(table: str, part: dict[str, Any], *, tracking: bool = True) -> None:
+def check(
+    table: str,
+    part: dict[str, Any],
+    *,
+    tracking: bool = True,
+    model: dict[str, Any] | None = None,
+) -> None:
     """Raise ValueError naming the parameter when `part` is not a valid ``[table]``."""
     spec: dict[str, Any] = {
         "name": "check",
@@ -25,6 +31,8 @@ def check(table: str, part: dict[str, Any], *, tracking: bool = True) -> None:
     }
     if tracking:
         spec["reference"] = _REFERENCE
+    if model is not None:
+        spec["model"] = model
     spec[table] = part
     try:
         Scenario.from_dict(spec)

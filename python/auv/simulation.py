@@ -65,6 +65,8 @@ def make_scenario(
     atol: float = 1e-9,
     name: str = "python",
     description: str = "",
+    uncertainty: Mapping[str, Any] | None = None,
+    disturbance: Mapping[str, Any] | None = None,
 ) -> Scenario:
     """Make a scenario from Python objects instead of a TOML file.
 
@@ -95,6 +97,13 @@ def make_scenario(
         The scenario's name.
     description : str, optional
         A description.
+    uncertainty : dict, optional
+        The ``[uncertainty]`` table of chapter 6: ``{"input": {...}, "force": {...}}``, each
+        with ``bias``, ``amplitude``, ``omega``, ``phase`` (4 channels) and optionally
+        ``random = {"amplitude": [...], "cutoff": rad/s, "seed": int}``; ``force`` needs
+        :class:`~auv.controllers.Backstepping`.
+    disturbance : dict, optional
+        The ``[disturbance]`` table: the same fields, on the body inputs.
 
     Returns
     -------
@@ -143,6 +152,13 @@ def make_scenario(
         spec["time"]["step"] = float(step)
     if reference is not None:
         spec["reference"] = _table(reference, "reference")
+    model_dict = getattr(controller, "model_dict", None)
+    if callable(model_dict):
+        spec["model"] = dict(model_dict())
+    if uncertainty is not None:
+        spec["uncertainty"] = {k: dict(v) for k, v in uncertainty.items()}
+    if disturbance is not None:
+        spec["disturbance"] = dict(disturbance)
     return Scenario.from_dict(spec)
 
 
