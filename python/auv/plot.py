@@ -19,11 +19,15 @@ function                       figure family
 =============================  =========================================================
 
 For a point stabilizer (§4.5) the "desired" curves are the origin and are not drawn.
+
+Comparisons of several runs (chapter 6): :func:`error_comparison` (the error norm of runs
+against time, e.g. a robust design and its nominal controller) and :func:`monte_carlo_errors`
+(the distribution of the final errors of Monte Carlo studies).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -31,7 +35,7 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from auv._auv import Result
+    from auv._auv import MonteCarloResult, Result
 
 __all__ = [
     "FIGURES",
@@ -41,7 +45,9 @@ __all__ = [
     "chained_inputs",
     "chained_inputs_desired",
     "chained_states",
+    "error_comparison",
     "figures",
+    "monte_carlo_errors",
     "path_3d",
     "pose_errors",
     "position",
@@ -326,3 +332,76 @@ def figures(result: Result, names: Sequence[str] | None = None) -> dict[str, Fig
     """
     chosen = list(FIGURES) if names is None else list(names)
     return {n: FIGURES[n](result) for n in chosen}
+
+
+def error_comparison(results: Mapping[str, Result], title: str = "") -> Figure:
+    """The configuration error ``‖q − q_d‖`` (angles wrapped) of several runs against time.
+
+    For a point stabilizer ``q_d = 0``. Used to compare a robust design with its nominal
+    controller under the same uncertainty (chapter 6).
+
+    Parameters
+    ----------
+    results : mapping of str to auv.Result
+        The runs, by label.
+    title : str, optional
+        The figure title.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        One semi-log panel.
+
+    Examples
+    --------
+    >>> import auv, auv.plot
+    >>> s = auv.Scenario.builtin("book-6.1-tracking-redesign")
+    >>> runs = {"robust": auv.simulate(s), "nominal": auv.simulate(s.nominal())}
+    >>> len(auv.plot.error_comparison(runs).axes[0].lines)
+    2
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    for label, r in results.items():
+        e = np.linalg.norm(r.q_error, axis=1)
+        ax.semilogy(r.t, np.maximum(e, 1e-12), label=label)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(r"$\|q - q_d\|$")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    ax.set_title(title or "Configuration error")
+    return fig
+
+
+def monte_carlo_errors(studies: Mapping[str, MonteCarloResult], title: str = "") -> Figure:
+    """Histograms of the final errors of Monte Carlo studies (failed runs left out).
+
+    Parameters
+    ----------
+    studies : mapping of str to auv.MonteCarloResult
+        The studies of :func:`auv.monte_carlo`, by label.
+    title : str, optional
+        The figure title.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        One panel, logarithmic error bins shared by all studies.
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    finals = {k: v.final_error[~v.failed] for k, v in studies.items()}
+    values = np.concatenate([f for f in finals.values() if f.size] or [np.array([1.0])])
+    values = values[np.isfinite(values) & (values > 0)]
+    lo, hi = (values.min(), values.max()) if values.size else (1e-3, 1.0)
+    bins = np.geomspace(lo / 1.1, hi * 1.1, 40)
+    for label, f in finals.items():
+        failed = int(studies[label].failed.sum())
+        extra = f", {failed} failed" if failed else ""
+        ax.hist(f, bins=bins, alpha=0.6, label=f"{label} ({f.size} runs{extra})")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"final error $\|q - q_d\|$")
+    ax.set_ylabel("runs")
+    ax.legend()
+    ax.set_title(title or "Monte Carlo: final errors")
+    return fig
