@@ -143,3 +143,32 @@ fn erratum_sec_5_2_3_v_is_not_a_lyapunov_function() {
         "yᵀgH > 0 at {positive_cross_term}, V̇_a > 0 at {increases} of 2001 times"
     );
 }
+
+/// What does hold of V_a (eq. 5.32) along the nominal loop: sampled once per period of the
+/// stabilizer's excitation (t = 2πk), it decreases from period to period, although it is not
+/// monotone within a period (previous test).
+#[test]
+fn lyapunov_function_decreases_from_period_to_period() {
+    let bs = controller(2.0);
+    let cl = ClosedLoop::<_, 10, 4>::new(&bs, None).unwrap();
+    let q0 = from_chained(&Vector6::new(-1.0, -0.5, 0.0, -0.5, 0.0, -0.5)).unwrap();
+    let periods = 60;
+    let grid: Vec<f64> = (0..=periods)
+        .map(|k| k as f64 * std::f64::consts::TAU)
+        .collect();
+    let t1 = *grid.last().unwrap();
+    let opts = SimulationOptions {
+        solve: SolveOptions::default().rtol(1e-9).atol(1e-11).t_eval(grid),
+        ..Default::default()
+    };
+    let run = cl.run((0.0, t1), &q0, &opts).unwrap();
+    let va: Vec<f64> = run
+        .samples
+        .iter()
+        .map(|s| bs.lyapunov(s.t, &to_power(&s.x).unwrap(), &s.zeta))
+        .collect();
+    for (k, w) in va.windows(2).enumerate() {
+        assert!(w[1] < w[0], "period {k}: V_a {} → {}", w[0], w[1]);
+    }
+    assert!(va[periods] < 0.05 * va[0], "{} → {}", va[0], va[periods]);
+}
