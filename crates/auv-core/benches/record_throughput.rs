@@ -3,6 +3,11 @@
 //!
 //! `cargo bench -p auv-core --bench record_throughput`
 //!
+//! It prints the messages per second (wall clock), the CPU time of the process (user +
+//! system, from `/proc/self/stat`, on Linux; on a shared machine it varies less than the
+//! wall clock), the uncompressed message data (the sum of the chunks' uncompressed sizes)
+//! per second, and the file size.
+//!
 //! `AUV_BENCH_PATH_MAX_POSES` and `AUV_BENCH_ZSTD_LEVEL` vary the settings.
 
 use std::time::Instant;
@@ -27,6 +32,18 @@ fn synthetic(k: usize, template: &ScenarioSample) -> ScenarioSample {
     s
 }
 
+/// CPU time (user + system) of this process so far, in seconds, when `/proc` tells it
+/// (assuming the usual 100 clock ticks per second).
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses): state is field 3, utime 14.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split(' ').collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
 fn main() {
     let scenario = Scenario::builtin("book-4.3").unwrap();
     let template = scenario.run().unwrap().samples[0];
@@ -34,8 +51,6 @@ fn main() {
     let dir = std::env::temp_dir().join(format!("auv-record-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bench.mcap");
-    let start = Instant::now();
-    // AUV_BENCH_PATH_MAX_POSES and AUV_BENCH_ZSTD_LEVEL vary the settings.
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
     let mut settings = RecordSettings::default();
     if let Some(m) = env("AUV_BENCH_PATH_MAX_POSES") {
@@ -44,19 +59,34 @@ fn main() {
     if let Some(l) = env("AUV_BENCH_ZSTD_LEVEL") {
         settings.compression_level = u32::try_from(l).unwrap();
     }
-    let mut rec = Recorder::create(&path, &scenario, settings).unwrap();
+    let cpu0 = cpu_seconds();
+    let start = Instant::now();
+    let mut rec = Recorder::create(&path, &scenario, settings.clone()).unwrap();
     for k in 0..n {
         rec.sample(&synthetic(k, &template)).unwrap();
     }
     let summary = rec.finish(&Outcome::Interrupted).unwrap();
     let secs = start.elapsed().as_secs_f64();
-    let size = std::fs::metadata(&path).unwrap().len();
+    let cpu = cpu_seconds()
+        .zip(cpu0)
+        .map_or_else(|| "?".to_owned(), |(b, a)| format!("{:.2}", b - a));
+    let bytes = std::fs::read(&path).unwrap();
+    let uncompressed: u64 = mcap::Summary::read(&bytes)
+        .unwrap()
+        .unwrap()
+        .chunk_indexes
+        .iter()
+        .map(|c| c.uncompressed_size)
+        .sum();
+    let (mb, file_mb) = (uncompressed as f64 / 1e6, bytes.len() as f64 / 1e6);
     println!(
-        "recorder alone: {n} samples, {} messages in {secs:.3} s = {:.0} messages/s ({:.0} samples/s), {:.1} MB",
+        "recorder alone (zstd level {}, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s",
+        settings.compression_level,
+        settings.path_max_poses,
         summary.messages,
         summary.messages as f64 / secs,
-        n as f64 / secs,
-        size as f64 / 1e6
+        mb / secs,
+        file_mb / secs,
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

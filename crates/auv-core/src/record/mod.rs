@@ -45,6 +45,7 @@
 //! ```
 
 mod error;
+mod json;
 mod messages;
 mod path;
 mod recorder;

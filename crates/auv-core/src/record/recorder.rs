@@ -7,10 +7,12 @@ use std::path::{Path, PathBuf};
 
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, WriteOptions, Writer};
-use serde::Serialize;
 
 use super::error::RecordError;
-use super::messages::{self, FrameTransform, Log, Pose, PoseInFrame, PosesInFrame, State, Time};
+use super::json::WriteJson;
+use super::messages::{
+    self, FrameTransform, Log, Pose, PoseInFrame, PoseJson, PosesInFrame, State, Time,
+};
 use super::path::DecimatedPath;
 use super::schemas::{self, MESSAGE_ENCODING, SchemaDef};
 use super::{Level, Outcome, RecordSettings, RecordSummary, frames, topics};
@@ -28,7 +30,7 @@ struct Channels {
     state: u16,
 }
 
-/// The writer with its scratch buffer and counters.
+/// The writer with its message buffer (reused for every message) and counters.
 struct Sink<W: Write + Seek> {
     writer: Writer<W>,
     buf: Vec<u8>,
@@ -48,9 +50,14 @@ impl<W: Write + Seek> Sink<W> {
         }
     }
 
-    fn write(&mut self, channel_id: u16, ns: u64, msg: &impl Serialize) -> Result<(), RecordError> {
+    fn write(
+        &mut self,
+        channel_id: u16,
+        ns: u64,
+        msg: &(impl WriteJson + ?Sized),
+    ) -> Result<(), RecordError> {
         self.buf.clear();
-        serde_json::to_writer(&mut self.buf, msg)?;
+        msg.write_json(&mut self.buf);
         self.sequence = self.sequence.wrapping_add(1);
         let header = MessageHeader {
             channel_id,
@@ -106,7 +113,10 @@ pub struct Recorder<W: Write + Seek = BufWriter<File>> {
     start: f64,
     path: DecimatedPath,
     reference_path: DecimatedPath,
-    scratch: Vec<Pose>,
+    /// The vehicle's pose at the latest sample, with its JSON.
+    vehicle: PoseJson,
+    /// The reference's pose at the latest sample, with its JSON.
+    reference: PoseJson,
     last_path_t: Option<f64>,
     since_path: usize,
     path_credit: f64,
@@ -195,7 +205,8 @@ impl<W: Write + Seek> Recorder<W> {
             start: spec.time.start,
             path: DecimatedPath::new(max),
             reference_path: DecimatedPath::new(max),
-            scratch: Vec::new(),
+            vehicle: PoseJson::new(Pose::of_configuration(&nalgebra::Vector6::zeros())),
+            reference: PoseJson::new(Pose::of_configuration(&nalgebra::Vector6::zeros())),
             last_path_t: None,
             since_path: 0,
             path_credit: max as f64,
@@ -207,22 +218,25 @@ impl<W: Write + Seek> Recorder<W> {
         let start = recorder.ns(spec.time.start);
         recorder.last_ns = start;
         recorder.write_scenario(scenario, start)?;
-        let ned_in_enu = FrameTransform {
-            timestamp: Time::from_ns(start),
-            parent_frame_id: frames::ENU,
-            child_frame_id: frames::NED,
-            translation: messages::Vector3 {
+        let ned_in_enu = PoseJson::new(Pose {
+            position: messages::Vector3 {
                 x: 0.0,
                 y: 0.0,
                 z: 0.0,
             },
             // A rotation by π about (1, 1, 0)/√2 swaps x and y and flips z: NED → ENU.
-            rotation: messages::Quaternion {
+            orientation: messages::Quaternion {
                 x: std::f64::consts::FRAC_1_SQRT_2,
                 y: std::f64::consts::FRAC_1_SQRT_2,
                 z: 0.0,
                 w: 0.0,
             },
+        });
+        let ned_in_enu = FrameTransform {
+            timestamp: Time::from_ns(start),
+            parent_frame_id: frames::ENU,
+            child_frame_id: frames::NED,
+            pose: &ned_in_enu,
         };
         recorder.sink.write(channels.tf, start, &ned_in_enu)?;
         Ok(recorder)
@@ -318,7 +332,7 @@ impl<W: Write + Seek> Recorder<W> {
         self.last_ns = ns;
         let timestamp = Time::from_ns(ns);
         let ch = self.channels;
-        let pose = Pose::of_configuration(&s.q);
+        self.vehicle.set(Pose::of_configuration(&s.q));
         self.sink.write(
             ch.tf,
             ns,
@@ -326,12 +340,11 @@ impl<W: Write + Seek> Recorder<W> {
                 timestamp,
                 parent_frame_id: frames::NED,
                 child_frame_id: frames::VEHICLE,
-                translation: pose.position,
-                rotation: pose.orientation,
+                pose: &self.vehicle,
             },
         )?;
         if let Some(r) = &s.reference {
-            let rp = Pose::of_configuration(&r.q);
+            self.reference.set(Pose::of_configuration(&r.q));
             self.sink.write(
                 ch.tf,
                 ns,
@@ -339,11 +352,10 @@ impl<W: Write + Seek> Recorder<W> {
                     timestamp,
                     parent_frame_id: frames::NED,
                     child_frame_id: frames::REFERENCE,
-                    translation: rp.position,
-                    rotation: rp.orientation,
+                    pose: &self.reference,
                 },
             )?;
-            self.reference_path.push(rp);
+            self.reference_path.push(&self.reference);
         }
         self.sink.write(
             ch.pose,
@@ -351,13 +363,13 @@ impl<W: Write + Seek> Recorder<W> {
             &PoseInFrame {
                 timestamp,
                 frame_id: frames::NED,
-                pose,
+                pose: &self.vehicle,
             },
         )?;
         let zeta = &s.zeta.as_slice()[..self.compensator_dim.min(s.zeta.len())];
         self.sink
             .write(ch.state, ns, &State::new(timestamp, s, zeta))?;
-        self.path.push(pose);
+        self.path.push(&self.vehicle);
         self.samples += 1;
         self.since_path += 1;
         self.last = Some(*s);
@@ -386,14 +398,13 @@ impl<W: Write + Seek> Recorder<W> {
             if path.is_empty() {
                 continue;
             }
-            path.snapshot(&mut self.scratch);
             self.sink.write(
                 channel,
                 ns,
                 &PosesInFrame {
                     timestamp,
                     frame_id: frames::NED,
-                    poses: &self.scratch,
+                    poses: path,
                 },
             )?;
         }
@@ -508,7 +519,9 @@ impl<W: Write + Seek> Recorder<W> {
         }
         if let Some(s) = &self.last {
             let e = messages::errors(s);
-            if let Ok(json) = serde_json::to_string(&e) {
+            let mut json = Vec::new();
+            e.write_json(&mut json);
+            if let Ok(json) = String::from_utf8(json) {
                 m.insert("final_error".to_owned(), json);
             }
             m.insert("final_position_error".to_owned(), e.position.to_string());
