@@ -8,7 +8,8 @@
 //! wall clock), the uncompressed message data (the sum of the chunks' uncompressed sizes)
 //! per second, and the file size.
 //!
-//! `AUV_BENCH_PATH_MAX_POSES` and `AUV_BENCH_ZSTD_LEVEL` vary the settings.
+//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL` and `AUV_BENCH_CHUNK_SIZE` (bytes) vary
+//! the settings.
 
 use std::time::Instant;
 
@@ -59,6 +60,9 @@ fn main() {
     if let Some(l) = env("AUV_BENCH_ZSTD_LEVEL") {
         settings.compression_level = u32::try_from(l).unwrap();
     }
+    if let Some(c) = env("AUV_BENCH_CHUNK_SIZE") {
+        settings.chunk_size = c;
+    }
     let cpu0 = cpu_seconds();
     let start = Instant::now();
     let mut rec = Recorder::create(&path, &scenario, settings.clone()).unwrap();
@@ -80,8 +84,9 @@ fn main() {
         .sum();
     let (mb, file_mb) = (uncompressed as f64 / 1e6, bytes.len() as f64 / 1e6);
     println!(
-        "recorder alone (zstd level {}, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s",
+        "recorder alone (zstd level {}, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s",
         settings.compression_level,
+        settings.chunk_size as f64 / f64::from(1 << 20),
         settings.path_max_poses,
         summary.messages,
         summary.messages as f64 / secs,

@@ -105,6 +105,10 @@ pub const ATTACHMENT_SCENARIO: &str = "scenario.toml";
 /// O(1) per sample however long the run.
 pub const PATH_POSES_PER_SAMPLE: f64 = 4.0;
 
+/// Default target size of a chunk before compression (4 MiB): see
+/// [`RecordSettings::chunk_size`].
+pub const CHUNK_SIZE: u64 = 4 << 20;
+
 /// Settings of a recording.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordSettings {
@@ -114,8 +118,14 @@ pub struct RecordSettings {
     pub path_period: f64,
     /// Most poses kept in a path message (default `500`); older poses are decimated evenly.
     pub path_max_poses: usize,
-    /// zstd compression level (default `0`, zstd's own default, 3).
+    /// zstd compression level (default `1`, the fastest positive level; `0` means zstd's own
+    /// default, 3). On a long run, level 3 makes the file about 2 % smaller for about 1.2× the
+    /// recording time (docs/benchmarks.md).
     pub compression_level: u32,
+    /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 4 MiB).
+    /// Larger chunks compress better and cost less per message; a reader seeking into the
+    /// file decompresses one chunk. Memory does not grow with it: chunks stream to the file.
+    pub chunk_size: u64,
     /// Extra entries of the `scenario` metadata record (e.g. the command line).
     pub metadata: BTreeMap<String, String>,
 }
@@ -125,7 +135,8 @@ impl Default for RecordSettings {
         Self {
             path_period: 0.5,
             path_max_poses: 500,
-            compression_level: 0,
+            compression_level: 1,
+            chunk_size: CHUNK_SIZE,
             metadata: BTreeMap::new(),
         }
     }
