@@ -8,8 +8,8 @@
 //! wall clock), the uncompressed message data (the sum of the chunks' uncompressed sizes)
 //! per second, and the file size.
 //!
-//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL` and `AUV_BENCH_CHUNK_SIZE` (bytes) vary
-//! the settings.
+//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL`, `AUV_BENCH_ZSTD_THREADS` and
+//! `AUV_BENCH_CHUNK_SIZE` (bytes) vary the settings.
 
 use std::time::Instant;
 
@@ -60,6 +60,9 @@ fn main() {
     if let Some(l) = env("AUV_BENCH_ZSTD_LEVEL") {
         settings.compression_level = u32::try_from(l).unwrap();
     }
+    if let Some(t) = env("AUV_BENCH_ZSTD_THREADS") {
+        settings.compression_threads = u32::try_from(t).unwrap();
+    }
     if let Some(c) = env("AUV_BENCH_CHUNK_SIZE") {
         settings.chunk_size = c;
     }
@@ -84,8 +87,9 @@ fn main() {
         .sum();
     let (mb, file_mb) = (uncompressed as f64 / 1e6, bytes.len() as f64 / 1e6);
     println!(
-        "recorder alone (zstd level {}, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s",
+        "recorder alone (zstd level {}, {} worker threads, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s",
         settings.compression_level,
+        settings.compression_threads,
         settings.chunk_size as f64 / f64::from(1 << 20),
         settings.path_max_poses,
         summary.messages,

@@ -171,3 +171,47 @@ fn paths_stay_bounded_on_long_runs() {
         .clone();
     assert_eq!(last["position"]["x"].as_f64(), Some((n - 1) as f64 * 0.01));
 }
+
+#[test]
+fn compression_settings_change_the_chunks_not_the_messages() {
+    let scenario = Scenario::builtin("book-4.4").unwrap();
+    let run = scenario.run().unwrap();
+    let record = |settings: RecordSettings| {
+        let (_, out) =
+            record::write_run_to(Cursor::new(Vec::new()), &scenario, &run, None, settings).unwrap();
+        out.into_inner()
+    };
+    let default = record(RecordSettings::default());
+    let other = record(RecordSettings {
+        compression_level: 3,
+        compression_threads: 0,
+        chunk_size: 64 << 10,
+        ..RecordSettings::default()
+    });
+    let raw = |bytes: &[u8]| -> Vec<(String, u32, u64, Vec<u8>)> {
+        MessageStream::new(bytes)
+            .unwrap()
+            .map(|m| {
+                let m = m.unwrap();
+                (
+                    m.channel.topic.clone(),
+                    m.sequence,
+                    m.log_time,
+                    m.data.into_owned(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(raw(&default), raw(&other));
+    let chunks = |bytes: &[u8]| {
+        let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+        assert!(
+            summary
+                .chunk_indexes
+                .iter()
+                .all(|c| c.compression == "zstd")
+        );
+        summary.chunk_indexes.len()
+    };
+    assert!(chunks(&other) > chunks(&default));
+}

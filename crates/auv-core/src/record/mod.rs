@@ -105,9 +105,9 @@ pub const ATTACHMENT_SCENARIO: &str = "scenario.toml";
 /// O(1) per sample however long the run.
 pub const PATH_POSES_PER_SAMPLE: f64 = 4.0;
 
-/// Default target size of a chunk before compression (4 MiB): see
+/// Default target size of a chunk before compression (16 MiB): see
 /// [`RecordSettings::chunk_size`].
-pub const CHUNK_SIZE: u64 = 4 << 20;
+pub const CHUNK_SIZE: u64 = 16 << 20;
 
 /// Settings of a recording.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,9 +122,16 @@ pub struct RecordSettings {
     /// default, 3). On a long run, level 3 makes the file about 2 % smaller for about 1.2× the
     /// recording time (docs/benchmarks.md).
     pub compression_level: u32,
-    /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 4 MiB).
-    /// Larger chunks compress better and cost less per message; a reader seeking into the
-    /// file decompresses one chunk. Memory does not grow with it: chunks stream to the file.
+    /// zstd worker threads (default `1`; `0` compresses on the recording thread). With a
+    /// worker, a chunk is compressed in pieces of a few MiB while the recorder goes on
+    /// encoding messages: about 1.2× the throughput when a second core is free, for about
+    /// 1.15× the CPU time. On a busy machine `0` costs the least.
+    pub compression_threads: u32,
+    /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 16 MiB).
+    /// Larger chunks compress a little better and cost less per message, and a worker thread
+    /// needs several MiB per chunk to overlap with the encoding (single-threaded, 4 MiB is as
+    /// fast); a reader seeking into the file decompresses one chunk. Memory does not grow
+    /// with it: chunks stream to the file.
     pub chunk_size: u64,
     /// Extra entries of the `scenario` metadata record (e.g. the command line).
     pub metadata: BTreeMap<String, String>,
@@ -136,6 +143,7 @@ impl Default for RecordSettings {
             path_period: 0.5,
             path_max_poses: 500,
             compression_level: 1,
+            compression_threads: 1,
             chunk_size: CHUNK_SIZE,
             metadata: BTreeMap::new(),
         }

@@ -181,10 +181,7 @@ impl<W: Write + Seek> Recorder<W> {
         let options = WriteOptions::new()
             .compression(Some(Compression::Zstd))
             .compression_level(settings.compression_level)
-            // zstd's worker threads cannot overlap the message encoding: a chunk (a few MiB)
-            // is one zstd job, compressed when the chunk closes, while the recorder waits.
-            // They would only add a copy of every byte and a hand-off per chunk.
-            .compression_threads(0)
+            .compression_threads(settings.compression_threads)
             .chunk_size(Some(settings.chunk_size))
             .library(format!(
                 "auv-core/{} ({})",
