@@ -6,7 +6,8 @@
 //! It prints the messages per second (wall clock), the CPU time of the process (user +
 //! system, from `/proc/self/stat`, on Linux; on a shared machine it varies less than the
 //! wall clock), the uncompressed message data (the sum of the chunks' uncompressed sizes)
-//! per second, and the file size.
+//! per second, the file size, and the peak RSS while recording. `AUV_BENCH_SAMPLES` changes
+//! the number of samples (to check that memory stays flat).
 //!
 //! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL`, `AUV_BENCH_ZSTD_THREADS` and
 //! `AUV_BENCH_CHUNK_SIZE` (bytes) vary the settings.
@@ -33,6 +34,18 @@ fn synthetic(k: usize, template: &ScenarioSample) -> ScenarioSample {
     s
 }
 
+/// Peak resident memory of this process so far (`VmHWM` in `/proc/self/status`), on Linux.
+fn peak_rss() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .map(|l| l["VmHWM:".len()..].trim().to_owned())
+        })
+        .unwrap_or_else(|| "?".to_owned())
+}
+
 /// CPU time (user + system) of this process so far, in seconds, when `/proc` tells it
 /// (assuming the usual 100 clock ticks per second).
 fn cpu_seconds() -> Option<f64> {
@@ -48,11 +61,12 @@ fn cpu_seconds() -> Option<f64> {
 fn main() {
     let scenario = Scenario::builtin("book-4.3").unwrap();
     let template = scenario.run().unwrap().samples[0];
-    let n = 360_000; // 3600 s at 100 Hz
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
+    // 3600 s at 100 Hz, unless AUV_BENCH_SAMPLES says otherwise.
+    let n = env("AUV_BENCH_SAMPLES").map_or(360_000, |n| usize::try_from(n).unwrap());
     let dir = std::env::temp_dir().join(format!("auv-record-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bench.mcap");
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
     let mut settings = RecordSettings::default();
     if let Some(m) = env("AUV_BENCH_PATH_MAX_POSES") {
         settings.path_max_poses = usize::try_from(m).unwrap();
@@ -77,6 +91,8 @@ fn main() {
     let cpu = cpu_seconds()
         .zip(cpu0)
         .map_or_else(|| "?".to_owned(), |(b, a)| format!("{:.2}", b - a));
+    // Before the file is read back below.
+    let rss = peak_rss();
     let bytes = std::fs::read(&path).unwrap();
     let uncompressed: u64 = mcap::Summary::read(&bytes)
         .unwrap()
@@ -87,7 +103,7 @@ fn main() {
         .sum();
     let (mb, file_mb) = (uncompressed as f64 / 1e6, bytes.len() as f64 / 1e6);
     println!(
-        "recorder alone (zstd level {}, {} worker threads, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s",
+        "recorder alone (zstd level {}, {} worker threads, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s; peak RSS {rss}",
         settings.compression_level,
         settings.compression_threads,
         settings.chunk_size as f64 / f64::from(1 << 20),

@@ -119,13 +119,14 @@ pub struct RecordSettings {
     /// Most poses kept in a path message (default `500`); older poses are decimated evenly.
     pub path_max_poses: usize,
     /// zstd compression level (default `1`, the fastest positive level; `0` means zstd's own
-    /// default, 3). On a long run, level 3 makes the file about 2 % smaller for about 1.2× the
-    /// recording time (docs/benchmarks.md).
+    /// default, 3). On a long run, level 3 makes the file about 5 % smaller for about 1.2× the
+    /// CPU time (docs/benchmarks.md).
     pub compression_level: u32,
     /// zstd worker threads (default `1`; `0` compresses on the recording thread). With a
     /// worker, a chunk is compressed in pieces of a few MiB while the recorder goes on
-    /// encoding messages: about 1.2× the throughput when a second core is free, for about
-    /// 1.15× the CPU time. On a busy machine `0` costs the least.
+    /// encoding messages (and, in `auv run`, simulating): about 1.2× the throughput when a
+    /// second core is free, for 1.1–1.2× the CPU time and 8 MB more memory. On a busy
+    /// machine `0` costs the least.
     pub compression_threads: u32,
     /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 16 MiB).
     /// Larger chunks compress a little better and cost less per message, and a worker thread
