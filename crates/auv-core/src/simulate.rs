@@ -340,7 +340,13 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         q0: &Vector6<f64>,
         options: &SimulationOptions,
     ) -> Result<Run<NC>, Failed<Run<NC>>> {
-        let mut samples = Vec::with_capacity(options.solve.t_eval.as_ref().map_or(256, Vec::len));
+        let mut samples = Vec::with_capacity(
+            options
+                .solve
+                .t_eval
+                .as_ref()
+                .map_or(256, crate::integrate::OutputTimes::len),
+        );
         let result = self.run_streaming(t_span, q0, options, |s| samples.push(*s));
         match result {
             Ok(s) => Ok(Run {

@@ -510,7 +510,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
             .solve
             .t_eval
             .as_ref()
-            .map_or(256, Vec::len);
+            .map_or(256, crate::integrate::OutputTimes::len);
         let mut samples = Vec::with_capacity(capacity);
         let result = self.run_streaming(t_span, q0, nu0, options, |s| samples.push(*s));
         match result {

@@ -845,7 +845,7 @@ proptest! {
         t_eval in proptest::option::of(proptest::collection::vec(any_f64(), 0..5)),
         t0 in any_f64(), tf in any_f64(), y in any_f64(), max_steps in 0usize..5,
     ) {
-        let o = SolveOptions { rtol, atol: atol.into(), max_step, first_step, t_eval, dense_output: true, max_steps };
+        let o = SolveOptions { rtol, atol: atol.into(), max_step, first_step, t_eval: t_eval.map(Into::into), dense_output: true, max_steps };
         let r = o.validate((t0, tf), &Vector1::new(y));
         if let Err(e) = &r {
             let typed = matches!(e, Error::InvalidParameter { .. });

@@ -71,7 +71,7 @@ pub use dense_output::{DenseSegment, OdeSolution};
 pub use error::IntegrationError;
 pub use events::{Direction, Event};
 pub use failed::Failed;
-pub use options::{Atol, DEFAULT_MAX_STEPS, SolveOptions};
+pub use options::{Atol, DEFAULT_MAX_STEPS, OutputTimes, SolveOptions};
 pub use solve_ivp::{
     Observer, Solution, Status, Summary, infallible, solve_ivp, solve_ivp_observe,
     solve_ivp_streaming,

@@ -96,6 +96,109 @@ impl Atol {
     }
 }
 
+/// The output times of a solve (`t_eval`): a list, or a uniform grid generated on the fly so
+/// that a long run at a fine output rate holds no list of times (memory flat in run length).
+#[derive(Debug, Clone, PartialEq)]
+pub enum OutputTimes {
+    /// The given times.
+    Points(Vec<f64>),
+    /// `start + i·step` for `i = 0 … n` (each capped at `end`), then `end` itself when the last
+    /// of these falls short of it by more than `1e-12·step`.
+    Uniform {
+        /// First time.
+        start: f64,
+        /// Spacing (> 0).
+        step: f64,
+        /// Number of steps `n` (the grid has `n + 1` or `n + 2` points).
+        n: usize,
+        /// Last time.
+        end: f64,
+    },
+}
+
+impl OutputTimes {
+    /// The grid `start, start + step, …` up to `end` (the output grid of a scenario's
+    /// `time.step`): `n = round((end − start)/step)` steps, `end` appended when the grid stops
+    /// short of it.
+    #[must_use]
+    pub fn uniform(start: f64, end: f64, step: f64) -> Self {
+        let n = ((end - start) / step).round().max(0.0) as usize;
+        Self::Uniform {
+            start,
+            step,
+            n,
+            end,
+        }
+    }
+
+    fn uniform_has_end(start: f64, step: f64, n: usize, end: f64) -> bool {
+        (start + n as f64 * step).min(end) < end - 1e-12 * step
+    }
+
+    /// Number of output times.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        match *self {
+            Self::Points(ref p) => p.len(),
+            Self::Uniform {
+                start,
+                step,
+                n,
+                end,
+            } => n + 1 + usize::from(Self::uniform_has_end(start, step, n, end)),
+        }
+    }
+
+    /// Whether there are no output times.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Output time `i` (`None` past the end).
+    #[must_use]
+    pub fn get(&self, i: usize) -> Option<f64> {
+        match *self {
+            Self::Points(ref p) => p.get(i).copied(),
+            Self::Uniform {
+                start,
+                step,
+                n,
+                end,
+            } => match i.cmp(&(n + 1)) {
+                std::cmp::Ordering::Less => Some((start + i as f64 * step).min(end)),
+                std::cmp::Ordering::Equal if Self::uniform_has_end(start, step, n, end) => {
+                    Some(end)
+                }
+                _ => None,
+            },
+        }
+    }
+
+    /// The output times in order.
+    pub fn iter(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.len()).filter_map(|i| self.get(i))
+    }
+
+    /// The output times as a list.
+    #[must_use]
+    pub fn to_vec(&self) -> Vec<f64> {
+        self.iter().collect()
+    }
+}
+
+impl From<Vec<f64>> for OutputTimes {
+    fn from(points: Vec<f64>) -> Self {
+        Self::Points(points)
+    }
+}
+
+impl From<&[f64]> for OutputTimes {
+    fn from(points: &[f64]) -> Self {
+        Self::Points(points.to_vec())
+    }
+}
+
 /// Options of the integrator, with scipy's names and defaults.
 ///
 /// Build with [`SolveOptions::default`] and the builder methods, or with struct-update syntax:
@@ -120,8 +223,8 @@ pub struct SolveOptions {
     pub first_step: Option<f64>,
     /// Times at which to report the solution (interpolated with the dense output); `None`
     /// (default) reports every step. Must be sorted in the direction of integration and lie in
-    /// `t_span`.
-    pub t_eval: Option<Vec<f64>>,
+    /// `t_span`. A list of times or a uniform grid generated on the fly ([`OutputTimes`]).
+    pub t_eval: Option<OutputTimes>,
     /// Whether to build a continuous [`OdeSolution`](super::OdeSolution) (default `false`).
     pub dense_output: bool,
     /// Limit on the number of accepted steps (default [`DEFAULT_MAX_STEPS`]); reaching it is
@@ -180,10 +283,18 @@ impl SolveOptions {
         self
     }
 
-    /// Sets [`t_eval`](Self::t_eval).
+    /// Sets [`t_eval`](Self::t_eval) to a list of times.
     #[must_use]
     pub fn t_eval(mut self, t_eval: Vec<f64>) -> Self {
-        self.t_eval = Some(t_eval);
+        self.t_eval = Some(OutputTimes::Points(t_eval));
+        self
+    }
+
+    /// Sets [`t_eval`](Self::t_eval) to any [`OutputTimes`], e.g. a uniform grid generated on
+    /// the fly ([`OutputTimes::uniform`]).
+    #[must_use]
+    pub fn output_times(mut self, times: OutputTimes) -> Self {
+        self.t_eval = Some(times);
         self
     }
 
@@ -260,23 +371,25 @@ impl SolveOptions {
         }
         if let Some(te) = &self.t_eval {
             let (lo, hi) = if t0 <= tf { (t0, tf) } else { (tf, t0) };
-            for &t in te {
+            let mut previous: Option<f64> = None;
+            for t in te.iter() {
                 if !t.is_finite() {
                     return Err(invalid("t_eval", t, "values must be finite"));
                 }
                 if t < lo || t > hi {
                     return Err(invalid("t_eval", t, "values must lie within t_span"));
                 }
-            }
-            for w in te.windows(2) {
-                let d = w[1] - w[0];
-                if (tf > t0 && d <= 0.0) || (tf < t0 && d >= 0.0) {
-                    return Err(invalid(
-                        "t_eval",
-                        w[1],
-                        "values must be strictly monotone in the direction of integration",
-                    ));
+                if let Some(p) = previous {
+                    let d = t - p;
+                    if (tf > t0 && d <= 0.0) || (tf < t0 && d >= 0.0) {
+                        return Err(invalid(
+                            "t_eval",
+                            t,
+                            "values must be strictly monotone in the direction of integration",
+                        ));
+                    }
                 }
+                previous = Some(t);
             }
         }
         if self.max_steps == 0 {
@@ -288,6 +401,35 @@ impl SolveOptions {
 
 #[cfg(test)]
 mod tests {
+    /// The uniform grid is the list the scenarios used to build: same values, same length.
+    #[test]
+    fn uniform_output_times_equal_the_listed_grid() {
+        for (start, end, step) in [
+            (0.0, 10.0, 0.01),
+            (0.0, 10.005, 0.01),
+            (2.5, 3.0, 0.3),
+            (-1.0, 1.0, 2.0),
+            (0.0, 0.001, 0.01),
+            (0.0, 3600.0, 0.01),
+        ] {
+            let n = ((end - start) / step).round() as usize;
+            let mut listed: Vec<f64> = (0..=n)
+                .map(|i| (start + i as f64 * step).min(end))
+                .collect();
+            if listed.last().is_some_and(|&l| l < end - 1e-12 * step) {
+                listed.push(end);
+            }
+            let grid = OutputTimes::uniform(start, end, step);
+            assert_eq!(grid.len(), listed.len(), "{start} {end} {step}");
+            assert_eq!(grid.to_vec(), listed, "{start} {end} {step}");
+            assert_eq!(grid.get(listed.len()), None);
+            assert!(!grid.is_empty());
+        }
+        let points = OutputTimes::from(vec![0.0, 1.0]);
+        assert_eq!(points.to_vec(), vec![0.0, 1.0]);
+        assert_eq!(OutputTimes::from(&[2.0][..]).get(0), Some(2.0));
+    }
+
     use super::*;
     use nalgebra::Vector2;
 

@@ -196,7 +196,7 @@ where
     DefaultAllocator: Allocator<D>,
     F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
-    let capacity = options.t_eval.as_ref().map_or(64, |te| te.len());
+    let capacity = options.t_eval.as_ref().map_or(64, super::OutputTimes::len);
     let mut c = Collector {
         t: Vec::with_capacity(capacity),
         y: Vec::with_capacity(capacity),
@@ -323,7 +323,7 @@ where
     if let Err(e) = options.validate(t_span, &y0) {
         return fail(summary, e);
     }
-    let t_eval = options.t_eval.as_deref();
+    let t_eval = options.t_eval.as_ref();
     let dense = options.dense_output;
 
     // Event values at the start (before the solver, as scipy evaluates them after it; the
@@ -474,9 +474,10 @@ where
                     }
                     last_segment_end = Some(t);
                 }
-                while te_i < te.len() && direction * (te[te_i] - t) <= 0.0 {
+                while let Some(t_out) = te.get(te_i).filter(|&t_out| direction * (t_out - t) <= 0.0)
+                {
                     let seg = segment.get_or_insert_with(|| step_segment(&solver, t_old));
-                    observer.point(te[te_i], &seg.evaluate(te[te_i]));
+                    observer.point(t_out, &seg.evaluate(t_out));
                     te_i += 1;
                 }
             }

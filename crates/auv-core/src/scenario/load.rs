@@ -17,7 +17,7 @@ use crate::controllers::{
     TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, place_chained,
 };
 use crate::disturbance::{BandLimitedNoise, InputDisturbance};
-use crate::integrate::SolveOptions;
+use crate::integrate::{OutputTimes, SolveOptions};
 use crate::models::ReducedDynamics;
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine};
 use crate::simulate::SimulationOptions;
@@ -209,14 +209,8 @@ impl Scenario {
                     format!("{step} gives {n} output points; at most 1e8"),
                 ));
             }
-            let n = n as usize;
-            let mut grid: Vec<f64> = (0..=n)
-                .map(|i| (t.start + i as f64 * step).min(t.end))
-                .collect();
-            if grid.last().is_some_and(|&l| l < t.end - 1e-12 * step) {
-                grid.push(t.end);
-            }
-            solve = solve.t_eval(grid);
+            // Generated on the fly: a long run at a fine rate keeps no list of times.
+            solve = solve.output_times(OutputTimes::uniform(t.start, t.end, step));
         }
         if let Some(m) = s.solver.max_step {
             solve = solve.max_step(m);

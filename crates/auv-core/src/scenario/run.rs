@@ -154,7 +154,7 @@ impl Scenario {
             solve.atol = atol.into();
         }
         if let Some(t_eval) = overrides.t_eval {
-            solve.t_eval = Some(t_eval.to_vec());
+            solve.t_eval = Some(t_eval.into());
         }
         let reference = match (overrides.reference, built.reference.as_deref()) {
             (Some(r), Some(_)) => Some(r),
