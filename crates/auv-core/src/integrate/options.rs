@@ -405,7 +405,7 @@ mod tests {
     #[test]
     fn uniform_output_times_equal_the_listed_grid() {
         for (start, end, step) in [
-            (0.0, 10.0, 0.01),
+            (0.0_f64, 10.0_f64, 0.01_f64),
             (0.0, 10.005, 0.01),
             (2.5, 3.0, 0.3),
             (-1.0, 1.0, 2.0),
