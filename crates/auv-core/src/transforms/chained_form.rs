@@ -46,8 +46,16 @@ const MAP: &str = "chained form (3.23)";
 /// [`DomainError`] when |θ| ≥ π/2 or |ψ| ≥ π/2 (cos θ < 0 or cos ψ < 0);
 /// [`SingularityKind::RotationByPi`] when (1 + tr R)/4 < tol.
 pub fn check_domain(q: &Vector6<f64>) -> Result<()> {
+    checked_half_angles(q).map(|_| ())
+}
+
+/// [`check_domain`], returning the half angles of `q` it computed (so that a checked map
+/// evaluates its three `sin_cos` once).
+pub(crate) fn checked_half_angles(q: &Vector6<f64>) -> Result<HalfAngles> {
     check_finite("q", q.as_slice())?;
-    check_domain_with(q, &HalfAngles::new(q))
+    let h = HalfAngles::new(q);
+    check_domain_with(q, &h)?;
+    Ok(h)
 }
 
 /// [`check_domain`] for a finite `q` whose half angles are already known.
@@ -138,10 +146,13 @@ pub fn to_chained_generic<T: Real>(q: &[T; 6]) -> [T; 6] {
 /// # Ok::<(), auv_core::Error>(())
 /// ```
 pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
-    check_finite("q", q.as_slice())?;
-    let h = HalfAngles::new(q);
-    check_domain_with(q, &h)?;
-    check_result("q", h.chained(q))
+    to_chained_with_half_angles(q).map(|(x, _)| x)
+}
+
+/// [`to_chained`], also returning the half angles of `q` (for the input map at the same state).
+pub(crate) fn to_chained_with_half_angles(q: &Vector6<f64>) -> Result<(Vector6<f64>, HalfAngles)> {
+    let h = checked_half_angles(q)?;
+    Ok((check_result("q", h.chained(q))?, h))
 }
 
 /// `(1 + tr R)/4 = q₀²` for the attitude `(φ, θ, ψ)` of `q` (zero on the rotation-by-π set,
@@ -174,6 +185,7 @@ pub(crate) struct HalfAngles {
 }
 
 impl HalfAngles {
+    #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
         Self {
             phi: (0.5 * q[3]).sin_cos(),
@@ -226,7 +238,8 @@ impl HalfAngles {
     }
 
     /// The chained coordinates of `q` (whose half angles these are).
-    fn chained(&self, q: &Vector6<f64>) -> Vector6<f64> {
+    #[inline]
+    pub(crate) fn chained(&self, q: &Vector6<f64>) -> Vector6<f64> {
         let (spsi, cpsi) = self.psi();
         let (sth, cth) = self.theta();
         Vector6::new(

@@ -26,7 +26,7 @@
 
 use nalgebra::{Matrix4, Vector4, Vector6};
 
-use super::chained_form::{HalfAngles, check_domain};
+use super::chained_form::{HalfAngles, checked_half_angles};
 use crate::Result;
 use crate::models::{check_finite, check_result};
 
@@ -47,8 +47,8 @@ struct Trig {
 }
 
 impl Trig {
-    fn new(q: &Vector6<f64>) -> Self {
-        let h = HalfAngles::new(q);
+    #[inline]
+    fn new(h: &HalfAngles) -> Self {
         let (sphi, cphi) = h.phi();
         let (sth, cth) = h.theta();
         let (spsi, cpsi) = h.psi();
@@ -75,14 +75,19 @@ impl Trig {
 /// Outside the domain of the chained form; see
 /// [`check_domain`].
 pub fn input_matrix(q: &Vector6<f64>) -> Result<Matrix4<f64>> {
-    check_domain(q)?;
-    check_result("q", input_matrix_unchecked(q))
+    let h = checked_half_angles(q)?;
+    check_result("q", input_matrix_with(&h))
 }
 
 /// [`input_matrix`] without the domain check.
 #[must_use]
 pub fn input_matrix_unchecked(q: &Vector6<f64>) -> Matrix4<f64> {
-    let t = Trig::new(q);
+    input_matrix_with(&HalfAngles::new(q))
+}
+
+/// `F(q)` from the half angles of `q`.
+fn input_matrix_with(h: &HalfAngles) -> Matrix4<f64> {
+    let t = Trig::new(h);
     let c2psi = t.cpsi * t.cpsi;
     let c2th = t.cth * t.cth;
     let tth = t.sth / t.cth;
@@ -108,7 +113,9 @@ pub fn input_matrix_unchecked(q: &Vector6<f64>) -> Matrix4<f64> {
 /// Outside the domain of the chained form, or a non-finite `v`.
 pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>> {
     check_finite("v", v.as_slice())?;
-    check_result("v", input_matrix(q)? * v)
+    let h = checked_half_angles(q)?;
+    let f = check_result("q", input_matrix_with(&h))?;
+    check_result("v", f * v)
 }
 
 /// The body inputs `v = F(q)⁻¹·u` that produce chained inputs `u` (the inverse of eq. 3.25).
@@ -127,15 +134,21 @@ pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>
 /// # Ok::<(), auv_core::Error>(())
 /// ```
 pub fn body_inputs(q: &Vector6<f64>, u: &Vector4<f64>) -> Result<Vector4<f64>> {
-    check_domain(q)?;
+    let h = checked_half_angles(q)?;
     check_finite("u", u.as_slice())?;
-    check_result("u", body_inputs_unchecked(q, u))
+    check_result("u", body_inputs_with(&h, u))
 }
 
 /// [`body_inputs`] without the checks (hot path of the closed loop).
 #[must_use]
 pub fn body_inputs_unchecked(q: &Vector6<f64>, u: &Vector4<f64>) -> Vector4<f64> {
-    let t = Trig::new(q);
+    body_inputs_with(&HalfAngles::new(q), u)
+}
+
+/// `F(q)⁻¹u` from the half angles of `q` (shared with the chained form at the same state).
+#[inline]
+pub(crate) fn body_inputs_with(h: &HalfAngles, u: &Vector4<f64>) -> Vector4<f64> {
+    let t = Trig::new(h);
     let vx = u[0] / (t.cpsi * t.cth);
     let psi_dot = t.cpsi * t.cpsi * u[1];
     let th_dot = -t.cth * t.cth * t.cpsi * u[2] - t.cth * t.sth * t.spsi * t.cpsi * u[1];
@@ -151,10 +164,10 @@ pub fn body_inputs_unchecked(q: &Vector6<f64>, u: &Vector4<f64>) -> Vector4<f64>
 /// # Errors
 /// Outside the domain of the chained form.
 pub fn inverse_input_matrix(q: &Vector6<f64>) -> Result<Matrix4<f64>> {
-    check_domain(q)?;
+    let h = checked_half_angles(q)?;
     let mut inv = Matrix4::zeros();
     for j in 0..4 {
-        inv.set_column(j, &body_inputs_unchecked(q, &Vector4::ith(j, 1.0)));
+        inv.set_column(j, &body_inputs_with(&h, &Vector4::ith(j, 1.0)));
     }
     check_result("q", inv)
 }
