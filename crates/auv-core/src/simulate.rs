@@ -23,8 +23,10 @@ use crate::integrate::{
 };
 use crate::models::{AuvKinematic, DriftlessSystem};
 use crate::reference::{FlatTrajectory, ReferencePoint};
-use crate::transforms::chained_form::{rotation_by_pi_indicator, to_chained_unchecked};
-use crate::transforms::chained_input::body_inputs_unchecked;
+use crate::transforms::chained_form::{
+    HalfAngles, rotation_by_pi_indicator, to_chained_with_half_angles,
+};
+use crate::transforms::chained_input::body_inputs_with;
 use crate::transforms::to_chained;
 use crate::{Error, Failed, Result};
 
@@ -172,6 +174,30 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         self.reference.map(|r| r.reference_point(t)).transpose()
     }
 
+    /// The reference as the right-hand side needs it: the flat outputs and the chained
+    /// `(x_d, u_d)` (eqs. 4.2–4.3), with the errors of [`FlatTrajectory::reference_point`].
+    /// The original-coordinate `q_d = T⁻¹(x_d)` and `v_d = F(q_d)⁻¹u_d`, which no feedback law
+    /// reads and which cost two thirds of a reference point, are computed for the recorded
+    /// samples only (see [`rhs`](Self::rhs)); here they are NaN.
+    fn rhs_reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
+        let Some(r) = self.reference else {
+            return Ok(None);
+        };
+        let flat = r.flat_outputs(t)?;
+        let (x, u) = flat.chained().map_err(|e| match e {
+            Error::Singularity(s) => s.at_time(t).into(),
+            other => other,
+        })?;
+        Ok(Some(ReferencePoint {
+            t,
+            flat,
+            x,
+            u,
+            q: Vector6::repeat(f64::NAN),
+            v: Vector4::repeat(f64::NAN),
+        }))
+    }
+
     /// The initial closed-loop state `[q₀; ζ₀]` at `t0`.
     ///
     /// # Errors
@@ -191,10 +217,10 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// A singular state, reference or controller.
     pub fn sample(&self, t: f64, s: &SVector<f64, N>) -> Result<Sample<NC>> {
         let (q, zeta) = Self::split(s);
-        let x = to_chained(&q)?;
+        let (x, h) = to_chained_with_half_angles(&q)?;
         let reference = self.reference_at(t)?;
         let (u, _) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
-        let v = body_inputs_unchecked(&q, &u);
+        let v = body_inputs_with(&h, &u);
         Ok(Sample {
             t,
             q,
@@ -213,14 +239,20 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// rejected by the error control; real crossings are caught by the terminal events on
     /// accepted steps.
     ///
+    /// The controller receives the reference's time, flat outputs, `x_d` and `u_d`; its
+    /// original-coordinate fields `q_d` and `v_d` are NaN here (they are computed, with their
+    /// domain check, for every recorded [`sample`](Self::sample), where they are needed). The
+    /// half angles of `q` are evaluated once for both `T(q)` and `F(q)⁻¹u`.
+    ///
     /// # Errors
     /// A singular reference or controller.
     pub fn rhs(&self, t: f64, s: &SVector<f64, N>) -> Result<SVector<f64, N>> {
         let (q, zeta) = Self::split(s);
-        let x = to_chained_unchecked(&q);
-        let reference = self.reference_at(t)?;
+        let h = HalfAngles::new(&q);
+        let x = h.chained(&q);
+        let reference = self.rhs_reference_at(t)?;
         let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
-        let mut v = body_inputs_unchecked(&q, &u);
+        let mut v = body_inputs_with(&h, &u);
         if let Some(d) = &self.disturbance {
             v += d.at(t);
         }
