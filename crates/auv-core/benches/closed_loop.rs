@@ -1,32 +1,148 @@
-//! The book's scenarios on the nonlinear vehicle: a whole run, and one evaluation of the
-//! closed-loop right-hand side (the floor of a run is nfev × that cost).
+//! The book's scenarios on the nonlinear vehicle: a whole run, a run without the output grid,
+//! one evaluation of the closed-loop right-hand side (the floor of a run is nfev × that cost)
+//! and one recorded sample, for each of the three scenarios of `examples/scenarios/`.
 //!
 //! `cargo bench -p auv-core --bench closed_loop`
+//!
+//! Under `cargo bench` a plain wall-clock table follows the criterion figures: per scenario
+//! the run time with and without the output grid, the floor nfev × (one RHS) and the
+//! integrator's overhead over it. The RHS and sample costs are averaged over 64 states taken
+//! along the scenario's own trajectory (so the branches are those of a real run).
 
-use auv_core::controllers::{ApproxLinearization, ApproxLinearizationGains};
-use auv_core::reference::Sinusoid;
-use auv_core::scenario::Scenario;
-use auv_core::simulate::ClosedLoop;
-use auv_core::transforms::from_chained;
-use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Vector6;
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+use auv_core::controllers::{
+    ApproxLinearization, ApproxLinearizationGains, Controller, DynamicLinearization, PdGains,
+    Saturation, StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams,
+};
+use auv_core::reference::{FlatTrajectory, Sinusoid};
+use auv_core::scenario::{RunOverrides, Scenario};
+use auv_core::simulate::{ClosedLoop, SimulationOptions};
+use auv_core::transforms::from_chained;
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::{SVector, Vector6};
+
+const STATES: usize = 64;
+
+/// One scenario: its closed loop and `STATES` points `(t, s)` along its trajectory.
+struct Case<'a, C, const N: usize, const NC: usize> {
+    name: &'static str,
+    cl: ClosedLoop<'a, C, N, NC>,
+    points: Vec<(f64, SVector<f64, N>)>,
+}
+
+impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> {
+    fn new(
+        name: &'static str,
+        controller: &'a C,
+        reference: Option<&'a dyn FlatTrajectory>,
+        chained0: [f64; 6],
+        t_end: f64,
+    ) -> Self {
+        let cl = ClosedLoop::<C, N, NC>::new(controller, reference).expect("a valid loop");
+        let q0 = from_chained(&Vector6::from(chained0)).expect("a finite state");
+        let n = STATES;
+        let t_eval: Vec<f64> = (0..n).map(|i| t_end * i as f64 / n as f64).collect();
+        let mut options = SimulationOptions::default();
+        options.solve = options.solve.rtol(1e-6).atol(1e-9).t_eval(t_eval);
+        let run = cl
+            .run((0.0, t_end), &q0, &options)
+            .expect("the scenario runs");
+        let points = run
+            .samples
+            .iter()
+            .map(|s| {
+                let state = SVector::from_fn(|i, _| if i < 6 { s.q[i] } else { s.zeta[i - 6] });
+                (s.t, state)
+            })
+            .collect();
+        Self { name, cl, points }
+    }
+
+    fn rhs_all(&self) -> f64 {
+        let mut acc = 0.0;
+        for (t, s) in &self.points {
+            if let Ok(f) = self.cl.rhs(black_box(*t), black_box(s)) {
+                acc += f[0];
+            }
+        }
+        acc
+    }
+
+    fn sample_all(&self) -> f64 {
+        let mut acc = 0.0;
+        for (t, s) in &self.points {
+            if let Ok(x) = self.cl.sample(black_box(*t), black_box(s)) {
+                acc += x.v[0];
+            }
+        }
+        acc
+    }
+
+    fn bench(&self, c: &mut Criterion) {
+        let mut g = c.benchmark_group("closed_loop_rhs");
+        g.throughput(Throughput::Elements(STATES as u64));
+        g.bench_function(format!("{}/rhs_x64", self.name), |b| {
+            b.iter(|| self.rhs_all())
+        });
+        g.bench_function(format!("{}/sample_x64", self.name), |b| {
+            b.iter(|| self.sample_all())
+        });
+        g.finish();
+    }
+
+    /// Median wall time (s) of one RHS evaluation and one sample.
+    fn plain(&self) -> (f64, f64) {
+        let per = |f: &dyn Fn() -> f64| {
+            let mut times: Vec<f64> = (0..31)
+                .map(|_| {
+                    let start = Instant::now();
+                    for _ in 0..200 {
+                        black_box(f());
+                    }
+                    start.elapsed().as_secs_f64() / (200 * STATES) as f64
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            times[times.len() / 2]
+        };
+        (per(&|| self.rhs_all()), per(&|| self.sample_all()))
+    }
+}
+
+const NAMES: [&str; 3] = [
+    "book-4.3-approximate-linearization",
+    "book-4.4-dynamic-feedback",
+    "book-4.5-point-stabilization",
+];
+
+/// Median wall time (s) of `f` over `n` calls.
+fn median_time(n: usize, mut f: impl FnMut()) -> f64 {
+    let mut times: Vec<f64> = (0..n)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[n / 2]
+}
 
 fn bench(c: &mut Criterion) {
+    let scenarios: Vec<Scenario> = NAMES
+        .iter()
+        .map(|n| Scenario::builtin(n).expect("a built-in scenario"))
+        .collect();
     let mut g = c.benchmark_group("scenario_run");
-    for name in [
-        "book-4.3-approximate-linearization",
-        "book-4.4-dynamic-feedback",
-        "book-4.5-point-stabilization",
-    ] {
-        let scenario = Scenario::builtin(name).unwrap();
-        let stats = scenario.run().unwrap().stats;
+    for (name, scenario) in NAMES.iter().zip(&scenarios) {
+        let stats = scenario.run().expect("the scenario runs").stats;
         eprintln!(
             "{name}: nfev = {}, {} accepted / {} rejected steps",
             stats.nfev, stats.naccept, stats.nreject
         );
-        g.bench_function(name, |b| {
+        g.bench_function(*name, |b| {
             b.iter(|| {
                 scenario
                     .run_streaming(|s| {
@@ -39,19 +155,109 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
 
-    let ctrl =
-        ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
-    let reference = Sinusoid::book();
-    let cl = ClosedLoop::<_, 6, 0>::new(&ctrl, Some(&reference)).unwrap();
-    let q = from_chained(&Vector6::new(1.0, 3.0, 2.0, 0.0, 3.0, 0.0)).unwrap();
-    let mut g = c.benchmark_group("closed_loop_rhs");
-    g.bench_function("book-4.3_rhs", |b| {
-        b.iter(|| cl.rhs(black_box(1.3), black_box(&q)))
-    });
-    g.bench_function("book-4.3_sample", |b| {
-        b.iter(|| cl.sample(black_box(1.3), black_box(&q)))
-    });
+    // The same runs with only the two end points as output: RHS + integrator + events.
+    let ends: Vec<[f64; 2]> = scenarios
+        .iter()
+        .map(|s| [s.spec().time.start, s.spec().time.end])
+        .collect();
+    let mut g = c.benchmark_group("scenario_run_endpoints");
+    for ((name, scenario), ends) in NAMES.iter().zip(&scenarios).zip(&ends) {
+        let o = RunOverrides {
+            t_eval: Some(ends),
+            ..RunOverrides::default()
+        };
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                scenario
+                    .run_streaming_with(&o, |s| {
+                        black_box(s);
+                    })
+                    .map(|s| s.stats.nfev)
+                    .map_err(|f| f.partial.stats.nfev)
+            })
+        });
+    }
     g.finish();
+
+    let approx =
+        ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
+    let dynamic = DynamicLinearization::new(PdGains::uniform(4.0, 4.0).unwrap());
+    let params = TimeVaryingStabilizerParams::new(
+        2.0,
+        2.0,
+        Saturation::new(0.25, 0.5).unwrap(),
+        StabilizerForm::Corrected,
+    )
+    .unwrap();
+    let stabilizer = TimeVaryingStabilizer::new(params);
+    let sinusoid = Sinusoid::book();
+    let pi = std::f64::consts::PI;
+    let a = Case::<_, 6, 0>::new(
+        "A",
+        &approx,
+        Some(&sinusoid),
+        [1.0, pi, 2.0, 0.0, 3.0, 0.0],
+        10.0,
+    );
+    let b = Case::<_, 8, 2>::new(
+        "B",
+        &dynamic,
+        Some(&sinusoid),
+        [1.0, 1.0, 2.0, 0.0, -3.0, -2.0],
+        10.0,
+    );
+    let cc = Case::<_, 6, 0>::new(
+        "C",
+        &stabilizer,
+        None,
+        [-5.0, -2.0, 0.0, -7.0, 0.0, -5.0],
+        120.0,
+    );
+    a.bench(c);
+    b.bench(c);
+    cc.bench(c);
+
+    // Only under `cargo bench`, not in criterion's test mode.
+    if !std::env::args().any(|a| a == "--bench") {
+        return;
+    }
+    let floors = [a.plain(), b.plain(), cc.plain()];
+    println!(
+        "\n| scenario | nfev | samples | run | run, end points only | nfev × RHS (floor) | \
+         overhead over the floor | one RHS | one sample |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (i, scenario) in scenarios.iter().enumerate() {
+        let run = scenario.run().expect("the scenario runs");
+        let (rhs, sample) = floors[i];
+        let full = median_time(41, || {
+            let _ = black_box(scenario.run_streaming(|s| {
+                black_box(s);
+            }));
+        });
+        let o = RunOverrides {
+            t_eval: Some(&ends[i]),
+            ..RunOverrides::default()
+        };
+        let bare = median_time(41, || {
+            let _ = black_box(scenario.run_streaming_with(&o, |s| {
+                black_box(s);
+            }));
+        });
+        let floor = run.stats.nfev as f64 * rhs;
+        println!(
+            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} µs | {:+.0} % | {:.0} ns | {:.0} ns |",
+            NAMES[i],
+            run.stats.nfev,
+            run.samples.len(),
+            full * 1e6,
+            bare * 1e6,
+            floor * 1e6,
+            100.0 * (bare - floor) / floor,
+            rhs * 1e9,
+            sample * 1e9,
+        );
+    }
 }
 
 criterion_group! {
