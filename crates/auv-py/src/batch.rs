@@ -5,7 +5,13 @@
 //! so no NaN or infinity ever reaches Python.
 
 use nalgebra::SVector;
+use numpy::ndarray::IxDyn;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+
+use crate::convert::float64_array;
+use crate::errors::PyAuvErr;
 
 /// Batches with at least this many rows are computed with the GIL released.
 const DETACH_ROWS: usize = 256;
@@ -102,4 +108,190 @@ fn at(i: usize, batched: bool, error: RowError) -> BatchError {
         index: batched.then_some(i),
         error,
     }
+}
+
+/// Batches with at least this many rows are split over the machine's cores.
+const PARALLEL_ROWS: usize = 32_768;
+
+/// A C-contiguous float64 argument of shape `(N,)` or `(rows, N)`, read in place (no copy).
+pub(crate) struct Contiguous<'py> {
+    array: PyReadonlyArrayDyn<'py, f64>,
+    rows: usize,
+    batched: bool,
+}
+
+/// `obj` (the argument called `name`) as a [`Contiguous`] batch of `N`-vectors, or `None` when
+/// it is of another layout or shape: the caller then takes the general path of
+/// [`rows`](crate::convert::rows), which reads any layout and reports every shape error.
+///
+/// # Errors
+/// Those of [`float64_array`] (a non-numeric argument), exactly as `rows` raises them.
+pub(crate) fn contiguous<'py, const N: usize>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Option<Contiguous<'py>>> {
+    let array = float64_array(obj, name)?;
+    let Ok(array) = array.try_readonly() else {
+        return Ok(None);
+    };
+    if !array.is_c_contiguous() {
+        return Ok(None);
+    }
+    let (rows, batched) = match *array.shape() {
+        [n] if n == N => (1, false),
+        [rows, n] if n == N => (rows, true),
+        _ => return Ok(None),
+    };
+    Ok(Some(Contiguous {
+        array,
+        rows,
+        batched,
+    }))
+}
+
+/// The input slice of `c` (of `rows × N` values).
+fn input_slice<'a, const N: usize>(c: &'a Contiguous<'_>) -> PyResult<&'a [f64]> {
+    match c.array.as_slice() {
+        Ok(s) if s.len() == c.rows * N => Ok(s),
+        _ => Err(PyValueError::new_err(
+            "internal: the array is not contiguous",
+        )),
+    }
+}
+
+/// A new float64 array for the result: shape `(rows, M)`, or `(M,)` for one vector.
+fn output<'py>(
+    py: Python<'py>,
+    rows: usize,
+    m: usize,
+    batched: bool,
+) -> Bound<'py, PyArrayDyn<f64>> {
+    let dims: &[usize] = if batched { &[rows, m] } else { &[m] };
+    PyArrayDyn::zeros(py, IxDyn(dims), false)
+}
+
+/// [`map_rows`] on a contiguous argument, written straight into a new numpy array: no
+/// intermediate vectors, the GIL released from [`DETACH_ROWS`] rows, and the rows split over
+/// the cores from [`PARALLEL_ROWS`]. The error is the first failing row's, as in [`map_rows`].
+///
+/// # Errors
+/// The first failing row, as a Python exception.
+pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
+    py: Python<'py>,
+    map: &'static str,
+    input: &Contiguous<'py>,
+    f: fn(&SVector<f64, N>) -> auv_core::Result<SVector<f64, M>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let x = input_slice::<N>(input)?;
+    let out = output(py, input.rows, M, input.batched);
+    {
+        let mut w = out.try_readwrite()?;
+        let y = w
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
+        let (rows, batched) = (input.rows, input.batched);
+        run(py, rows, move || {
+            split(rows, x, y, N, M, |x, y, first| {
+                for (i, (x, y)) in x.chunks_exact(N).zip(y.chunks_exact_mut(M)).enumerate() {
+                    let r = checked(map, f(&SVector::from_column_slice(x)))
+                        .map_err(|error| at(first + i, batched, error))?;
+                    y.copy_from_slice(r.as_slice());
+                }
+                Ok(())
+            })
+        })
+        .map_err(PyAuvErr::from)?;
+    }
+    Ok(out.into_any())
+}
+
+/// [`map_row_pairs`] on two contiguous arguments with the same number of rows (see
+/// [`map_contiguous`]); `None` when they do not pair up (the caller then takes the general
+/// path, which reports the mismatch).
+///
+/// # Errors
+/// The first failing row, as a Python exception.
+pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K: usize>(
+    py: Python<'py>,
+    map: &'static str,
+    a: &Contiguous<'py>,
+    b: &Contiguous<'py>,
+    f: fn(&SVector<f64, N>, &SVector<f64, M>) -> auv_core::Result<SVector<f64, K>>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    if a.batched != b.batched || a.rows != b.rows {
+        return Ok(None);
+    }
+    let (xa, xb) = (input_slice::<N>(a)?, input_slice::<M>(b)?);
+    let out = output(py, a.rows, K, a.batched);
+    {
+        let mut w = out.try_readwrite()?;
+        let y = w
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
+        let (rows, batched) = (a.rows, a.batched);
+        run(py, rows, move || {
+            split(rows, xa, y, N, K, |xa, y, first| {
+                let xb = xb.get(first * M..).unwrap_or_default();
+                let rows = xa.chunks_exact(N).zip(xb.chunks_exact(M));
+                for (i, ((p, q), y)) in rows.zip(y.chunks_exact_mut(K)).enumerate() {
+                    let (p, q) = (SVector::from_column_slice(p), SVector::from_column_slice(q));
+                    let r =
+                        checked(map, f(&p, &q)).map_err(|error| at(first + i, batched, error))?;
+                    y.copy_from_slice(r.as_slice());
+                }
+                Ok(())
+            })
+        })
+        .map_err(PyAuvErr::from)?;
+    }
+    Ok(Some(out.into_any()))
+}
+
+/// Runs `work(x_chunk, y_chunk, first_row)` on consecutive row ranges of `x` (`n_in` values
+/// per row) and `y` (`n_out` per row): one range below [`PARALLEL_ROWS`] rows, else one per
+/// core, on scoped threads. Each range stops at its first failing row, so the first error in
+/// range order is the batch's first failing row.
+fn split<W>(
+    rows: usize,
+    x: &[f64],
+    y: &mut [f64],
+    n_in: usize,
+    n_out: usize,
+    work: W,
+) -> Result<(), BatchError>
+where
+    W: Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync,
+{
+    let threads = if rows >= PARALLEL_ROWS {
+        std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+    } else {
+        1
+    };
+    if threads <= 1 {
+        return work(x, y, 0);
+    }
+    let per = rows.div_ceil(threads);
+    let work = &work;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = x
+            .chunks(per * n_in)
+            .zip(y.chunks_mut(per * n_out))
+            .enumerate()
+            .map(|(k, (x, y))| scope.spawn(move || work(x, y, k * per)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join().unwrap_or(Err(BatchError {
+                    index: None,
+                    error: RowError::Core(auv_core::Error::InvalidParameter {
+                        name: "batch",
+                        value: f64::NAN,
+                        reason: "a worker thread failed",
+                    }),
+                }))
+            })
+            .find(Result::is_err)
+            .unwrap_or(Ok(()))
+    })
 }

@@ -1,11 +1,15 @@
 //! Wrappers of `auv_core::transforms`: chained form (3.23), its input map (3.25) and the power
 //! form (4.37), each on one vector or a batch of rows. No logic lives here; see
 //! [`convert`](crate::convert) for the argument checks and [`batch`](crate::batch) for the loop.
+//!
+//! A C-contiguous float64 argument (the usual numpy array) is read in place and the result
+//! written straight into the new array ([`batch::map_contiguous`]); any other layout goes
+//! through the general conversion of [`convert::rows`](crate::convert::rows).
 
 use auv_core::transforms;
 use pyo3::prelude::*;
 
-use crate::batch::{map_row_pairs, map_rows};
+use crate::batch::{self, map_row_pairs, map_rows};
 use crate::convert::{row_pairs, rows, to_numpy};
 use crate::errors::PyAuvErr;
 
@@ -14,6 +18,9 @@ use crate::errors::PyAuvErr;
 /// q has shape (6,) or (N, 6); the result has the same shape.
 #[pyfunction]
 pub fn to_chained<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(c) = batch::contiguous::<6>(q, "q")? {
+        return batch::map_contiguous(py, "to_chained", &c, transforms::to_chained);
+    }
     let q = rows::<6>(q, "q")?;
     let x = map_rows(py, "to_chained", &q.rows, q.batched, transforms::to_chained)
         .map_err(PyAuvErr::from)?;
@@ -25,6 +32,9 @@ pub fn to_chained<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound
 /// x has shape (6,) or (N, 6); the result has the same shape.
 #[pyfunction]
 pub fn from_chained<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(c) = batch::contiguous::<6>(x, "x")? {
+        return batch::map_contiguous(py, "from_chained", &c, transforms::from_chained);
+    }
     let x = rows::<6>(x, "x")?;
     let q = map_rows(
         py,
@@ -46,6 +56,14 @@ pub fn chained_inputs<'py>(
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    // In the order of `row_pairs`: q is read (and may fail) before v.
+    if let Some(ca) = batch::contiguous::<6>(q, "q")?
+        && let Some(cb) = batch::contiguous::<4>(v, "v")?
+        && let Some(out) =
+            batch::map_contiguous_pairs(py, "chained_inputs", &ca, &cb, transforms::chained_inputs)?
+    {
+        return Ok(out);
+    }
     let (q, v) = row_pairs::<6, 4>(q, "q", v, "v")?;
     let u = map_row_pairs(
         py,
@@ -68,6 +86,14 @@ pub fn body_inputs<'py>(
     q: &Bound<'py, PyAny>,
     u: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    // In the order of `row_pairs`: q is read (and may fail) before u.
+    if let Some(ca) = batch::contiguous::<6>(q, "q")?
+        && let Some(cb) = batch::contiguous::<4>(u, "u")?
+        && let Some(out) =
+            batch::map_contiguous_pairs(py, "body_inputs", &ca, &cb, transforms::body_inputs)?
+    {
+        return Ok(out);
+    }
     let (q, u) = row_pairs::<6, 4>(q, "q", u, "u")?;
     let v = map_row_pairs(
         py,
@@ -86,6 +112,9 @@ pub fn body_inputs<'py>(
 /// x has shape (6,) or (N, 6); the result has the same shape.
 #[pyfunction]
 pub fn to_power<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(c) = batch::contiguous::<6>(x, "x")? {
+        return batch::map_contiguous(py, "to_power", &c, transforms::to_power);
+    }
     let x = rows::<6>(x, "x")?;
     let p = map_rows(py, "to_power", &x.rows, x.batched, transforms::to_power)
         .map_err(PyAuvErr::from)?;
@@ -97,6 +126,9 @@ pub fn to_power<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'
 /// p has shape (6,) or (N, 6); the result has the same shape.
 #[pyfunction]
 pub fn from_power<'py>(py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(c) = batch::contiguous::<6>(p, "p")? {
+        return batch::map_contiguous(py, "from_power", &c, transforms::from_power);
+    }
     let p = rows::<6>(p, "p")?;
     let x = map_rows(py, "from_power", &p.rows, p.batched, transforms::from_power)
         .map_err(PyAuvErr::from)?;
