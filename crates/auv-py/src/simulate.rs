@@ -328,56 +328,68 @@ fn build_result(
     summary: &RunSummary,
 ) -> PyResult<SimResult> {
     let tracking = samples.first().is_none_or(|s| s.reference.is_some());
-    let filled: Vec<ScenarioSample> = samples
-        .iter()
-        .map(|s| ScenarioSample {
-            reference: Some(s.reference.unwrap_or_else(|| zero_reference(s.t))),
-            ..*s
-        })
-        .collect();
-    let col = |f: &dyn Fn(&ScenarioSample) -> [f64; 6], n: usize| -> PyResult<Py<PyAny>> {
-        let mut flat = Vec::with_capacity(filled.len() * n);
-        for s in &filled {
-            flat.extend_from_slice(&f(s)[..n]);
-        }
+    let n = samples.len();
+    // One pass over the samples, each column written once into its own buffer (no copy of
+    // the samples, no per-column closure): 13 arrays of n rows.
+    let col = |k: usize| Vec::<f64>::with_capacity(n * k);
+    let (mut t, mut q, mut v, mut x, mut u) = (col(1), col(6), col(4), col(6), col(4));
+    let mut zeta = col(compensator_dim);
+    let (mut q_ref, mut v_ref, mut x_ref, mut u_ref) = (col(6), col(4), col(6), col(4));
+    let (mut q_error, mut x_error, mut u_error) = (col(6), col(6), col(4));
+    for s in samples {
+        // A point stabilizer has no reference: it is the origin (zeros) in every column, and
+        // the errors are taken against it.
+        let filled;
+        let s = if s.reference.is_some() {
+            s
+        } else {
+            filled = ScenarioSample {
+                reference: Some(zero_reference(s.t)),
+                ..*s
+            };
+            &filled
+        };
+        let r = s.reference.unwrap_or_else(|| zero_reference(s.t));
+        t.push(s.t);
+        q.extend_from_slice(s.q.as_slice());
+        v.extend_from_slice(s.v.as_slice());
+        x.extend_from_slice(s.x.as_slice());
+        u.extend_from_slice(s.u.as_slice());
+        zeta.extend(s.zeta.iter().take(compensator_dim));
+        q_ref.extend_from_slice(r.q.as_slice());
+        v_ref.extend_from_slice(r.v.as_slice());
+        x_ref.extend_from_slice(r.x.as_slice());
+        u_ref.extend_from_slice(r.u.as_slice());
+        q_error.extend_from_slice(s.q_error().unwrap_or_default().as_slice());
+        x_error.extend_from_slice(s.x_error().unwrap_or_default().as_slice());
+        u_error.extend_from_slice(s.u_error().unwrap_or_default().as_slice());
+    }
+    let array = |flat: Vec<f64>, k: usize| -> PyResult<Py<PyAny>> {
         Ok(PyArray1::from_vec(py, flat)
-            .reshape([filled.len(), n])?
+            .reshape([n, k])?
             .into_any()
             .unbind())
     };
-    let reference = |s: &ScenarioSample| s.reference.unwrap_or_else(|| zero_reference(s.t));
     let status = match summary.status {
         Status::Failed => -1,
         Status::Finished => 0,
         Status::TerminalEvent => 1,
     };
-    let t: Vec<f64> = filled.iter().map(|s| s.t).collect();
-    let v6 = |v: Vector6<f64>| -> [f64; 6] { v.into() };
-    let v4 = |v: Vector4<f64>| -> [f64; 6] { [v[0], v[1], v[2], v[3], 0.0, 0.0] };
     Ok(SimResult {
         name: name.to_owned(),
         t: PyArray1::from_vec(py, t).into_any().unbind(),
-        q: col(&|s| v6(s.q), 6)?,
-        v: col(&|s| v4(s.v), 4)?,
-        x: col(&|s| v6(s.x), 6)?,
-        u: col(&|s| v4(s.u), 4)?,
-        zeta: col(
-            &|s| {
-                let mut a = [0.0; 6];
-                for (d, z) in a.iter_mut().zip(s.zeta.iter()) {
-                    *d = *z;
-                }
-                a
-            },
-            compensator_dim,
-        )?,
-        q_ref: col(&|s| v6(reference(s).q), 6)?,
-        v_ref: col(&|s| v4(reference(s).v), 4)?,
-        x_ref: col(&|s| v6(reference(s).x), 6)?,
-        u_ref: col(&|s| v4(reference(s).u), 4)?,
-        q_error: col(&|s| s.q_error().map(v6).unwrap_or_default(), 6)?,
-        x_error: col(&|s| s.x_error().map(v6).unwrap_or_default(), 6)?,
-        u_error: col(&|s| s.u_error().map(v4).unwrap_or_default(), 4)?,
+        q: array(q, 6)?,
+        v: array(v, 4)?,
+        x: array(x, 6)?,
+        u: array(u, 4)?,
+        zeta: array(zeta, compensator_dim)?,
+        q_ref: array(q_ref, 6)?,
+        v_ref: array(v_ref, 4)?,
+        x_ref: array(x_ref, 6)?,
+        u_ref: array(u_ref, 4)?,
+        q_error: array(q_error, 6)?,
+        x_error: array(x_error, 6)?,
+        u_error: array(u_error, 4)?,
         tracking,
         status,
         message: summary.message.clone(),
@@ -414,7 +426,7 @@ struct Outcome {
 }
 
 fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
-    let mut samples = Vec::new();
+    let mut samples = Vec::with_capacity(expected_samples(scenario, overrides));
     let (summary, error) = match scenario
         .inner
         .run_streaming_with(overrides, |s| samples.push(*s))
@@ -426,6 +438,28 @@ fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
         samples,
         summary,
         error,
+    }
+}
+
+/// The number of output samples a run will deliver if it reaches its end (the `t_eval`
+/// override, or the scenario's grid), to size the sample buffer once; 256 without a grid.
+fn expected_samples(scenario: &Scenario, overrides: &RunOverrides<'_>) -> usize {
+    const MAX_RESERVE: f64 = 1e6;
+    if let Some(t) = overrides.t_eval {
+        return t.len();
+    }
+    let time = &scenario.inner.spec().time;
+    match time.step {
+        Some(step) if step > 0.0 => {
+            let n = ((time.end - time.start) / step).round() + 2.0;
+            if n.is_finite() && n > 0.0 {
+                // At most MAX_RESERVE: a longer run grows the buffer as it goes.
+                n.min(MAX_RESERVE) as usize
+            } else {
+                256
+            }
+        }
+        _ => 256,
     }
 }
 
