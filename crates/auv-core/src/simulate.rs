@@ -21,7 +21,6 @@ use crate::geometry::so2::wrap_angle;
 use crate::integrate::{
     Direction, Event, IntegrationError, SolveOptions, Stats, Status, solve_ivp_streaming,
 };
-use crate::models::{AuvKinematic, DriftlessSystem};
 use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::transforms::chained_form::{
     HalfAngles, rotation_by_pi_indicator, to_chained_with_half_angles,
@@ -256,7 +255,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         if let Some(d) = &self.disturbance {
             v += d.at(t);
         }
-        let qdot = AuvKinematic.input_matrix_unchecked(&q) * v;
+        let qdot = kinematics(&h, &v);
         Ok(SVector::from_fn(|i, _| {
             if i < 6 { qdot[i] } else { zeta_dot[i - 6] }
         }))
@@ -452,6 +451,26 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     }
 }
 
+/// `q̇ = G(q)v` (eq. 3.13, [`AuvKinematic`](crate::models::AuvKinematic)) from the half angles
+/// of `q` that the right-hand side has already evaluated for `T(q)` and `F(q)⁻¹u`: the
+/// full-angle sines and cosines come from the double-angle formulas instead of three more
+/// `sin_cos` calls. Equal to `AuvKinematic.input_matrix_unchecked(q) * v` to rounding (tested).
+#[inline]
+fn kinematics(h: &HalfAngles, v: &Vector4<f64>) -> Vector6<f64> {
+    let (sphi, cphi) = h.phi();
+    let (sth, cth) = h.theta();
+    let (spsi, cpsi) = h.psi();
+    let tth = sth / cth;
+    Vector6::new(
+        cth * cpsi * v[0],
+        cth * spsi * v[0],
+        -sth * v[0],
+        v[1] + sphi * tth * v[2] + cphi * tth * v[3],
+        cphi * v[2] - sphi * v[3],
+        sphi / cth * v[2] + cphi / cth * v[3],
+    )
+}
+
 /// `(1 + tr R)/4` of the attitude in `s[3..6]`.
 fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
     rotation_by_pi_indicator(&s.fixed_rows::<6>(0).into_owned())
@@ -497,5 +516,35 @@ fn unwrap_rhs(e: Error) -> Error {
             other => with_time(other, t),
         },
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::{AuvKinematic, DriftlessSystem};
+
+    /// The right-hand side's `G(q)v` from the half angles is the model's `G(q)v` to rounding,
+    /// over the domain of the chained form (|θ|, |ψ| < π/2) and beyond it.
+    #[test]
+    fn kinematics_from_half_angles_is_the_models() {
+        let mut worst: f64 = 0.0;
+        for i in 0..20_000_u32 {
+            let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
+            let q = Vector6::new(
+                f(1) * 10.0 - 5.0,
+                f(2) * 10.0 - 5.0,
+                f(3) * 10.0 - 5.0,
+                f(4) * 8.0 - 4.0,
+                f(5) * 3.0 - 1.5,
+                f(6) * 6.0 - 3.0,
+            );
+            let v = Vector4::new(f(7) * 4.0 - 2.0, f(8) - 0.5, f(9) - 0.5, f(10) - 0.5);
+            let model = AuvKinematic.input_matrix_unchecked(&q) * v;
+            let ours = kinematics(&HalfAngles::new(&q), &v);
+            let scale = 1.0 + v.norm() / q[4].cos().abs();
+            worst = worst.max((ours - model).norm() / scale);
+        }
+        assert!(worst < 1e-14, "largest scaled difference {worst:e}");
     }
 }
