@@ -7,7 +7,10 @@
 //! Under `cargo bench` a plain wall-clock table follows the criterion figures: per scenario
 //! the run time with and without the output grid, the floor nfev × (one RHS) and the
 //! integrator's overhead over it. The RHS and sample costs are averaged over 64 states taken
-//! along the scenario's own trajectory (so the branches are those of a real run).
+//! along the scenario's own trajectory (so the branches are those of a real run). Every figure
+//! of that table is the best of many repetitions: on a shared machine the minimum is the run
+//! least disturbed by other processes, and the same estimator is used for the run and for the
+//! floor it is compared with.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -92,7 +95,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
         g.finish();
     }
 
-    /// Median wall time (s) of one RHS evaluation and one sample.
+    /// Best wall time (s) of one RHS evaluation and one sample.
     fn plain(&self) -> (f64, f64) {
         let per = |f: &dyn Fn() -> f64| {
             let mut times: Vec<f64> = (0..31)
@@ -105,7 +108,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
                 })
                 .collect();
             times.sort_by(f64::total_cmp);
-            times[times.len() / 2]
+            times[0]
         };
         (per(&|| self.rhs_all()), per(&|| self.sample_all()))
     }
@@ -117,8 +120,8 @@ const NAMES: [&str; 3] = [
     "book-4.5-point-stabilization",
 ];
 
-/// Median wall time (s) of `f` over `n` calls.
-fn median_time(n: usize, mut f: impl FnMut()) -> f64 {
+/// Best wall time (s) of `f` over `n` calls.
+fn best_time(n: usize, mut f: impl FnMut()) -> f64 {
     let mut times: Vec<f64> = (0..n)
         .map(|_| {
             let start = Instant::now();
@@ -127,7 +130,7 @@ fn median_time(n: usize, mut f: impl FnMut()) -> f64 {
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    times[n / 2]
+    times[0]
 }
 
 fn bench(c: &mut Criterion) {
@@ -230,7 +233,7 @@ fn bench(c: &mut Criterion) {
     for (i, scenario) in scenarios.iter().enumerate() {
         let run = scenario.run().expect("the scenario runs");
         let (rhs, sample) = floors[i];
-        let full = median_time(41, || {
+        let full = best_time(61, || {
             let _ = black_box(scenario.run_streaming(|s| {
                 black_box(s);
             }));
@@ -239,7 +242,7 @@ fn bench(c: &mut Criterion) {
             t_eval: Some(&ends[i]),
             ..RunOverrides::default()
         };
-        let bare = median_time(41, || {
+        let bare = best_time(61, || {
             let _ = black_box(scenario.run_streaming_with(&o, |s| {
                 black_box(s);
             }));
