@@ -171,17 +171,20 @@ fn output<'py>(
 }
 
 /// [`map_rows`] on a contiguous argument, written straight into a new numpy array: no
-/// intermediate vectors, the GIL released from [`DETACH_ROWS`] rows, and the rows split over
+/// intermediate vectors, the map monomorphized into the row loop (no indirect call), the GIL released from [`DETACH_ROWS`] rows, and the rows split over
 /// the cores from [`PARALLEL_ROWS`]. The error is the first failing row's, as in [`map_rows`].
 ///
 /// # Errors
 /// The first failing row, as a Python exception.
-pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
+pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F>(
     py: Python<'py>,
     map: &'static str,
     input: &Contiguous<'py>,
-    f: fn(&SVector<f64, N>) -> auv_core::Result<SVector<f64, M>>,
-) -> PyResult<Bound<'py, PyAny>> {
+    f: F,
+) -> PyResult<Bound<'py, PyAny>>
+where
+    F: Fn(&SVector<f64, N>) -> auv_core::Result<SVector<f64, M>> + Send + Sync,
+{
     let x = input_slice::<N>(input)?;
     let out = output(py, input.rows, M, input.batched);
     {
@@ -211,13 +214,16 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
 ///
 /// # Errors
 /// The first failing row, as a Python exception.
-pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K: usize>(
+pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K: usize, F>(
     py: Python<'py>,
     map: &'static str,
     a: &Contiguous<'py>,
     b: &Contiguous<'py>,
-    f: fn(&SVector<f64, N>, &SVector<f64, M>) -> auv_core::Result<SVector<f64, K>>,
-) -> PyResult<Option<Bound<'py, PyAny>>> {
+    f: F,
+) -> PyResult<Option<Bound<'py, PyAny>>>
+where
+    F: Fn(&SVector<f64, N>, &SVector<f64, M>) -> auv_core::Result<SVector<f64, K>> + Send + Sync,
+{
     if a.batched != b.batched || a.rows != b.rows {
         return Ok(None);
     }

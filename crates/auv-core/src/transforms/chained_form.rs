@@ -51,6 +51,7 @@ pub fn check_domain(q: &Vector6<f64>) -> Result<()> {
 
 /// [`check_domain`], returning the half angles of `q` it computed (so that a checked map
 /// evaluates its three `sin_cos` once).
+#[inline]
 pub(crate) fn checked_half_angles(q: &Vector6<f64>) -> Result<HalfAngles> {
     check_finite("q", q.as_slice())?;
     let h = HalfAngles::new(q);
@@ -145,11 +146,13 @@ pub fn to_chained_generic<T: Real>(q: &[T; 6]) -> [T; 6] {
 /// assert!((from_chained(&x)? - q).norm() < 1e-14);
 /// # Ok::<(), auv_core::Error>(())
 /// ```
+#[inline]
 pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
     to_chained_with_half_angles(q).map(|(x, _)| x)
 }
 
 /// [`to_chained`], also returning the half angles of `q` (for the input map at the same state).
+#[inline]
 pub(crate) fn to_chained_with_half_angles(q: &Vector6<f64>) -> Result<(Vector6<f64>, HalfAngles)> {
     let h = checked_half_angles(q)?;
     Ok((check_result("q", h.chained(q))?, h))
@@ -260,6 +263,7 @@ impl HalfAngles {
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] for a non-finite component.
+#[inline]
 pub fn from_chained(x: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("x", x.as_slice())?;
     check_result("x", from_chained_unchecked(x))

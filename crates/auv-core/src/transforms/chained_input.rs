@@ -111,6 +111,7 @@ fn input_matrix_with(h: &HalfAngles) -> Matrix4<f64> {
 ///
 /// # Errors
 /// Outside the domain of the chained form, or a non-finite `v`.
+#[inline]
 pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>> {
     check_finite("v", v.as_slice())?;
     let h = checked_half_angles(q)?;
@@ -133,6 +134,7 @@ pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>
 /// assert!((body_inputs(&q, &u)? - v).norm() < 1e-14);
 /// # Ok::<(), auv_core::Error>(())
 /// ```
+#[inline]
 pub fn body_inputs(q: &Vector6<f64>, u: &Vector4<f64>) -> Result<Vector4<f64>> {
     let h = checked_half_angles(q)?;
     check_finite("u", u.as_slice())?;

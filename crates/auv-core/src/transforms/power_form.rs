@@ -37,6 +37,7 @@ use crate::scalar::{Real, cst};
 /// assert_eq!(from_power(&p)?, x);
 /// # Ok::<(), auv_core::Error>(())
 /// ```
+#[inline]
 pub fn to_power(x: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("x", x.as_slice())?;
     check_result("x", Vector6::from(to_power_generic(&x.data.0[0])))
@@ -59,6 +60,7 @@ pub fn to_power_generic<T: Real>(x: &[T; 6]) -> [T; 6] {
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] for a non-finite component.
+#[inline]
 pub fn from_power(p: &Vector6<f64>) -> Result<Vector6<f64>> {
     check_finite("p", p.as_slice())?;
     check_result(
