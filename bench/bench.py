@@ -26,6 +26,7 @@ import argparse
 import gc
 import os
 import sys
+import time
 from pathlib import Path
 
 # OpenBLAS (loaded by numpy/scipy) would otherwise keep threads spinning on the 2 cores that
@@ -108,7 +109,10 @@ def verify(loops: list[cl.Loop]) -> bool:
 # --- scenarios --------------------------------------------------------------------------------
 def scenarios(loops: list[cl.Loop], reps: int) -> None:
     print("\n## The book's scenarios: auv.simulate vs a scipy loop (rtol 1e-6, atol 1e-9)\n")
-    print(f"load average before: {load_average()}; {reps} alternating rounds\n")
+    print(
+        f"load average before: {load_average()}; CPU pressure {cpu_pressure()}; "
+        f"{reps} alternating rounds\n"
+    )
     rows = []
     for loop in loops:
         scenario = auv.Scenario.builtin(loop.name)
@@ -126,6 +130,7 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
             inner={"auv": min(inner, 50)},
         )
         ratio = median(times["scipy"]) / median(times["auv"])
+        best = min(times["scipy"]) / min(times["auv"])
         nfev_a, nfev_s = r.stats["nfev"], sol.nfev
         diff = np.abs(final_state(r) - sol.y[:, -1])
         tol = RTOL * np.abs(sol.y[:, -1]) + ATOL
@@ -135,7 +140,7 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
                 f"{loop.t_end:g} s, {len(loop.t_eval)}",
                 spread(times["scipy"]),
                 spread(times["auv"]),
-                f"**{ratio:.0f}×**",
+                f"**{ratio:.0f}×** / {best:.0f}×",
                 f"{nfev_s} / {nfev_a} ({100 * (nfev_a - nfev_s) / nfev_s:+.1f} %)",
                 f"{diff.max():.1e} ({'≤' if np.all(diff <= tol) else '>'} rtol·|y|+atol)",
             ]
@@ -147,7 +152,7 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
                 "horizon, samples",
                 "scipy solve_ivp RK45",
                 "auv.simulate",
-                "ratio",
+                "ratio of medians / of minima",
                 "nfev scipy / auv",
                 "final state max |Δ|",
             ],
@@ -237,39 +242,62 @@ def batch(n: int, reps: int) -> None:
     runs = perturbed(n)
     t_eval = np.linspace(0.0, 10.0, 11)
     auv.simulate_many(runs[:50], threads=2, t_eval=t_eval)  # warm up
-    times: dict[int, list[float]] = {1: [], 2: []}
+    wall: dict[int, list[float]] = {1: [], 2: []}
+    cpu: dict[int, list[float]] = {1: [], 2: []}
     nfev = 0
     for _ in range(reps):
         for threads in (1, 2):
             gc.collect()
+            c0 = time.process_time()
             dt, results = clock(
                 lambda th=threads: auv.simulate_many(runs, threads=th, t_eval=t_eval)
             )
-            times[threads].append(dt)
+            cpu[threads].append(time.process_time() - c0)
+            wall[threads].append(dt)
             nfev = sum(r.stats["nfev"] for r in results if not isinstance(r, BaseException))
             del results
-    one, two = median(times[1]), median(times[2])
+    one, two = median(wall[1]), median(wall[2])
+    rows = []
+    for threads in (1, 2):
+        w, c = median(wall[threads]), median(cpu[threads])
+        rows.append(
+            [
+                threads,
+                spread(wall[threads]),
+                fmt_time(w / n),
+                fmt_time(c / n),
+                f"{c / w:.2f}",
+                "1.00×" if threads == 1 else f"**{one / two:.2f}×**",
+            ]
+        )
     print(
         table(
-            ["threads", "time per batch (median, min–max)", "per run", "speed-up"],
             [
-                [1, spread(times[1]), fmt_time(one / n), "1.00×"],
-                [2, spread(times[2]), fmt_time(two / n), f"**{one / two:.2f}×**"],
+                "threads",
+                "wall time per batch (median, min–max)",
+                "wall per run",
+                "CPU per run",
+                "cores used (CPU / wall)",
+                "speed-up",
             ],
+            rows,
         )
     )
-    print(f"\n{nfev} RHS evaluations per batch ({nfev / n:.0f} per run); load {load_average()}")
+    print(
+        f"\n{nfev} RHS evaluations per batch ({nfev / n:.0f} per run); load {load_average()}; "
+        f"CPU pressure: {cpu_pressure()}; two busy processes obtain {available_cores():.2f} "
+        "cores right now (the ceiling of the speed-up)"
+    )
 
     # Memory: RSS before, with the results held, after dropping them; repeated batches.
     gc.collect()
-    rows = []
     base_rss = rss_bytes()
+    rows = []
     for k in range(3):
         results = auv.simulate_many(runs, threads=2, t_eval=t_eval)
         held = rss_bytes()
         arrays = sum(
-            sum(getattr(r, a).nbytes for a in ("t", "q", "v", "x", "u", "zeta", "q_ref", "v_ref"))
-            + sum(getattr(r, a).nbytes for a in ("x_ref", "u_ref", "q_error", "x_error", "u_error"))
+            sum(getattr(r, a).nbytes for a in RESULT_ARRAYS)
             for r in results
             if not isinstance(r, BaseException)
         )
@@ -290,12 +318,44 @@ def batch(n: int, reps: int) -> None:
             [
                 "batch",
                 "RSS held per result",
-                "numpy arrays per result",
-                "RSS after dropping the results (vs before the first batch)",
+                "of which numpy arrays",
+                "RSS after dropping the results, vs before batch 1",
             ],
             rows,
         )
     )
+
+
+RESULT_ARRAYS = (
+    "t", "q", "v", "x", "u", "zeta", "q_ref", "v_ref", "x_ref", "u_ref", "q_error", "x_error",
+    "u_error",
+)  # fmt: skip
+
+
+def _burn(seconds: float) -> float:
+    """CPU time a busy loop obtains in `seconds` of wall time."""
+    start, c0 = time.perf_counter(), time.process_time()
+    while time.perf_counter() - start < seconds:
+        pass
+    return time.process_time() - c0
+
+
+def available_cores(seconds: float = 1.0) -> float:
+    """How many cores two busy processes obtain right now (2.0 on an idle 2-core machine)."""
+    import multiprocessing
+
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        return sum(pool.map(_burn, [seconds, seconds])) / seconds
+
+
+def cpu_pressure() -> str:
+    """The kernel's CPU pressure (share of time runnable tasks waited for a CPU), if known."""
+    try:
+        with open("/proc/pressure/cpu") as f:
+            some = f.readline().split()
+        return f"{some[1]} {some[2]} (% waiting, 10 s / 60 s)"
+    except (OSError, IndexError):
+        return "unknown"
 
 
 # --- growth -----------------------------------------------------------------------------------

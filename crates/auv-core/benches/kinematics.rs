@@ -8,7 +8,10 @@ use auv_core::integrate::{SolveOptions, infallible, solve_ivp_streaming};
 use auv_core::models::{AuvKinematic, DriftlessSystem};
 use auv_core::transforms::chained_form::{from_chained_unchecked, to_chained_unchecked};
 use auv_core::transforms::chained_input::{body_inputs_unchecked, input_matrix_unchecked};
-use auv_core::transforms::{to_chained, to_power};
+use auv_core::transforms::{
+    body_inputs, chained_inputs, from_chained as from_chained_checked, from_power, to_chained,
+    to_power,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector4, Vector6};
 use std::hint::black_box;
@@ -37,7 +40,17 @@ fn bench(c: &mut Criterion) {
     g.bench_function("body_inputs_F_inv(q)u", |b| {
         b.iter(|| body_inputs_unchecked(black_box(&q), black_box(&v)))
     });
+    g.bench_function("from_chained_checked", |b| {
+        b.iter(|| from_chained_checked(black_box(&x)))
+    });
+    g.bench_function("chained_inputs_checked", |b| {
+        b.iter(|| chained_inputs(black_box(&q), black_box(&v)))
+    });
+    g.bench_function("body_inputs_checked", |b| {
+        b.iter(|| body_inputs(black_box(&q), black_box(&v)))
+    });
     g.bench_function("to_power", |b| b.iter(|| to_power(black_box(&x))));
+    g.bench_function("from_power", |b| b.iter(|| from_power(black_box(&x))));
     g.finish();
     // RK45 on the AUV kinematics driven through the chained form, open loop:
     // q̇ = G(q)·F(q)⁻¹·u(t) over 10 s (the integrator's per-step and per-evaluation cost on

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Reproduces the figures of docs/benchmarks.md (issue #7): the criterion benches of auv-core
+# (RK45 on Arenstorf, per-state transforms, the book's closed loops with their RHS floor), then
+# bench/bench.py (auv against a hand-written scipy loop, integrate, simulate_many scaling, cost
+# growth, transforms on 10⁶ states). About 4 minutes on 2 cores once built. CI does not run it.
+#
+# Needs a Python with auv installed in release mode and the test extra (scipy), e.g.
+#   python3 -m venv .venv && .venv/bin/pip install '.[test]'
+#   PYTHON=.venv/bin/python scripts/bench.sh            # everything
+#   PYTHON=.venv/bin/python scripts/bench.sh --quick    # bench.py with fewer repetitions
+# Extra arguments go to bench/bench.py. The markdown tables go to stdout and to
+# target/bench/*.txt; the cost-growth plot to target/bench/growth.png (when matplotlib is there).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PYTHON="${PYTHON:-python3}"
+out="${CARGO_TARGET_DIR:-target}/bench"
+mkdir -p "$out"
+
+if ! "$PYTHON" -c "import auv, scipy" 2>/dev/null; then
+    echo "error: $PYTHON cannot import auv and scipy; install the package first:" >&2
+    echo "  python3 -m venv .venv && .venv/bin/pip install '.[test]'" >&2
+    echo "  PYTHON=.venv/bin/python $0" >&2
+    exit 1
+fi
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "machine"
+echo "nproc: $(nproc); CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')"
+echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
+rustc --version
+
+step "cargo bench: integrate, kinematics, closed_loop"
+cargo bench -p auv-core --bench integrate --bench kinematics --bench closed_loop 2>&1 |
+    tee "$out/criterion.txt" | grep -E '^[a-z_]+/|time:|thrpt:|nfev|^\||µs/solve'
+
+step "bench/bench.py $*"
+plot=()
+if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
+    plot=(--plot "$out/growth.png")
+fi
+"$PYTHON" bench/bench.py "${plot[@]}" "$@" | tee "$out/python.txt"
