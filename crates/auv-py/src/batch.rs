@@ -301,3 +301,48 @@ where
             .unwrap_or(Ok(()))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `work` for [`split`]: `y = x₀ + x₁` per row of two values, failing at the rows `bad`.
+    fn sum_failing_at(
+        bad: Vec<usize>,
+    ) -> impl Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync {
+        move |x, y, first| {
+            for (i, (x, y)) in x.chunks_exact(2).zip(y.iter_mut()).enumerate() {
+                if bad.contains(&(first + i)) {
+                    let error = RowError::Core(auv_core::Error::InvalidParameter {
+                        name: "test",
+                        value: f64::NAN,
+                        reason: "a failing row",
+                    });
+                    return Err(at(first + i, true, error));
+                }
+                *y = x[0] + x[1];
+            }
+            Ok(())
+        }
+    }
+
+    /// The rows are split over the cores from `PARALLEL_ROWS` rows; every row is computed
+    /// once, and the error is still the first failing row of the whole batch.
+    #[test]
+    fn split_covers_every_row_and_reports_the_first_failing_one() {
+        let rows = 3 * PARALLEL_ROWS + 7;
+        let x: Vec<f64> = (0..rows * 2).map(|i| i as f64).collect();
+        let mut y = vec![0.0; rows];
+        assert!(split(rows, &x, &mut y, 2, 1, sum_failing_at(vec![])).is_ok());
+        assert!(y.iter().enumerate().all(|(i, &v)| v == (4 * i + 1) as f64));
+        for bad in [
+            vec![rows - 1],
+            vec![2 * PARALLEL_ROWS, rows - 1],
+            vec![5, rows - 1],
+        ] {
+            let first = bad[0];
+            let result = split(rows, &x, &mut y, 2, 1, sum_failing_at(bad));
+            assert_eq!(result.map_err(|e| e.index), Err(Some(first)));
+        }
+    }
+}
