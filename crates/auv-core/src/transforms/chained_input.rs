@@ -73,7 +73,7 @@ impl Trig {
 ///
 /// # Errors
 /// Outside the domain of the chained form; see
-/// [`check_domain`].
+/// [`check_domain`](super::chained_form::check_domain).
 pub fn input_matrix(q: &Vector6<f64>) -> Result<Matrix4<f64>> {
     let h = checked_half_angles(q)?;
     check_result("q", input_matrix_with(&h))
