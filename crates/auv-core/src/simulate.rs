@@ -21,10 +21,11 @@ use crate::geometry::so2::wrap_angle;
 use crate::integrate::{
     Direction, Event, IntegrationError, SolveOptions, Stats, Status, solve_ivp_streaming,
 };
-use crate::models::{AuvKinematic, DriftlessSystem};
 use crate::reference::{FlatTrajectory, ReferencePoint};
-use crate::transforms::chained_form::{rotation_by_pi_indicator, to_chained_unchecked};
-use crate::transforms::chained_input::body_inputs_unchecked;
+use crate::transforms::chained_form::{
+    HalfAngles, rotation_by_pi_indicator, to_chained_with_half_angles,
+};
+use crate::transforms::chained_input::body_inputs_with;
 use crate::transforms::to_chained;
 use crate::{Error, Failed, Result};
 
@@ -172,6 +173,30 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         self.reference.map(|r| r.reference_point(t)).transpose()
     }
 
+    /// The reference as the right-hand side needs it: the flat outputs and the chained
+    /// `(x_d, u_d)` (eqs. 4.2–4.3), with the errors of [`FlatTrajectory::reference_point`].
+    /// The original-coordinate `q_d = T⁻¹(x_d)` and `v_d = F(q_d)⁻¹u_d`, which no feedback law
+    /// reads and which cost two thirds of a reference point, are computed for the recorded
+    /// samples only (see [`rhs`](Self::rhs)); here they are NaN.
+    fn rhs_reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
+        let Some(r) = self.reference else {
+            return Ok(None);
+        };
+        let flat = r.flat_outputs(t)?;
+        let (x, u) = flat.chained().map_err(|e| match e {
+            Error::Singularity(s) => s.at_time(t).into(),
+            other => other,
+        })?;
+        Ok(Some(ReferencePoint {
+            t,
+            flat,
+            x,
+            u,
+            q: Vector6::repeat(f64::NAN),
+            v: Vector4::repeat(f64::NAN),
+        }))
+    }
+
     /// The initial closed-loop state `[q₀; ζ₀]` at `t0`.
     ///
     /// # Errors
@@ -191,10 +216,10 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// A singular state, reference or controller.
     pub fn sample(&self, t: f64, s: &SVector<f64, N>) -> Result<Sample<NC>> {
         let (q, zeta) = Self::split(s);
-        let x = to_chained(&q)?;
+        let (x, h) = to_chained_with_half_angles(&q)?;
         let reference = self.reference_at(t)?;
         let (u, _) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
-        let v = body_inputs_unchecked(&q, &u);
+        let v = body_inputs_with(&h, &u);
         Ok(Sample {
             t,
             q,
@@ -213,18 +238,24 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// rejected by the error control; real crossings are caught by the terminal events on
     /// accepted steps.
     ///
+    /// The controller receives the reference's time, flat outputs, `x_d` and `u_d`; its
+    /// original-coordinate fields `q_d` and `v_d` are NaN here (they are computed, with their
+    /// domain check, for every recorded [`sample`](Self::sample), where they are needed). The
+    /// half angles of `q` are evaluated once for both `T(q)` and `F(q)⁻¹u`.
+    ///
     /// # Errors
     /// A singular reference or controller.
     pub fn rhs(&self, t: f64, s: &SVector<f64, N>) -> Result<SVector<f64, N>> {
         let (q, zeta) = Self::split(s);
-        let x = to_chained_unchecked(&q);
-        let reference = self.reference_at(t)?;
+        let h = HalfAngles::new(&q);
+        let x = h.chained(&q);
+        let reference = self.rhs_reference_at(t)?;
         let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
-        let mut v = body_inputs_unchecked(&q, &u);
+        let mut v = body_inputs_with(&h, &u);
         if let Some(d) = &self.disturbance {
             v += d.at(t);
         }
-        let qdot = AuvKinematic.input_matrix_unchecked(&q) * v;
+        let qdot = kinematics(&h, &v);
         Ok(SVector::from_fn(|i, _| {
             if i < 6 { qdot[i] } else { zeta_dot[i - 6] }
         }))
@@ -426,6 +457,26 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     }
 }
 
+/// `q̇ = G(q)v` (eq. 3.13, [`AuvKinematic`](crate::models::AuvKinematic)) from the half angles
+/// of `q` that the right-hand side has already evaluated for `T(q)` and `F(q)⁻¹u`: the
+/// full-angle sines and cosines come from the double-angle formulas instead of three more
+/// `sin_cos` calls. Equal to `AuvKinematic.input_matrix_unchecked(q) * v` to rounding (tested).
+#[inline]
+fn kinematics(h: &HalfAngles, v: &Vector4<f64>) -> Vector6<f64> {
+    let (sphi, cphi) = h.phi();
+    let (sth, cth) = h.theta();
+    let (spsi, cpsi) = h.psi();
+    let tth = sth / cth;
+    Vector6::new(
+        cth * cpsi * v[0],
+        cth * spsi * v[0],
+        -sth * v[0],
+        v[1] + sphi * tth * v[2] + cphi * tth * v[3],
+        cphi * v[2] - sphi * v[3],
+        sphi / cth * v[2] + cphi / cth * v[3],
+    )
+}
+
 /// `(1 + tr R)/4` of the attitude in `s[3..6]`.
 pub(crate) fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
     rotation_by_pi_indicator(&s.fixed_rows::<6>(0).into_owned())
@@ -471,5 +522,35 @@ pub(crate) fn unwrap_rhs(e: Error) -> Error {
             other => with_time(other, t),
         },
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::{AuvKinematic, DriftlessSystem};
+
+    /// The right-hand side's `G(q)v` from the half angles is the model's `G(q)v` to rounding,
+    /// over the domain of the chained form (|θ|, |ψ| < π/2) and beyond it.
+    #[test]
+    fn kinematics_from_half_angles_is_the_models() {
+        let mut worst: f64 = 0.0;
+        for i in 0..20_000_u32 {
+            let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
+            let q = Vector6::new(
+                f(1) * 10.0 - 5.0,
+                f(2) * 10.0 - 5.0,
+                f(3) * 10.0 - 5.0,
+                f(4) * 8.0 - 4.0,
+                f(5) * 3.0 - 1.5,
+                f(6) * 6.0 - 3.0,
+            );
+            let v = Vector4::new(f(7) * 4.0 - 2.0, f(8) - 0.5, f(9) - 0.5, f(10) - 0.5);
+            let model = AuvKinematic.input_matrix_unchecked(&q) * v;
+            let ours = kinematics(&HalfAngles::new(&q), &v);
+            let scale = 1.0 + v.norm() / q[4].cos().abs();
+            worst = worst.max((ours - model).norm() / scale);
+        }
+        assert!(worst < 1e-14, "largest scaled difference {worst:e}");
     }
 }
