@@ -24,8 +24,8 @@ rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet ".[test]" ruff
-"$venv/bin/ruff" check python tests scripts examples/python
-"$venv/bin/ruff" format --check python tests scripts examples/python
+"$venv/bin/ruff" check python tests scripts examples/python bench
+"$venv/bin/ruff" format --check python tests scripts examples/python bench
 # The installed package is what is tested: the source tree keeps it under python/, which is
 # not on sys.path.
 "$venv/bin/python" -m pytest -q tests
