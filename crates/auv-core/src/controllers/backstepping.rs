@@ -34,7 +34,7 @@ use crate::{Error, Result};
 /// # Robust backstepping (book §6.2)
 ///
 /// The same controller takes the input uncertainties of chapter 6, each with its bound
-/// ([`RedesignBound`]) and the smooth redesign term of [`super::lyapunov_redesign`]:
+/// ([`RedesignBound`]) and the smooth redesign term [`RedesignBound::term`]:
 ///
 /// * unmatched, `ẏ = g(y)(u + θ₂)` (6.28–6.44, [`with_unmatched`](Self::with_unmatched)): the
 ///   conceptual law becomes `H̄ = H + v₂(g(y)ᵀy)` (6.30), and — what the book's (6.43) misses —
