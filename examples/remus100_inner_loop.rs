@@ -191,7 +191,7 @@ fn main() -> Result<(), BoxError> {
                     let c = ApproxLinearization::new(ApproxLinearizationGains::new(k)?);
                     run_on::<_, 12, 0>(&c, reference, plant, &q0, t_span, &options)?
                 }
-                ControllerSpec::DynamicFeedbackLinearization { kv, kp } => {
+                ControllerSpec::DynamicFeedbackLinearization { kv, kp, .. } => {
                     let c = DynamicLinearization::new(PdGains::new(kv.expand(), kp.expand())?);
                     run_on::<_, 14, 2>(&c, reference, plant, &q0, t_span, &options)?
                 }
@@ -201,6 +201,7 @@ fn main() -> Result<(), BoxError> {
                     epsilon,
                     delta,
                     form,
+                    ..
                 } => {
                     let form = match form {
                         FormSpec::Corrected => StabilizerForm::Corrected,
@@ -211,6 +212,9 @@ fn main() -> Result<(), BoxError> {
                         *c1, *c2, sat, form,
                     )?);
                     run_on::<_, 12, 0>(&c, reference, plant, &q0, t_span, &options)?
+                }
+                ControllerSpec::Backstepping { .. } => {
+                    return Err("backstepping is not a chapter-4 scenario".into());
                 }
             };
             println!(

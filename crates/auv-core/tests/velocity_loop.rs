@@ -342,7 +342,7 @@ fn outer(spec: &ControllerSpec) -> Outer {
                 ApproxLinearizationGains::new(k).unwrap(),
             ))
         }
-        ControllerSpec::DynamicFeedbackLinearization { kv, kp } => Outer::Dynamic(
+        ControllerSpec::DynamicFeedbackLinearization { kv, kp, .. } => Outer::Dynamic(
             DynamicLinearization::new(PdGains::new(kv.expand(), kp.expand()).unwrap()),
         ),
         ControllerSpec::TimeVaryingPointStabilization {
@@ -351,6 +351,7 @@ fn outer(spec: &ControllerSpec) -> Outer {
             epsilon,
             delta,
             form,
+            ..
         } => {
             let form = match form {
                 FormSpec::Corrected => StabilizerForm::Corrected,
@@ -361,6 +362,7 @@ fn outer(spec: &ControllerSpec) -> Outer {
                 TimeVaryingStabilizerParams::new(*c1, *c2, sat, form).unwrap(),
             ))
         }
+        ControllerSpec::Backstepping { .. } => panic!("not a chapter-4 scenario"),
     }
 }
 
