@@ -11,6 +11,9 @@
 //! * the initial configuration q₀, uniformly within `±initial_spread` per component;
 //! * the reduced model's inertia `M → D M D`, `D = diag(√(1 + δᵢ))`, `δᵢ` uniform in
 //!   `±mass_spread` (congruence keeps M symmetric positive definite);
+//! * on the REMUS 100 model, the plant's `added_mass_scale` and `damping_scale`, each multiplied
+//!   by an independent uniform factor in `[1 − hydrodynamics_spread, 1 + hydrodynamics_spread]`
+//!   (the inner loop's design model stays nominal: this is model error);
 //! * the seeds of every band-limited random disturbance in the scenario (a new, independent
 //!   signal per run) when `reseed_disturbances` is set.
 
@@ -30,6 +33,11 @@ pub struct Perturbation {
     pub initial_spread: [f64; 6],
     /// Relative half-width of the perturbation of the reduced model's inertia (e.g. 0.2 = ±20 %).
     pub mass_spread: f64,
+    /// Relative half-width of the perturbation of the REMUS 100 plant's added mass and
+    /// hydrodynamic damping (e.g. 0.2: `added_mass_scale` and `damping_scale` each multiplied
+    /// by an independent factor uniform in `[0.8, 1.2]`). Plant only; needs
+    /// `[model] kind = "remus100"` when nonzero.
+    pub hydrodynamics_spread: f64,
     /// Give every band-limited random disturbance a new seed in each run.
     pub reseed_disturbances: bool,
 }
@@ -39,6 +47,7 @@ impl Default for Perturbation {
         Self {
             initial_spread: [0.0; 6],
             mass_spread: 0.0,
+            hydrodynamics_spread: 0.0,
             reseed_disturbances: true,
         }
     }
@@ -113,7 +122,7 @@ impl MonteCarlo {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for zero runs, zero threads, a negative or non-finite spread,
-    /// or a mass spread outside `[0, 1)`.
+    /// or a mass or hydrodynamics spread outside `[0, 1)`.
     pub fn new(
         runs: usize,
         seed: u64,
@@ -153,6 +162,14 @@ impl MonteCarlo {
                 reason: "the relative inertia spread must lie in [0, 1)",
             });
         }
+        let h = perturbation.hydrodynamics_spread;
+        if !(h.is_finite() && (0.0..1.0).contains(&h)) {
+            return Err(Error::InvalidParameter {
+                name: "hydrodynamics_spread",
+                value: h,
+                reason: "the relative added-mass and damping spread must lie in [0, 1)",
+            });
+        }
         Ok(Self {
             runs,
             seed,
@@ -186,6 +203,16 @@ impl MonteCarlo {
                 }
             }
         }
+        if let ModelSpec::Remus100 {
+            added_mass_scale,
+            damping_scale,
+            ..
+        } = &mut spec.model
+        {
+            let h = p.hydrodynamics_spread;
+            *added_mass_scale *= h.mul_add(draw(self.seed, index, 20), 1.0);
+            *damping_scale *= h.mul_add(draw(self.seed, index, 21), 1.0);
+        }
         if p.reseed_disturbances {
             let reseed = |d: &mut Option<DisturbanceSpec>, k: u64| {
                 if let Some(r) = d.as_mut().and_then(|d| d.random.as_mut()) {
@@ -205,8 +232,9 @@ impl MonteCarlo {
     /// Runs the study on `base`, returning one [`RunMetrics`] per run, in run order.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when the thread pool cannot be built. Failures of single runs
-    /// are in their metrics, never here.
+    /// [`Error::InvalidParameter`] when the thread pool cannot be built, or for a nonzero
+    /// `hydrodynamics_spread` on a scenario whose model is not `remus100` (it would perturb
+    /// nothing). Failures of single runs are in their metrics, never here.
     pub fn run(&self, base: &Scenario) -> Result<Vec<RunMetrics>> {
         self.run_with_progress(base, |_| {})
     }
@@ -221,6 +249,16 @@ impl MonteCarlo {
         base: &Scenario,
         on_done: impl Fn(&RunMetrics) + Sync,
     ) -> Result<Vec<RunMetrics>> {
+        if self.perturbation.hydrodynamics_spread > 0.0
+            && !matches!(base.spec().model, ModelSpec::Remus100 { .. })
+        {
+            return Err(Error::InvalidParameter {
+                name: "hydrodynamics_spread",
+                value: self.perturbation.hydrodynamics_spread,
+                reason: "perturbs the added mass and damping of the REMUS 100 model; this \
+                         scenario's model is not [model] kind = \"remus100\"",
+            });
+        }
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(n) = self.threads {
             builder = builder.num_threads(n);

@@ -33,6 +33,16 @@
 //! would add a lag `1/Ω` that degrades tracking for reasons unrelated to sideslip).
 //! [`CommandFeedforward::Off`] drops the feedforward, for comparison.
 //!
+//! # Disturbance
+//!
+//! [`with_disturbance`](DynamicClosedLoop::with_disturbance) adds `d(t)` on the body inputs, as
+//! the kinematic loop does ([`crate::simulate::ClosedLoop::with_disturbance`]): there the vehicle
+//! moves with `v + d` while the controller commands `v`; here the inner loop tracks `v_c + d(t)`
+//! (and its derivative, through the same difference quotient), so the actuated velocities
+//! `[u, p, q, r]` settle on `v_c + d` — an error between the controller's command and what the
+//! vehicle does, like a miscalibrated velocity loop. The samples record the controller's
+//! command `v_c`, so [`DynamicSample::velocity_error`] then contains `d`.
+//!
 //! # Events and failures
 //!
 //! The terminal events are those of [`crate::simulate`]: `cos ψ cos θ` or `(1 + tr R)/4`
@@ -43,6 +53,7 @@
 use nalgebra::{Const, SVector, Vector4, Vector6};
 
 use crate::controllers::{Controller, VelocityLoop};
+use crate::disturbance::InputDisturbance;
 use crate::error::{SingularityError, SingularityKind};
 use crate::geometry::so2::wrap_angle;
 use crate::integrate::{Direction, Event, Stats, Status, solve_ivp_streaming};
@@ -171,6 +182,8 @@ struct Command<const NC: usize> {
     u: Vector4<f64>,
     zeta_dot: SVector<f64, NC>,
     v_c: Vector4<f64>,
+    /// What the inner loop tracks: `v_c + d(t)`.
+    target: Vector4<f64>,
     reference: Option<ReferencePoint>,
 }
 
@@ -208,6 +221,7 @@ pub struct DynamicClosedLoop<'a, C, const N: usize, const NC: usize> {
     reference: Option<&'a dyn FlatTrajectory>,
     plant: &'a MarineCraft,
     inner: &'a VelocityLoop,
+    disturbance: Option<InputDisturbance>,
 }
 
 impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'a, C, N, NC> {
@@ -237,7 +251,17 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
             reference,
             plant,
             inner,
+            disturbance: None,
         })
+    }
+
+    /// The same loop with an additive disturbance `d(t)` on the body inputs: the inner loop
+    /// tracks `v_c + d(t)` while the samples record the controller's command `v_c` (see the
+    /// [module documentation](self#disturbance)).
+    #[must_use]
+    pub const fn with_disturbance(mut self, disturbance: Option<InputDisturbance>) -> Self {
+        self.disturbance = disturbance;
+        self
     }
 
     fn split(s: &SVector<f64, N>) -> (Vector6<f64>, Vector6<f64>, SVector<f64, NC>) {
@@ -258,15 +282,18 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         let x = to_chained_unchecked(q);
         let reference = self.reference_at(t)?;
         let (u, zeta_dot) = self.controller.control(t, &x, zeta, reference.as_ref())?;
+        let v_c = body_inputs_unchecked(q, &u);
+        let target = self.disturbance.as_ref().map_or(v_c, |d| v_c + d.at(t));
         Ok(Command {
             u,
             zeta_dot,
-            v_c: body_inputs_unchecked(q, &u),
+            v_c,
+            target,
             reference,
         })
     }
 
-    /// `v̇_c` along the motion `(1, J(η)ν, ζ̇)`.
+    /// `v̇_c` (of the inner loop's target `v_c + d`) along the motion `(1, J(η)ν, ζ̇)`.
     fn command_rate(
         &self,
         t: f64,
@@ -281,7 +308,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
             CommandFeedforward::AlongMotion { step: h } => {
                 let plus = self.command(t + h, &(q + q_dot * h), &(zeta + zeta_dot * h))?;
                 let minus = self.command(t - h, &(q - q_dot * h), &(zeta - zeta_dot * h))?;
-                Ok((plus.v_c - minus.v_c) / (2.0 * h))
+                Ok((plus.target - minus.target) / (2.0 * h))
             }
         }
     }
@@ -303,14 +330,15 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
             .fixed_rows::<6>(0)
             .into_owned();
         let v_c_dot = self.command_rate(t, &q, &q_dot, &zeta, &c.zeta_dot, feedforward)?;
-        let tau = self.inner.torque(&q, &nu, &c.v_c, &v_c_dot)?;
+        let tau = self.inner.torque(&q, &nu, &c.target, &v_c_dot)?;
         let d = self.plant.derivative(&plant_state, &tau)?;
         let s_dot = SVector::from_fn(|i, _| if i < 12 { d[i] } else { c.zeta_dot[i - 12] });
         Ok((c, tau, s_dot))
     }
 
     /// The initial closed-loop state `[q₀; ν₀; ζ₀]` at `t0`. Without `nu0` the vehicle starts on
-    /// the command: `[u, p, q, r] = v_c(t₀)` and `v = w = 0`.
+    /// the command: `[u, p, q, r] = v_c(t₀)` (plus the disturbance `d(t₀)`, if any) and
+    /// `v = w = 0`.
     ///
     /// # Errors
     /// A singular `q₀`, reference or compensator at `t0`; a non-finite `nu0`.
@@ -329,7 +357,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
                 *nu
             }
             None => {
-                let v = self.command(t0, q0, &zeta0)?.v_c;
+                let v = self.command(t0, q0, &zeta0)?.target;
                 Vector6::new(v[0], 0.0, 0.0, v[1], v[2], v[3])
             }
         };

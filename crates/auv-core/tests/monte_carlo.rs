@@ -13,6 +13,7 @@ fn study(runs: usize, seed: u64, threads: Option<usize>, spread: f64) -> MonteCa
             initial_spread: [spread, spread, spread, 0.05, 0.05, 0.05],
             mass_spread: 0.2,
             reseed_disturbances: true,
+            ..Perturbation::default()
         },
         threads,
     )
@@ -59,7 +60,7 @@ fn perturbations_stay_within_their_spread_and_reseed_the_noise() {
         };
         let base = match s.spec().model {
             auv_core::scenario::schema::ModelSpec::ReducedDynamics { mass } => mass,
-            auv_core::scenario::schema::ModelSpec::Kinematic => unreachable!(),
+            _ => unreachable!(),
         };
         for k in 0..4 {
             let ratio = mass[k][k] / base[k][k];

@@ -1,4 +1,5 @@
-//! The book's scenarios, shipped with the library (the files of `examples/scenarios/`).
+//! The book's scenarios (and the chapter-4 ones on the REMUS 100 model), shipped with the
+//! library (the files of `examples/scenarios/`).
 
 use super::{Scenario, ScenarioError};
 
@@ -43,6 +44,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
     (
         "book-6.2-robust-backstepping-both",
         include_str!("../../../../examples/scenarios/book-6.2-robust-backstepping-both.toml"),
+    ),
+    (
+        "remus100-4.3-approximate-linearization",
+        include_str!("../../../../examples/scenarios/remus100-4.3-approximate-linearization.toml"),
+    ),
+    (
+        "remus100-4.4-dynamic-feedback",
+        include_str!("../../../../examples/scenarios/remus100-4.4-dynamic-feedback.toml"),
     ),
 ];
 

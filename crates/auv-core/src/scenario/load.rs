@@ -8,17 +8,18 @@ use super::Scenario;
 use super::error::{ScenarioError, find_key_line, table_at_line};
 use super::schema::{
     ControllerSpec, DisturbanceSpec, FormSpec, InitialSpec, ModelSpec, RedesignSpec, ReferenceSpec,
-    ScenarioSpec,
+    Remus100SetSpec, ScenarioSpec,
 };
 use crate::Error;
 use crate::controllers::{
     ApproxLinearization, ApproxLinearizationGains, Backstepping, DynamicLinearization, PdGains,
     PointStabilizerRedesign, Pole, RedesignBound, Saturation, StabilizerForm,
-    TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, place_chained,
+    TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, VelocityLoop,
+    VelocityLoopGains, place_chained,
 };
 use crate::disturbance::{BandLimitedNoise, InputDisturbance};
 use crate::integrate::SolveOptions;
-use crate::models::ReducedDynamics;
+use crate::models::{MarineCraft, ReducedDynamics, Remus100Set, remus100};
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine};
 use crate::simulate::SimulationOptions;
 use crate::transforms::{from_chained, from_power, to_chained};
@@ -45,6 +46,15 @@ impl BuiltController {
     }
 }
 
+/// The 6-DOF plant of `[model] kind = "remus100"` and the inner loop that drives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Remus100Plant {
+    /// The simulated craft (scaled added mass and damping, current, trim).
+    pub(crate) plant: MarineCraft,
+    /// The velocity loop, designed on the nominal craft (same current and trim).
+    pub(crate) inner: VelocityLoop,
+}
+
 /// Everything a run needs, validated.
 pub(crate) struct Built {
     pub(crate) controller: BuiltController,
@@ -55,6 +65,8 @@ pub(crate) struct Built {
     pub(crate) disturbance: Option<InputDisturbance>,
     /// θ on the chained inputs (`[uncertainty.input]`).
     pub(crate) input_uncertainty: Option<InputDisturbance>,
+    /// The 6-DOF plant, for `[model] kind = "remus100"`.
+    pub(crate) remus100: Option<Remus100Plant>,
 }
 
 impl Scenario {
@@ -149,6 +161,15 @@ impl Scenario {
         }
         let controller = self.build_controller(&s.controller)?;
         let dynamic = matches!(controller, BuiltController::Backstepping(_));
+        let remus100 = self.build_remus100()?;
+        if remus100.is_some() && s.uncertainty.is_some_and(|u| u.force.is_some()) {
+            return Err(self.key_error(
+                "uncertainty.force",
+                "[uncertainty.force] is θ on the generalized force of the reduced dynamics \
+                 (eq. 6.45); with [model] kind = \"remus100\" use [uncertainty.input], \
+                 [disturbance] or the model's added_mass_scale and damping_scale",
+            ));
+        }
         if !dynamic && matches!(s.model, ModelSpec::ReducedDynamics { .. }) {
             return Err(self.key_error(
                 "model",
@@ -259,7 +280,80 @@ impl Scenario {
             },
             disturbance,
             input_uncertainty,
+            remus100,
         })
+    }
+
+    /// The REMUS 100 plant and inner loop of `[model] kind = "remus100"` (`None` for the other
+    /// models).
+    fn build_remus100(&self) -> Result<Option<Remus100Plant>, ScenarioError> {
+        let ModelSpec::Remus100 {
+            set,
+            current,
+            trim,
+            inner_gains,
+            added_mass_scale,
+            damping_scale,
+        } = self.spec.model
+        else {
+            return Ok(None);
+        };
+        let set = match set {
+            Remus100SetSpec::Derived => Remus100Set::Derived,
+            Remus100SetSpec::FieldAdjusted => Remus100Set::FieldAdjusted,
+        };
+        for (key, v) in [
+            ("model.added_mass_scale", added_mass_scale),
+            ("model.damping_scale", damping_scale),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(self.key_error(
+                    key,
+                    format!("{v} is invalid: a scale factor must be finite and positive"),
+                ));
+            }
+        }
+        if let Some(v) = current.iter().find(|v| !v.is_finite()) {
+            return Err(self.key_error(
+                "model.current",
+                format!("{v} is invalid: the current must be finite"),
+            ));
+        }
+        let mut nominal = remus100(set).map_err(|e| self.core_error("model", e))?;
+        if trim {
+            nominal.buoyancy = nominal.weight;
+        }
+        let mut scaled = nominal;
+        scaled.added_mass *= added_mass_scale;
+        let h = &mut scaled.hydrodynamics;
+        for c in [
+            &mut h.xuu, &mut h.yvv, &mut h.yrr, &mut h.yuv, &mut h.yur, &mut h.zww, &mut h.zqq,
+            &mut h.zuw, &mut h.zuq, &mut h.kpp, &mut h.mww, &mut h.mqq, &mut h.muw, &mut h.muq,
+            &mut h.nvv, &mut h.nrr, &mut h.nuv, &mut h.nur,
+        ] {
+            *c *= damping_scale;
+        }
+        let current = Vector3::from(current);
+        let design = MarineCraft::new(nominal)
+            .and_then(|c| c.with_current(current))
+            .map_err(|e| self.core_error("model", e))?;
+        let plant = MarineCraft::new(scaled)
+            .and_then(|c| c.with_current(current))
+            .map_err(|e| match e {
+                Error::InvalidParameter { value, reason, .. } => self.key_error(
+                    "model.added_mass_scale",
+                    format!("the scaled plant is invalid ({value}): {reason}"),
+                ),
+                other => self.core_error("model", other),
+            })?;
+        let gains = VelocityLoopGains::new(inner_gains.expand()).map_err(|e| match e {
+            Error::InvalidParameter { value, reason, .. } => {
+                self.key_error("model.inner_gains", format!("{value} is invalid: {reason}"))
+            }
+            other => self.core_error("model.inner_gains", other),
+        })?;
+        let inner = VelocityLoop::new(design, gains).map_err(|e| self.core_error("model", e))?;
+        Ok(Some(Remus100Plant { plant, inner }))
     }
 
     fn build_disturbance(
@@ -394,6 +488,15 @@ impl Scenario {
                 matched,
                 unmatched,
             } => {
+                if matches!(self.spec.model, ModelSpec::Remus100 { .. }) {
+                    return Err(self.key_error(
+                        "model.kind",
+                        "backstepping (§5.2) drives the reduced dynamic model, not the REMUS 100 \
+                         model: use [model] kind = \"reduced-dynamics\", or a chapter-4 \
+                         controller (approximate-linearization, dynamic-feedback-linearization, \
+                         time-varying-point-stabilization) with remus100",
+                    ));
+                }
                 let ModelSpec::ReducedDynamics { mass } = self.spec.model else {
                     return Err(self.key_error(
                         "model",
@@ -496,7 +599,14 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
     let table = line.and_then(|l| table_at_line(text, l)).map(str::to_owned);
     let key = match (table, field) {
         (Some(t), Some(f)) if !message.starts_with("unknown variant") => Some(format!("{t}.{f}")),
-        (Some(t), _) => Some(t),
+        // An unknown variant of the table's `kind` names the table; of another key (`set`),
+        // that key, found by its value.
+        (Some(t), Some(variant)) => Some(
+            key_with_value(text, &t, &variant)
+                .filter(|k| k != "kind")
+                .map_or_else(|| t.clone(), |k| format!("{t}.{k}")),
+        ),
+        (Some(t), None) => Some(t),
         (None, f) => f,
     };
     // Tagged tables are parsed as a whole, so the span points at the table; find the key's own
@@ -512,4 +622,18 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
         key,
         message,
     }
+}
+
+/// The key of `table` in `text` whose value is the string `value` (`key = "value"`).
+fn key_with_value(text: &str, table: &str, value: &str) -> Option<String> {
+    let quoted = [format!("\"{value}\""), format!("'{value}'")];
+    text.lines()
+        .enumerate()
+        .filter(|(i, _)| table_at_line(text, i + 1) == Some(table))
+        .filter_map(|(_, l)| l.split_once('='))
+        .find(|(_, v)| {
+            let v = v.split('#').next().unwrap_or_default().trim();
+            quoted.iter().any(|q| v == q)
+        })
+        .map(|(k, _)| k.trim().to_owned())
 }

@@ -37,7 +37,7 @@ pub mod schema;
 
 pub use builtin::BUILTIN;
 pub use error::ScenarioError;
-pub use run::{MAX_COMPENSATOR, RunOverrides, ScenarioRun, ScenarioSample};
+pub use run::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioRun, ScenarioSample};
 pub use schema::ScenarioSpec;
 
 /// A validated scenario.

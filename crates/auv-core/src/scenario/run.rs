@@ -1,6 +1,8 @@
 //! Running a scenario: dispatch to the closed loop of its controller.
 
-use nalgebra::SVector;
+use std::ops::{Deref, DerefMut};
+
+use nalgebra::{SVector, Vector6};
 
 use super::Scenario;
 use super::load::{Built, BuiltController};
@@ -10,15 +12,62 @@ use crate::disturbance::UncertainInputs;
 use crate::integrate::{Stats, Status};
 use crate::reference::FlatTrajectory;
 use crate::simulate::{ClosedLoop, RunSummary, Sample};
+use crate::simulate_dynamic::{
+    CommandFeedforward, DynamicClosedLoop, DynamicSample, DynamicSimulationOptions,
+};
 use crate::{Error, Failed};
 
 /// The largest compensator of the built-in controllers (backstepping: the four power-form
 /// inputs of the reduced dynamics).
 pub const MAX_COMPENSATOR: usize = 4;
 
-/// A sample of a scenario run: the compensator padded with zeros to [`MAX_COMPENSATOR`]
-/// (see [`ScenarioRun::compensator_dim`]).
-pub type ScenarioSample = Sample<MAX_COMPENSATOR>;
+/// The 6-DOF quantities of a sample of a scenario on the REMUS 100 model
+/// (`[model] kind = "remus100"`, [`DynamicSample`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicState {
+    /// Body velocity `ν = [u, v, w, p, q, r]` (relative to the ground).
+    pub nu: Vector6<f64>,
+    /// Applied generalized force `τ = [X, 0, 0, K, M, N]` (N, N m).
+    pub tau: Vector6<f64>,
+    /// Sideslip `β = atan2(v, u)` (rad).
+    pub sideslip: f64,
+    /// Angle of attack `α = atan2(w, u)` (rad).
+    pub angle_of_attack: f64,
+}
+
+/// A sample of a scenario run: the closed-loop [`Sample`] (compensator padded with zeros to
+/// [`MAX_COMPENSATOR`], see [`ScenarioRun::compensator_dim`]) and, on the REMUS 100 model, the
+/// 6-DOF quantities.
+///
+/// It dereferences to its [`Sample`], so `s.t`, `s.q`, `s.q_error()` read the common fields.
+/// On the REMUS 100 model, `q` is the pose `η` of the 6-DOF vehicle, `v` is the controller's
+/// command `v_c = F(q)⁻¹u = [v_x, ω_x, ω_y, ω_z]` (what the kinematic model would receive, and
+/// what the inner loop tracks; the vehicle's actual `[u, p, q, r]` are in
+/// [`DynamicState::nu`]), and `u` the chained inputs.
+///
+/// The kinematic [`Sample`] type is left unchanged (no per-sample cost for kinematic runs); the
+/// 6-DOF quantities are added here, at the scenario level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScenarioSample {
+    /// The quantities every closed loop has.
+    pub base: Sample<MAX_COMPENSATOR>,
+    /// The 6-DOF quantities (`None` unless the model is `remus100`).
+    pub dynamics: Option<DynamicState>,
+}
+
+impl Deref for ScenarioSample {
+    type Target = Sample<MAX_COMPENSATOR>;
+
+    fn deref(&self) -> &Self::Target {
+        &self.base
+    }
+}
+
+impl DerefMut for ScenarioSample {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        &mut self.base
+    }
+}
 
 /// The result of a scenario run.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,14 +129,37 @@ impl std::fmt::Debug for RunOverrides<'_> {
 }
 
 fn pad<const NC: usize>(s: &Sample<NC>) -> ScenarioSample {
-    Sample {
-        t: s.t,
-        q: s.q,
-        v: s.v,
-        x: s.x,
-        u: s.u,
-        zeta: SVector::from_fn(|i, _| if i < NC { s.zeta[i] } else { 0.0 }),
-        reference: s.reference,
+    ScenarioSample {
+        base: Sample {
+            t: s.t,
+            q: s.q,
+            v: s.v,
+            x: s.x,
+            u: s.u,
+            zeta: SVector::from_fn(|i, _| if i < NC { s.zeta[i] } else { 0.0 }),
+            reference: s.reference,
+        },
+        dynamics: None,
+    }
+}
+
+fn pad_dynamic<const NC: usize>(s: &DynamicSample<NC>) -> ScenarioSample {
+    ScenarioSample {
+        base: Sample {
+            t: s.t,
+            q: s.q,
+            v: s.v_c,
+            x: s.x,
+            u: s.u,
+            zeta: SVector::from_fn(|i, _| if i < NC { s.zeta[i] } else { 0.0 }),
+            reference: s.reference,
+        },
+        dynamics: Some(DynamicState {
+            nu: s.nu,
+            tau: s.tau,
+            sideslip: s.sideslip,
+            angle_of_attack: s.angle_of_attack,
+        }),
     }
 }
 
@@ -161,13 +233,16 @@ impl Scenario {
             (_, own) => own,
         };
         let (b, f) = (&built, &mut on_sample);
+        // The const parameters: kinematic state [q; ζ], 6-DOF state [η; ν; ζ], compensator.
         match built.controller {
-            BuiltController::Approx(c) => run_uncertain::<_, 6, 0>(c, b, reference, f),
-            BuiltController::Dynamic(c) => run_uncertain::<_, 8, 2>(c, b, reference, f),
-            BuiltController::TimeVarying(c) => run_uncertain::<_, 6, 0>(c, b, reference, f),
-            BuiltController::TrackingRedesign(c) => run_uncertain::<_, 8, 2>(c, b, reference, f),
-            BuiltController::PointRedesign(c) => run_uncertain::<_, 6, 0>(c, b, reference, f),
-            BuiltController::Backstepping(c) => run_uncertain::<_, 10, 4>(c, b, reference, f),
+            BuiltController::Approx(c) => run_uncertain::<_, 6, 12, 0>(c, b, reference, f),
+            BuiltController::Dynamic(c) => run_uncertain::<_, 8, 14, 2>(c, b, reference, f),
+            BuiltController::TimeVarying(c) => run_uncertain::<_, 6, 12, 0>(c, b, reference, f),
+            BuiltController::TrackingRedesign(c) => {
+                run_uncertain::<_, 8, 14, 2>(c, b, reference, f)
+            }
+            BuiltController::PointRedesign(c) => run_uncertain::<_, 6, 12, 0>(c, b, reference, f),
+            BuiltController::Backstepping(c) => run_uncertain::<_, 10, 16, 4>(c, b, reference, f),
         }
     }
 
@@ -197,48 +272,61 @@ impl Scenario {
 }
 
 /// [`run_with`], the controller's chained inputs reaching the vehicle with the scenario's
-/// `[uncertainty.input]` when it has one.
+/// `[uncertainty.input]` when it has one. On the REMUS 100 model that is an error of the
+/// kinematic controller's command: the inner loop tracks `F⁻¹(u + θ)`.
 #[allow(clippy::result_large_err)]
-fn run_uncertain<C: Controller<NC>, const N: usize, const NC: usize>(
+fn run_uncertain<C: Controller<NC>, const N: usize, const ND: usize, const NC: usize>(
     controller: C,
     built: &Built,
     reference: Option<&dyn FlatTrajectory>,
     on_sample: &mut impl FnMut(&ScenarioSample),
 ) -> Result<RunSummary, Failed<RunSummary>> {
     match built.input_uncertainty {
-        Some(theta) => run_with::<_, N, NC>(
+        Some(theta) => run_with::<_, N, ND, NC>(
             &UncertainInputs::new(controller, theta),
             built,
             reference,
             on_sample,
         ),
-        None => run_with::<_, N, NC>(&controller, built, reference, on_sample),
+        None => run_with::<_, N, ND, NC>(&controller, built, reference, on_sample),
     }
 }
 
+/// The kinematic loop ([`ClosedLoop`], state dimension `N`), or on the REMUS 100 model the
+/// 6-DOF loop ([`DynamicClosedLoop`], state dimension `ND`).
 #[allow(clippy::result_large_err)]
-fn run_with<C: Controller<NC>, const N: usize, const NC: usize>(
+fn run_with<C: Controller<NC>, const N: usize, const ND: usize, const NC: usize>(
     controller: &C,
     built: &Built,
     reference: Option<&dyn FlatTrajectory>,
     on_sample: &mut impl FnMut(&ScenarioSample),
 ) -> Result<RunSummary, Failed<RunSummary>> {
-    let summary = |e: Error| RunSummary {
-        t: built.t_span.0,
-        samples: 0,
-        stats: Stats::default(),
-        status: Status::Failed,
-        message: e.to_string(),
+    let failed = |error: Error| Failed {
+        partial: RunSummary {
+            t: built.t_span.0,
+            samples: 0,
+            stats: Stats::default(),
+            status: Status::Failed,
+            message: error.to_string(),
+        },
+        error,
     };
-    let cl = match ClosedLoop::<C, N, NC>::new(controller, reference) {
-        Ok(cl) => cl.with_disturbance(built.disturbance),
-        Err(e) => {
-            return Err(Failed {
-                partial: summary(e.clone()),
-                error: e,
-            });
-        }
-    };
+    if let Some(remus) = &built.remus100 {
+        let cl =
+            DynamicClosedLoop::<C, ND, NC>::new(controller, reference, &remus.plant, &remus.inner)
+                .map_err(failed)?
+                .with_disturbance(built.disturbance);
+        let options = DynamicSimulationOptions {
+            simulation: built.options.clone(),
+            feedforward: CommandFeedforward::default(),
+        };
+        return cl.run_streaming(built.t_span, &built.q0, None, &options, |s| {
+            on_sample(&pad_dynamic(s));
+        });
+    }
+    let cl = ClosedLoop::<C, N, NC>::new(controller, reference)
+        .map_err(failed)?
+        .with_disturbance(built.disturbance);
     cl.run_streaming(built.t_span, &built.q0, &built.options, |s| {
         on_sample(&pad(s))
     })

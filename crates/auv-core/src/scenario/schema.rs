@@ -51,6 +51,50 @@ pub enum ModelSpec {
         #[serde(default = "identity4")]
         mass: [[f64; 4]; 4],
     },
+    /// Prestero's 6-DOF REMUS 100 (`models::remus100`, book eqs. 5.4–5.5), driven by a
+    /// chapter-4 kinematic controller through the computed-torque velocity loop
+    /// ([`crate::controllers::VelocityLoop`], [`crate::simulate_dynamic`]).
+    ///
+    /// The inner loop's design model is the nominal vehicle (`set`, `trim`, `current`); the
+    /// simulated plant is the same vehicle with its added mass and hydrodynamic forces scaled
+    /// by `added_mass_scale` and `damping_scale` (model error the loop does not know).
+    Remus100 {
+        /// Prestero's coefficient set (default `"field-adjusted"`).
+        #[serde(default)]
+        set: Remus100SetSpec,
+        /// Constant ocean current in the world (NED) frame (m/s), default `[0, 0, 0]`; known
+        /// to the inner loop.
+        #[serde(default)]
+        current: [f64; 3],
+        /// Trim to neutral buoyancy (`B = W`; default `false`: Prestero's `B − W = 7 N`).
+        #[serde(default)]
+        trim: bool,
+        /// The velocity-loop gains `K` on `[u, p, q, r]` (1/s), one number or four; default 10.
+        #[serde(default = "default_inner_gains")]
+        inner_gains: Gains4,
+        /// Plant-only factor on the added-mass matrix `M_A` (default 1).
+        #[serde(default = "one")]
+        added_mass_scale: f64,
+        /// Plant-only factor on the hydrodynamic damping and lift `D(ν_r)ν_r` (every
+        /// coefficient of [`crate::models::TorpedoHydrodynamics`]; default 1).
+        #[serde(default = "one")]
+        damping_scale: f64,
+    },
+}
+
+/// `set` of `[model] kind = "remus100"`: which of Prestero's coefficient sets.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Remus100SetSpec {
+    /// Tables 4.2/4.3 as derived ([`crate::models::Remus100Set::Derived`]).
+    Derived,
+    /// With the field corrections ([`crate::models::Remus100Set::FieldAdjusted`]).
+    #[default]
+    FieldAdjusted,
+}
+
+fn default_inner_gains() -> Gains4 {
+    Gains4::Uniform(10.0)
 }
 
 fn identity4() -> [[f64; 4]; 4] {
