@@ -28,7 +28,8 @@ def book43() -> auv.Scenario:
 
 def test_builtins_are_listed_and_load() -> None:
     names = auv.scenarios()
-    assert "book-4.3-approximate-linearization" in names and len(names) == 4
+    assert "book-4.3-approximate-linearization" in names
+    assert sorted(names) == sorted(p.stem for p in BOOK_FILES)
     for name in names:
         assert auv.Scenario.builtin(name).name == name
 
@@ -105,6 +106,12 @@ def test_book_scenarios_run(name: str) -> None:
     elif name.startswith("book-6"):
         # tracking under input uncertainty: within the redesign's ultimate bound
         assert np.abs(r.x_error[-1]).max() < 0.1, name
+    elif name.startswith("remus100"):
+        # the chapter-4 laws on the 6-DOF REMUS 100: sway and heave leave a 0.1-0.2 m residual
+        # (docs/robustness.md), not the kinematic 1e-7 m
+        assert r.nu is not None and r.nu.shape == (n, 6)
+        e = np.linalg.norm(r.q_error[-1, :3])
+        assert 0.05 < e < 0.3, (name, e)
     else:
         assert np.abs(r.x_error[-1]).max() < 1e-2, name
 

@@ -179,6 +179,21 @@ class Result:
     def x_error(self) -> npt.NDArray[np.float64]: ...
     @property
     def u_error(self) -> npt.NDArray[np.float64]: ...
+    # The 6-DOF quantities of a run on the REMUS 100 model (`[model] kind = "remus100"`);
+    # None for the other models. On that model `v` is the kinematic controller's command
+    # v_c = [v_x, w_x, w_y, w_z], which the actual [u, p, q, r] = nu[:, [0, 3, 4, 5]] follow.
+    @property
+    def nu(self) -> npt.NDArray[np.float64] | None:
+        """Body velocity [u, v, w, p, q, r], shape (n, 6)."""
+    @property
+    def tau(self) -> npt.NDArray[np.float64] | None:
+        """Generalized force [X, 0, 0, K, M, N] (N, N m), shape (n, 6)."""
+    @property
+    def sideslip(self) -> npt.NDArray[np.float64] | None:
+        """Sideslip atan2(v, u) (rad), shape (n,)."""
+    @property
+    def angle_of_attack(self) -> npt.NDArray[np.float64] | None:
+        """Angle of attack atan2(w, u) (rad), shape (n,)."""
     @property
     def tracking(self) -> bool: ...
     @property
@@ -236,6 +251,7 @@ def monte_carlo(
     seed: int = 0,
     initial_spread: Sequence[float] | None = None,
     mass_spread: float = 0.0,
+    hydrodynamics_spread: float = 0.0,
     reseed_disturbances: bool = True,
     threads: int | None = None,
 ) -> MonteCarloResult: ...

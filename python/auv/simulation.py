@@ -200,7 +200,12 @@ def simulate(
         ``q_ref``, ``v_ref``, ``x_ref``, ``u_ref``, ``q_error = q − q_ref`` (angles wrapped),
         ``x_error``, ``u_error``, ``stats`` (``nfev``, ``naccept``, ``nreject``), ``status``
         (0 finished, -1 failed), ``message``, ``success``. For a point stabilizer (§4.5) the
-        reference is the origin (zeros).
+        reference is the origin (zeros). On the REMUS 100 6-DOF model
+        (``[model] kind = "remus100"``) also ``nu`` (n, 6), the body velocity
+        ``[u, v, w, p, q, r]``, ``tau`` (n, 6), the force ``[X, 0, 0, K, M, N]``, ``sideslip``
+        (n,) ``= atan2(v, u)`` and ``angle_of_attack`` (n,) ``= atan2(w, u)``; there ``v`` is
+        the kinematic controller's command ``v_c``, which the inner velocity loop makes
+        ``nu[:, [0, 3, 4, 5]]`` follow. For the other models these four are None.
 
     Raises
     ------
@@ -350,6 +355,7 @@ def monte_carlo(
     seed: int = 0,
     initial_spread: npt.ArrayLike | None = None,
     mass_spread: float = 0.0,
+    hydrodynamics_spread: float = 0.0,
     reseed_disturbances: bool = True,
     threads: int | None = None,
 ) -> MonteCarloResult:
@@ -357,10 +363,13 @@ def monte_carlo(
 
     Run ``i`` perturbs the initial configuration q0 uniformly within ``±initial_spread``, the
     reduced model's inertia (chapter 5, eq. 5.12) as ``M -> D M D`` with
-    ``D = diag(sqrt(1 + d_i))``, ``d_i`` uniform in ``±mass_spread``, and reseeds every
-    band-limited random disturbance; the random numbers are a pure function of ``(seed, i)``,
-    so the result does not depend on `threads`. Compare a robust design with its nominal
-    controller under the same perturbations with ``monte_carlo(s.nominal(), ...)``.
+    ``D = diag(sqrt(1 + d_i))``, ``d_i`` uniform in ``±mass_spread``, on the REMUS 100 model
+    (``[model] kind = "remus100"``) the plant's ``added_mass_scale`` and ``damping_scale`` by
+    independent factors uniform in ``1 ± hydrodynamics_spread`` (the inner velocity loop keeps
+    the nominal model), and reseeds every band-limited random disturbance; the random numbers
+    are a pure function of ``(seed, i)``, so the result does not depend on `threads`. Compare a
+    robust design with its nominal controller under the same perturbations with
+    ``monte_carlo(s.nominal(), ...)``.
 
     Parameters
     ----------
@@ -374,6 +383,9 @@ def monte_carlo(
         Half-widths for ``[x, y, z, roll, pitch, yaw]`` (m, rad); default no perturbation.
     mass_spread : float
         Relative half-width of the inertia perturbation, in [0, 1).
+    hydrodynamics_spread : float
+        Relative half-width of the REMUS 100 added-mass and damping perturbation, in [0, 1)
+        (0.2: each factor in [0.8, 1.2]); nonzero needs a ``remus100`` scenario.
     reseed_disturbances : bool
         Give each run new random-disturbance seeds (default True).
     threads : int, optional
@@ -389,7 +401,8 @@ def monte_carlo(
     Raises
     ------
     ValueError
-        For invalid study parameters. A failing run never raises: its exception is in
+        For invalid study parameters (a nonzero `hydrodynamics_spread` on a scenario that is
+        not on the REMUS 100 model included). A failing run never raises: its exception is in
         ``errors``.
 
     Examples
@@ -412,6 +425,7 @@ def monte_carlo(
         seed=seed,
         initial_spread=spread,
         mass_spread=mass_spread,
+        hydrodynamics_spread=hydrodynamics_spread,
         reseed_disturbances=reseed_disturbances,
         threads=threads,
     )

@@ -140,7 +140,7 @@ impl MonteCarloResult {
 /// Runs a Monte Carlo study of `scenario` in parallel (GIL released). See the Python wrapper
 /// `auv.monte_carlo`.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, runs=100, seed=0, initial_spread=None, mass_spread=0.0, reseed_disturbances=true, threads=None))]
+#[pyo3(signature = (scenario, *, runs=100, seed=0, initial_spread=None, mass_spread=0.0, hydrodynamics_spread=0.0, reseed_disturbances=true, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo(
     py: Python<'_>,
@@ -149,6 +149,7 @@ pub fn monte_carlo(
     seed: u64,
     initial_spread: Option<[f64; 6]>,
     mass_spread: f64,
+    hydrodynamics_spread: f64,
     reseed_disturbances: bool,
     threads: Option<usize>,
 ) -> PyResult<MonteCarloResult> {
@@ -158,6 +159,7 @@ pub fn monte_carlo(
         Perturbation {
             initial_spread: initial_spread.unwrap_or([0.0; 6]),
             mass_spread,
+            hydrodynamics_spread,
             reseed_disturbances,
         },
         threads,

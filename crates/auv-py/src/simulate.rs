@@ -11,7 +11,8 @@ use std::sync::Mutex;
 use auv_core::Error;
 use auv_core::integrate::Status;
 use auv_core::reference::{FlatOutputs, FlatTrajectory, ReferencePoint};
-use auv_core::scenario::{MAX_COMPENSATOR, RunOverrides, ScenarioSample};
+use auv_core::scenario::schema::ModelSpec;
+use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioSample};
 use auv_core::simulate::RunSummary;
 use nalgebra::{Vector4, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
@@ -132,6 +133,21 @@ pub struct SimResult {
     /// u − u_d, shape (n, 4).
     #[pyo3(get)]
     u_error: Py<PyAny>,
+    /// On the REMUS 100 model (`[model] kind = "remus100"`): body velocity
+    /// ν = [u, v, w, p, q, r], shape (n, 6); None for the other models.
+    #[pyo3(get)]
+    nu: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: generalized force τ = [X, 0, 0, K, M, N] (N, N m), shape (n, 6);
+    /// None for the other models.
+    #[pyo3(get)]
+    tau: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: sideslip β = atan2(v, u) (rad), shape (n,); None otherwise.
+    #[pyo3(get)]
+    sideslip: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: angle of attack α = atan2(w, u) (rad), shape (n,); None
+    /// otherwise.
+    #[pyo3(get)]
+    angle_of_attack: Option<Py<PyAny>>,
     /// Whether the scenario tracks a reference (False for a point stabilizer).
     #[pyo3(get)]
     tracking: bool,
@@ -231,6 +247,9 @@ impl SimResult {
         for (k, v) in r.arrays() {
             d.set_item(k, v)?;
         }
+        for (k, v) in r.dynamic_arrays() {
+            d.set_item(k, v)?;
+        }
         d.set_item("name", &r.name)?;
         d.set_item("tracking", r.tracking)?;
         d.set_item("status", r.status)?;
@@ -252,6 +271,13 @@ impl SimResult {
                 .ok_or_else(|| PyValueError::new_err(format!("Result state lacks {k:?}")))
         };
         let arr = |k: &str| -> PyResult<Py<PyAny>> { Ok(get(k)?.unbind()) };
+        // The 6-DOF arrays: None, or absent from a state pickled before they existed.
+        let optional = |k: &str| -> PyResult<Option<Py<PyAny>>> {
+            Ok(state
+                .get_item(k)?
+                .filter(|v| !v.is_none())
+                .map(Bound::unbind))
+        };
         Ok(Self {
             name: get("name")?.extract()?,
             t: arr("t")?,
@@ -267,6 +293,10 @@ impl SimResult {
             q_error: arr("q_error")?,
             x_error: arr("x_error")?,
             u_error: arr("u_error")?,
+            nu: optional("nu")?,
+            tau: optional("tau")?,
+            sideslip: optional("sideslip")?,
+            angle_of_attack: optional("angle_of_attack")?,
             tracking: get("tracking")?.extract()?,
             status: get("status")?.extract()?,
             message: get("message")?.extract()?,
@@ -304,6 +334,16 @@ impl SimResult {
             ("u_error", &self.u_error),
         ]
     }
+
+    /// The 6-DOF arrays (each None for a kinematic run).
+    fn dynamic_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 4] {
+        [
+            ("nu", &self.nu),
+            ("tau", &self.tau),
+            ("sideslip", &self.sideslip),
+            ("angle_of_attack", &self.angle_of_attack),
+        ]
+    }
 }
 
 fn zero_reference(t: f64) -> ReferencePoint {
@@ -325,14 +365,16 @@ fn build_result(
     name: &str,
     samples: &[ScenarioSample],
     compensator_dim: usize,
+    dynamic: bool,
     summary: &RunSummary,
 ) -> PyResult<SimResult> {
     let tracking = samples.first().is_none_or(|s| s.reference.is_some());
     let filled: Vec<ScenarioSample> = samples
         .iter()
-        .map(|s| ScenarioSample {
-            reference: Some(s.reference.unwrap_or_else(|| zero_reference(s.t))),
-            ..*s
+        .map(|s| {
+            let mut s = *s;
+            s.reference = Some(s.reference.unwrap_or_else(|| zero_reference(s.t)));
+            s
         })
         .collect();
     let col = |f: &dyn Fn(&ScenarioSample) -> [f64; 6], n: usize| -> PyResult<Py<PyAny>> {
@@ -346,6 +388,20 @@ fn build_result(
             .unbind())
     };
     let reference = |s: &ScenarioSample| s.reference.unwrap_or_else(|| zero_reference(s.t));
+    // The 6-DOF quantities (NaN in a sample without them, which a 6-DOF run does not have).
+    let dynamics = |s: &ScenarioSample| {
+        s.dynamics.unwrap_or(DynamicState {
+            nu: Vector6::from_element(f64::NAN),
+            tau: Vector6::from_element(f64::NAN),
+            sideslip: f64::NAN,
+            angle_of_attack: f64::NAN,
+        })
+    };
+    let scalar = |f: &dyn Fn(&DynamicState) -> f64| -> Py<PyAny> {
+        let values: Vec<f64> = filled.iter().map(|s| f(&dynamics(s))).collect();
+        PyArray1::from_vec(py, values).into_any().unbind()
+    };
+    let optional = |make: &dyn Fn() -> PyResult<Py<PyAny>>| dynamic.then(make).transpose();
     let status = match summary.status {
         Status::Failed => -1,
         Status::Finished => 0,
@@ -378,6 +434,10 @@ fn build_result(
         q_error: col(&|s| s.q_error().map(v6).unwrap_or_default(), 6)?,
         x_error: col(&|s| s.x_error().map(v6).unwrap_or_default(), 6)?,
         u_error: col(&|s| s.u_error().map(v4).unwrap_or_default(), 4)?,
+        nu: optional(&|| col(&|s| v6(dynamics(s).nu), 6))?,
+        tau: optional(&|| col(&|s| v6(dynamics(s).tau), 6))?,
+        sideslip: optional(&|| Ok(scalar(&|d| d.sideslip)))?,
+        angle_of_attack: optional(&|| Ok(scalar(&|d| d.angle_of_attack)))?,
         tracking,
         status,
         message: summary.message.clone(),
@@ -437,11 +497,13 @@ fn finish(
     ignore_errors: bool,
 ) -> PyResult<Py<PyAny>> {
     let compensator_dim = scenario.inner.compensator_dim();
+    let dynamic = matches!(scenario.inner.spec().model, ModelSpec::Remus100 { .. });
     let mut result = build_result(
         py,
         scenario.inner.name(),
         &outcome.samples,
         compensator_dim,
+        dynamic,
         &outcome.summary,
     )?;
     result.recording = Some(Recording {
