@@ -52,6 +52,9 @@ fn every_builtin_scenario_records_a_valid_file() {
         let line = stdout(&out);
         assert!(line.contains("completed at t = "), "{line}");
         assert!(line.contains("nfev"), "{line}");
+        // The 6-DOF runs also report sideslip, sway/heave and the inner loop's tracking.
+        let remus = name.starts_with("remus100");
+        assert_eq!(line.contains("sideslip"), remus, "{line}");
         let path = dir.join(format!("{name}.mcap"));
         assert!(line.contains(&format!("{name}.mcap")), "{line}");
         let rec = read(&path);

@@ -29,6 +29,7 @@ pub fn monte_carlo(args: &MonteCarloArgs) -> Result<ExitStatus, CliError> {
         Perturbation {
             initial_spread: [p, p, p, a, a, a],
             mass_spread: args.mass_spread,
+            hydrodynamics_spread: args.hydrodynamics_spread,
             reseed_disturbances: !args.same_noise,
         },
         args.threads,

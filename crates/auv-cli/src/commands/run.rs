@@ -12,6 +12,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use auv_core::Error;
+use auv_core::controllers::VelocityLoop;
 use auv_core::record::{Outcome, RecordSettings, RecordSummary, Recorder};
 use auv_core::scenario::ScenarioSample;
 
@@ -198,7 +199,7 @@ fn final_errors(last: Option<&ScenarioSample>) -> String {
     let Some(s) = last else {
         return "no samples".to_owned();
     };
-    match (s.q_error(), s.x_error()) {
+    let errors = match (s.q_error(), s.x_error()) {
         (Some(eq), Some(ex)) => format!(
             "|p - p_d| = {:.3e} m, |q - q_d| = {:.3e}, |x - x_d| = {:.3e}",
             eq.fixed_rows::<3>(0).norm(),
@@ -210,6 +211,17 @@ fn final_errors(last: Option<&ScenarioSample>) -> String {
             s.q.fixed_rows::<3>(0).norm(),
             s.q.norm(),
             s.x.norm()
+        ),
+    };
+    // On the 6-DOF model: the sway/heave the kinematic controller does not model, and how well
+    // the inner loop follows the command v_c (= the sample's v).
+    match &s.dynamics {
+        None => errors,
+        Some(d) => format!(
+            "{errors}, sideslip {:.1} deg, |(v, w)| = {:.3} m/s, |[u, p, q, r] - v_c| = {:.1e}",
+            d.sideslip.to_degrees(),
+            d.nu.fixed_rows::<2>(1).norm(),
+            (VelocityLoop::actuated(&d.nu) - s.v).amax()
         ),
     }
 }
