@@ -10,15 +10,7 @@ fn a_remus100_run_records_a_valid_file_with_a_6dof_summary() {
     let dir = scratch("remus-run");
     let out = run_in(
         &dir,
-        &[
-            "run",
-            "remus100-4.4",
-            "--set",
-            "time.end=1",
-            "-o",
-            "r.mcap",
-            "-q",
-        ],
+        &["run", "remus100-4.4", "--set", "time.end=1", "-o", "r.mcap"],
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let line = stdout(&out);
