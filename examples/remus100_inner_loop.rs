@@ -213,7 +213,9 @@ fn main() -> Result<(), BoxError> {
                     )?);
                     run_on::<_, 12, 0>(&c, reference, plant, &q0, t_span, &options)?
                 }
-                _ => return Err("not a chapter-4 controller".into()),
+                ControllerSpec::Backstepping { .. } => {
+                    return Err("backstepping is not a chapter-4 scenario".into());
+                }
             };
             println!(
                 "| {name} | {label} | {:.3e} | {:.3e} | {:.1} | {:.3} | {:.3} | {:.1e} | {:.1} | {:.1} |",

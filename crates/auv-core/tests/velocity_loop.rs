@@ -362,7 +362,7 @@ fn outer(spec: &ControllerSpec) -> Outer {
                 TimeVaryingStabilizerParams::new(*c1, *c2, sat, form).unwrap(),
             ))
         }
-        other => panic!("not a chapter-4 controller: {other:?}"),
+        ControllerSpec::Backstepping { .. } => panic!("not a chapter-4 scenario"),
     }
 }
 

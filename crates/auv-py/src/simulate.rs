@@ -11,8 +11,9 @@ use std::sync::Mutex;
 use auv_core::Error;
 use auv_core::integrate::Status;
 use auv_core::reference::{FlatOutputs, FlatTrajectory, ReferencePoint};
-use auv_core::scenario::{MAX_COMPENSATOR, RunOverrides, ScenarioSample};
-use auv_core::simulate::RunSummary;
+use auv_core::scenario::schema::ModelSpec;
+use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioSample};
+use auv_core::simulate::{RunSummary, Sample};
 use nalgebra::{Vector4, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -132,6 +133,21 @@ pub struct SimResult {
     /// u − u_d, shape (n, 4).
     #[pyo3(get)]
     u_error: Py<PyAny>,
+    /// On the REMUS 100 model (`[model] kind = "remus100"`): body velocity
+    /// ν = [u, v, w, p, q, r], shape (n, 6); None for the other models.
+    #[pyo3(get)]
+    nu: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: generalized force τ = [X, 0, 0, K, M, N] (N, N m), shape (n, 6);
+    /// None for the other models.
+    #[pyo3(get)]
+    tau: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: sideslip β = atan2(v, u) (rad), shape (n,); None otherwise.
+    #[pyo3(get)]
+    sideslip: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: angle of attack α = atan2(w, u) (rad), shape (n,); None
+    /// otherwise.
+    #[pyo3(get)]
+    angle_of_attack: Option<Py<PyAny>>,
     /// Whether the scenario tracks a reference (False for a point stabilizer).
     #[pyo3(get)]
     tracking: bool,
@@ -231,6 +247,9 @@ impl SimResult {
         for (k, v) in r.arrays() {
             d.set_item(k, v)?;
         }
+        for (k, v) in r.dynamic_arrays() {
+            d.set_item(k, v)?;
+        }
         d.set_item("name", &r.name)?;
         d.set_item("tracking", r.tracking)?;
         d.set_item("status", r.status)?;
@@ -252,6 +271,13 @@ impl SimResult {
                 .ok_or_else(|| PyValueError::new_err(format!("Result state lacks {k:?}")))
         };
         let arr = |k: &str| -> PyResult<Py<PyAny>> { Ok(get(k)?.unbind()) };
+        // The 6-DOF arrays: None, or absent from a state pickled before they existed.
+        let optional = |k: &str| -> PyResult<Option<Py<PyAny>>> {
+            Ok(state
+                .get_item(k)?
+                .filter(|v| !v.is_none())
+                .map(Bound::unbind))
+        };
         Ok(Self {
             name: get("name")?.extract()?,
             t: arr("t")?,
@@ -267,6 +293,10 @@ impl SimResult {
             q_error: arr("q_error")?,
             x_error: arr("x_error")?,
             u_error: arr("u_error")?,
+            nu: optional("nu")?,
+            tau: optional("tau")?,
+            sideslip: optional("sideslip")?,
+            angle_of_attack: optional("angle_of_attack")?,
             tracking: get("tracking")?.extract()?,
             status: get("status")?.extract()?,
             message: get("message")?.extract()?,
@@ -304,6 +334,16 @@ impl SimResult {
             ("u_error", &self.u_error),
         ]
     }
+
+    /// The 6-DOF arrays (each None for a kinematic run).
+    fn dynamic_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 4] {
+        [
+            ("nu", &self.nu),
+            ("tau", &self.tau),
+            ("sideslip", &self.sideslip),
+            ("angle_of_attack", &self.angle_of_attack),
+        ]
+    }
 }
 
 fn zero_reference(t: f64) -> ReferencePoint {
@@ -325,27 +365,39 @@ fn build_result(
     name: &str,
     samples: &[ScenarioSample],
     compensator_dim: usize,
+    dynamic: bool,
     summary: &RunSummary,
 ) -> PyResult<SimResult> {
     let tracking = samples.first().is_none_or(|s| s.reference.is_some());
     let n = samples.len();
     // One pass over the samples, each column written once into its own buffer (no copy of
-    // the samples, no per-column closure): 13 arrays of n rows.
+    // the samples, no per-column closure): 13 arrays of n rows, and the 6-DOF ones when the
+    // model has them.
     let col = |k: usize| Vec::<f64>::with_capacity(n * k);
     let (mut t, mut q, mut v, mut x, mut u) = (col(1), col(6), col(4), col(6), col(4));
     let mut zeta = col(compensator_dim);
     let (mut q_ref, mut v_ref, mut x_ref, mut u_ref) = (col(6), col(4), col(6), col(4));
     let (mut q_error, mut x_error, mut u_error) = (col(6), col(6), col(4));
-    for s in samples {
+    let dyn_col = |k: usize| if dynamic { col(k) } else { Vec::new() };
+    let (mut nu, mut tau, mut sideslip, mut angle_of_attack) =
+        (dyn_col(6), dyn_col(6), dyn_col(1), dyn_col(1));
+    // The 6-DOF quantities (NaN in a sample without them, which a 6-DOF run does not have).
+    let no_dynamics = DynamicState {
+        nu: Vector6::from_element(f64::NAN),
+        tau: Vector6::from_element(f64::NAN),
+        sideslip: f64::NAN,
+        angle_of_attack: f64::NAN,
+    };
+    for sample in samples {
         // A point stabilizer has no reference: it is the origin (zeros) in every column, and
         // the errors are taken against it.
         let filled;
-        let s = if s.reference.is_some() {
-            s
+        let s = if sample.reference.is_some() {
+            &sample.base
         } else {
-            filled = ScenarioSample {
-                reference: Some(zero_reference(s.t)),
-                ..*s
+            filled = Sample {
+                reference: Some(zero_reference(sample.t)),
+                ..sample.base
             };
             &filled
         };
@@ -363,6 +415,13 @@ fn build_result(
         q_error.extend_from_slice(s.q_error().unwrap_or_default().as_slice());
         x_error.extend_from_slice(s.x_error().unwrap_or_default().as_slice());
         u_error.extend_from_slice(s.u_error().unwrap_or_default().as_slice());
+        if dynamic {
+            let d = sample.dynamics.unwrap_or(no_dynamics);
+            nu.extend_from_slice(d.nu.as_slice());
+            tau.extend_from_slice(d.tau.as_slice());
+            sideslip.push(d.sideslip);
+            angle_of_attack.push(d.angle_of_attack);
+        }
     }
     let array = |flat: Vec<f64>, k: usize| -> PyResult<Py<PyAny>> {
         Ok(PyArray1::from_vec(py, flat)
@@ -370,6 +429,8 @@ fn build_result(
             .into_any()
             .unbind())
     };
+    let optional = |flat: Vec<f64>, k: usize| dynamic.then(|| array(flat, k)).transpose();
+    let vector = |flat: Vec<f64>| dynamic.then(|| PyArray1::from_vec(py, flat).into_any().unbind());
     let status = match summary.status {
         Status::Failed => -1,
         Status::Finished => 0,
@@ -390,6 +451,10 @@ fn build_result(
         q_error: array(q_error, 6)?,
         x_error: array(x_error, 6)?,
         u_error: array(u_error, 4)?,
+        nu: optional(nu, 6)?,
+        tau: optional(tau, 6)?,
+        sideslip: vector(sideslip),
+        angle_of_attack: vector(angle_of_attack),
         tracking,
         status,
         message: summary.message.clone(),
@@ -471,11 +536,13 @@ fn finish(
     ignore_errors: bool,
 ) -> PyResult<Py<PyAny>> {
     let compensator_dim = scenario.inner.compensator_dim();
+    let dynamic = matches!(scenario.inner.spec().model, ModelSpec::Remus100 { .. });
     let mut result = build_result(
         py,
         scenario.inner.name(),
         &outcome.samples,
         compensator_dim,
+        dynamic,
         &outcome.summary,
     )?;
     result.recording = Some(Recording {
