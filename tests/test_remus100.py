@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import pickle
 
+import auv
 import numpy as np
 import pytest
-
-import auv
 
 
 def _short(name: str, end: float) -> auv.Scenario:
