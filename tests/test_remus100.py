@@ -82,6 +82,12 @@ def test_monte_carlo_hydrodynamics_spread_is_deterministic() -> None:
     assert np.unique(a.final_error).size == 4
     nominal = auv.monte_carlo(s, runs=1, seed=3)
     assert not np.isin(nominal.final_error, a.final_error).any()
+    # the drawn plant parameters are reported per run, within the spread
+    for scale in (a.added_mass_scale, a.damping_scale):
+        assert scale.shape == (4,) and np.all(np.abs(scale - 1.0) <= 0.02)
+        assert np.unique(scale).size == 4
+    np.testing.assert_array_equal(nominal.added_mass_scale, [1.0])
+    assert np.isnan(auv.monte_carlo(_short("book-4.3", 1.0), runs=1).damping_scale).all()
 
 
 def test_monte_carlo_hydrodynamics_spread_is_validated() -> None:

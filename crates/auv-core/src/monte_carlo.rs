@@ -86,8 +86,27 @@ pub struct RunMetrics {
     pub t_end: f64,
     /// Right-hand-side evaluations.
     pub nfev: usize,
+    /// The run's (perturbed) model: the reduced model's inertia, or the REMUS 100 plant's
+    /// `added_mass_scale` and `damping_scale` (to match failures with parameters).
+    pub model: ModelSpec,
     /// Why the run failed, if it did (the metrics then cover the samples up to the failure).
     pub failure: Option<Error>,
+}
+
+impl RunMetrics {
+    /// The REMUS 100 plant's `(added_mass_scale, damping_scale)` of this run, if the model is
+    /// `remus100`.
+    #[must_use]
+    pub const fn hydrodynamic_scales(&self) -> Option<(f64, f64)> {
+        match self.model {
+            ModelSpec::Remus100 {
+                added_mass_scale,
+                damping_scale,
+                ..
+            } => Some((added_mass_scale, damping_scale)),
+            _ => None,
+        }
+    }
 }
 
 /// Summary statistics of a study.
@@ -290,6 +309,7 @@ impl MonteCarlo {
             control_effort: 0.0,
             t_end: base.spec().time.start,
             nfev: 0,
+            model: base.spec().model,
             failure: None,
         };
         let scenario = match self
@@ -305,6 +325,7 @@ impl MonteCarlo {
         if let Some(q) = scenario.spec().initial.q {
             m.q0 = Vector6::from(q);
         }
+        m.model = scenario.spec().model;
         let mut acc = Accumulator::default();
         let result = scenario.run_streaming(|s| acc.push(s));
         let summary = match result {

@@ -79,6 +79,18 @@ impl MonteCarloResult {
         PyArray1::from_vec(py, self.metrics.iter().map(|m| m.nfev as u64).collect())
     }
 
+    /// The REMUS 100 plant's ``added_mass_scale`` of each run (NaN for other models).
+    #[getter]
+    fn added_mass_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.hydrodynamic_scales().map_or(f64::NAN, |s| s.0))
+    }
+
+    /// The REMUS 100 plant's ``damping_scale`` of each run (NaN for other models).
+    #[getter]
+    fn damping_scale<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.hydrodynamic_scales().map_or(f64::NAN, |s| s.1))
+    }
+
     /// Whether each run failed.
     #[getter]
     fn failed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {

@@ -122,7 +122,7 @@ fn write_csv(
     let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(cannot)?);
     writeln!(
         out,
-        "scenario,run,x0,y0,z0,roll0,pitch0,yaw0,final_error,max_error,integral_squared_error,control_effort,t_end,nfev,failure"
+        "scenario,run,x0,y0,z0,roll0,pitch0,yaw0,added_mass_scale,damping_scale,final_error,max_error,integral_squared_error,control_effort,t_end,nfev,failure"
     )
     .map_err(cannot)?;
     for (name, metrics) in results {
@@ -133,9 +133,14 @@ fn write_csv(
                 .map(|e| format!("\"{}\"", e.to_string().replace('"', "'")))
                 .unwrap_or_default();
             let q = m.q0;
+            let (added_mass, damping) = m
+                .hydrodynamic_scales()
+                .map_or((String::new(), String::new()), |(a, d)| {
+                    (a.to_string(), d.to_string())
+                });
             writeln!(
                 out,
-                "{name},{},{},{},{},{},{},{},{},{},{},{},{},{},{failure}",
+                "{name},{},{},{},{},{},{},{},{added_mass},{damping},{},{},{},{},{},{},{failure}",
                 m.index,
                 q[0],
                 q[1],
