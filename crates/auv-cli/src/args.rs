@@ -80,7 +80,7 @@ pub struct MonteCarloArgs {
 
     /// Relative half-width of the perturbation of the REMUS 100 plant's added mass and damping
     /// (0.2: each scaled by an independent factor in [0.8, 1.2] per run; the inner loop keeps
-    /// the nominal model). Needs a scenario with [model] kind = "remus100".
+    /// the nominal model). Needs a scenario with `[model] kind = "remus100"`.
     #[arg(long, default_value_t = 0.0, value_name = "F")]
     pub hydrodynamics_spread: f64,
 
