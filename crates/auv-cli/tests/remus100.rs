@@ -24,6 +24,28 @@ fn a_remus100_run_records_a_valid_file_with_a_6dof_summary() {
     // The kinematic channels, the pose being the 6-DOF vehicle's.
     assert_eq!(rec.on("/auv/state").len(), 101);
     assert_eq!(rec.on("/auv/pose").len(), 101);
+    // The 6-DOF quantities, with the unactuated sway and heave forces zero.
+    for m in rec.on("/auv/state") {
+        let d = &m.json["dynamics"];
+        for key in ["u", "v", "w", "p", "q", "r"] {
+            assert!(d["nu"][key].is_number(), "nu.{key}");
+        }
+        assert_eq!(d["tau"]["y"].as_f64(), Some(0.0));
+        assert_eq!(d["tau"]["z"].as_f64(), Some(0.0));
+        let beta = d["sideslip"].as_f64().unwrap();
+        let (u, v) = (
+            d["nu"]["u"].as_f64().unwrap(),
+            d["nu"]["v"].as_f64().unwrap(),
+        );
+        assert!((beta - v.atan2(u)).abs() < 1e-12);
+    }
+    let kinematic = read_kinematic(&dir);
+    assert!(
+        kinematic
+            .on("/auv/state")
+            .iter()
+            .all(|m| m.json.get("dynamics").is_none())
+    );
     assert_eq!(
         rec.metadata["scenario"]["name"],
         "remus100-4.4-dynamic-feedback"
@@ -130,4 +152,22 @@ fn hydrodynamics_spread_is_validated() {
     );
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("remus100"), "{}", stderr(&out));
+}
+
+/// A kinematic run's recording, for comparison.
+fn read_kinematic(dir: &std::path::Path) -> common::Recording {
+    let out = run_in(
+        dir,
+        &[
+            "run",
+            "book-4.4",
+            "--set",
+            "time.end=0.2",
+            "-q",
+            "-o",
+            "k.mcap",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    read(&dir.join("k.mcap"))
 }
