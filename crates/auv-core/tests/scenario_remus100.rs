@@ -406,3 +406,34 @@ fn monte_carlo_hydrodynamics_spread_needs_remus100() {
     };
     assert!(MonteCarlo::new(1, 0, bad, None).is_err());
 }
+
+/// The ocean-current built-in: the same tracking in a 0.22 m/s current. The current is known
+/// to the inner loop (relative velocity), so the loop still tracks its command, but the drift
+/// adds sideslip and error; the run stays within the REMUS residual band of the other built-ins.
+#[test]
+fn an_ocean_current_adds_sideslip_and_error() {
+    let still = Scenario::builtin("remus100-4.3-approximate-linearization")
+        .unwrap()
+        .run()
+        .unwrap();
+    let current = Scenario::builtin("remus100-ocean-current-4.3")
+        .unwrap()
+        .run()
+        .unwrap();
+    assert!(matches!(current.samples[0].dynamics, Some(_)));
+    let final_error = |r: &ScenarioRun| {
+        let s = r.samples.last().unwrap();
+        s.q_error().unwrap().fixed_rows::<3>(0).norm()
+    };
+    let max_beta = |r: &ScenarioRun| {
+        let n = r.samples.len();
+        r.samples[n / 2..]
+            .iter()
+            .map(|s| s.dynamics.unwrap().sideslip.abs())
+            .fold(0.0, f64::max)
+    };
+    let (e0, e1) = (final_error(&still), final_error(&current));
+    assert!(e1 > 1.1 * e0 && e1 < 0.3, "error {e0} → {e1}");
+    assert!(max_beta(&current) > max_beta(&still), "sideslip");
+    assert!(max_velocity_error(&current) < 1e-3);
+}

@@ -50,6 +50,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../../examples/scenarios/remus100-4.3-approximate-linearization.toml"),
     ),
     (
+        "remus100-ocean-current-4.3",
+        include_str!("../../../../examples/scenarios/remus100-ocean-current-4.3.toml"),
+    ),
+    (
         "remus100-4.4-dynamic-feedback",
         include_str!("../../../../examples/scenarios/remus100-4.4-dynamic-feedback.toml"),
     ),
