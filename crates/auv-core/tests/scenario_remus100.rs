@@ -420,7 +420,7 @@ fn an_ocean_current_adds_sideslip_and_error() {
         .unwrap()
         .run()
         .unwrap();
-    assert!(matches!(current.samples[0].dynamics, Some(_)));
+    assert!(current.samples[0].dynamics.is_some());
     let final_error = |r: &ScenarioRun| {
         let s = r.samples.last().unwrap();
         s.q_error().unwrap().fixed_rows::<3>(0).norm()
