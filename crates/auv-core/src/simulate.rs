@@ -304,8 +304,9 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             Err(e) => return fail(summary, with_time(e, t_span.0)),
         };
 
-        let kinds = self.event_kinds();
-        let mut events = self.events(t_span.0, &s0, margin);
+        let terminal = self.terminal();
+        let kinds = terminal.kinds();
+        let mut events = terminal.events(t_span.0, &s0, margin);
         let mut sample_error: Option<Error> = None;
         let mut count = 0usize;
         let result = solve_ivp_streaming(
@@ -345,7 +346,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
                         .position(|ts| !ts.is_empty())
                         .unwrap_or(0);
                     let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
-                    let (quantity, value) = self.indicator(kind, end.t, &end.y);
+                    let (quantity, value) = terminal.indicator(kind, end.t, &end.y);
                     let e = SingularityError::new(kind, quantity, value, end.y.as_slice())
                         .at_time(end.t);
                     return fail(summary, e.into());
@@ -398,8 +399,32 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         }
     }
 
+    /// The terminal events of this loop (ζ at entries `6..`).
+    fn terminal(&self) -> TerminalEvents<'_, C, NC> {
+        TerminalEvents {
+            controller: self.controller,
+            reference: self.reference,
+            zeta_at: 6,
+        }
+    }
+}
+
+/// The terminal singularity events shared by the closed loops (kinematic here, 6-DOF in
+/// [`crate::simulate_dynamic`]): the state holds the attitude `(φ, θ, ψ)` at entries 3–5 and the
+/// compensator ζ at `zeta_at..`.
+pub(crate) struct TerminalEvents<'a, C, const NC: usize> {
+    pub(crate) controller: &'a C,
+    pub(crate) reference: Option<&'a dyn FlatTrajectory>,
+    pub(crate) zeta_at: usize,
+}
+
+impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
+    fn zeta<const N: usize>(&self, s: &SVector<f64, N>) -> SVector<f64, NC> {
+        SVector::from_fn(|i, _| s[self.zeta_at + i])
+    }
+
     /// Kind of each event (`None`: the attitude event, classified when it fires).
-    fn event_kinds(&self) -> Vec<Option<SingularityKind>> {
+    pub(crate) fn kinds(&self) -> Vec<Option<SingularityKind>> {
         let mut kinds = vec![None, Some(SingularityKind::RotationByPi)];
         if let Some(kind) = self.controller.singularity() {
             kinds.push(Some(kind));
@@ -410,19 +435,25 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         kinds
     }
 
-    /// The terminal events. Indicators that may change sign (ζ₁, u_d1) are oriented by their
-    /// sign at the start, so a step that jumps across zero is still detected.
-    fn events(&self, t0: f64, s0: &SVector<f64, N>, margin: f64) -> Vec<Event<'_, Const<N>>> {
+    /// The terminal events, in the order of [`kinds`](Self::kinds). Indicators that may change
+    /// sign (ζ₁, u_d1) are oriented by their sign at the start, so a step that jumps across
+    /// zero is still detected.
+    pub(crate) fn events<const N: usize>(
+        &self,
+        t0: f64,
+        s0: &SVector<f64, N>,
+        margin: f64,
+    ) -> Vec<Event<'_, Const<N>>> {
         let attitude = Event::new(move |_t, s: &SVector<f64, N>| s[4].cos() * s[5].cos() - margin);
         let by_pi = Event::new(move |_t, s: &SVector<f64, N>| quaternion_w2(s) - margin);
         let mut events = vec![attitude, by_pi];
         if self.controller.singularity().is_some() {
             let sign = self
                 .controller
-                .singularity_indicator(&Self::split(s0).1)
+                .singularity_indicator(&self.zeta(s0))
                 .signum();
             events.push(Event::new(move |_t, s: &SVector<f64, N>| {
-                sign * self.controller.singularity_indicator(&Self::split(s).1) - margin
+                sign * self.controller.singularity_indicator(&self.zeta(s)) - margin
             }));
         }
         if let Some(r) = self.reference {
@@ -438,7 +469,13 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             .collect()
     }
 
-    fn indicator(&self, kind: SingularityKind, t: f64, s: &SVector<f64, N>) -> (&'static str, f64) {
+    /// The quantity that reached the margin for an event of `kind`, and its value.
+    pub(crate) fn indicator<const N: usize>(
+        &self,
+        kind: SingularityKind,
+        t: f64,
+        s: &SVector<f64, N>,
+    ) -> (&'static str, f64) {
         match kind {
             SingularityKind::PitchGimbalLock => ("cos θ", s[4].cos()),
             SingularityKind::CosPsiCosThetaZero => ("cos ψ cos θ", s[4].cos() * s[5].cos()),
@@ -450,8 +487,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
                     .map_or(f64::NAN, |f| f.rate[0]),
             ),
             SingularityKind::Zeta1Zero | SingularityKind::SteeringJammed => {
-                let (_, zeta) = Self::split(s);
-                ("ζ₁", self.controller.singularity_indicator(&zeta))
+                ("ζ₁", self.controller.singularity_indicator(&self.zeta(s)))
             }
         }
     }

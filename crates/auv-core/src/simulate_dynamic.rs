@@ -50,17 +50,17 @@
 //! stopping. A failing run returns the typed error with every sample up to the failure
 //! ([`Failed::partial`]).
 
-use nalgebra::{Const, SVector, Vector4, Vector6};
+use nalgebra::{SVector, Vector4, Vector6};
 
 use crate::controllers::{Controller, VelocityLoop};
 use crate::disturbance::InputDisturbance;
-use crate::error::{SingularityError, SingularityKind};
+use crate::error::SingularityError;
 use crate::geometry::so2::wrap_angle;
-use crate::integrate::{Direction, Event, Stats, Status, solve_ivp_streaming};
+use crate::integrate::{Stats, Status, solve_ivp_streaming};
 use crate::models::MarineCraft;
 use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::simulate::{
-    RunSummary, SimulationOptions, classify_attitude, quaternion_w2, unwrap_rhs, with_time,
+    RunSummary, SimulationOptions, TerminalEvents, classify_attitude, unwrap_rhs, with_time,
 };
 use crate::transforms::chained_form::{to_chained, to_chained_unchecked};
 use crate::transforms::chained_input::body_inputs_unchecked;
@@ -465,8 +465,9 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
             Err(e) => return fail(summary, with_time(e, t_span.0)),
         };
 
-        let kinds = self.event_kinds();
-        let mut events = self.events(t_span.0, &s0, margin);
+        let terminal = self.terminal();
+        let kinds = terminal.kinds();
+        let mut events = terminal.events(t_span.0, &s0, margin);
         let mut sample_error: Option<Error> = None;
         let mut count = 0usize;
         let result = solve_ivp_streaming(
@@ -506,7 +507,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
                         .position(|ts| !ts.is_empty())
                         .unwrap_or(0);
                     let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
-                    let (quantity, value) = self.indicator(kind, end.t, &end.y);
+                    let (quantity, value) = terminal.indicator(kind, end.t, &end.y);
                     let e = SingularityError::new(kind, quantity, value, end.y.as_slice())
                         .at_time(end.t);
                     return fail(summary, e.into());
@@ -560,61 +561,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         }
     }
 
-    /// Kind of each event (`None`: the attitude event, classified when it fires).
-    fn event_kinds(&self) -> Vec<Option<SingularityKind>> {
-        let mut kinds = vec![None, Some(SingularityKind::RotationByPi)];
-        if let Some(kind) = self.controller.singularity() {
-            kinds.push(Some(kind));
-        }
-        if self.reference.is_some() {
-            kinds.push(Some(SingularityKind::StoppedReference));
-        }
-        kinds
-    }
-
-    /// The terminal events, in the order of [`event_kinds`](Self::event_kinds); sign-changing
-    /// indicators (ζ₁, u_d1) are oriented by their sign at the start.
-    fn events(&self, t0: f64, s0: &SVector<f64, N>, margin: f64) -> Vec<Event<'_, Const<N>>> {
-        let attitude = Event::new(move |_t, s: &SVector<f64, N>| s[4].cos() * s[5].cos() - margin);
-        let by_pi = Event::new(move |_t, s: &SVector<f64, N>| quaternion_w2(s) - margin);
-        let mut events = vec![attitude, by_pi];
-        if self.controller.singularity().is_some() {
-            let sign = self
-                .controller
-                .singularity_indicator(&Self::split(s0).2)
-                .signum();
-            events.push(Event::new(move |_t, s: &SVector<f64, N>| {
-                sign * self.controller.singularity_indicator(&Self::split(s).2) - margin
-            }));
-        }
-        if let Some(r) = self.reference {
-            let sign = r.flat_outputs(t0).map_or(1.0, |f| f.rate[0].signum());
-            events.push(Event::new(move |t, _s: &SVector<f64, N>| {
-                r.flat_outputs(t)
-                    .map_or(f64::NAN, |f| sign * f.rate[0] - margin)
-            }));
-        }
-        events
-            .into_iter()
-            .map(|e| e.terminal().direction(Direction::Decreasing))
-            .collect()
-    }
-
-    fn indicator(&self, kind: SingularityKind, t: f64, s: &SVector<f64, N>) -> (&'static str, f64) {
-        match kind {
-            SingularityKind::PitchGimbalLock => ("cos θ", s[4].cos()),
-            SingularityKind::CosPsiCosThetaZero => ("cos ψ cos θ", s[4].cos() * s[5].cos()),
-            SingularityKind::RotationByPi => ("(1 + tr R)/4", quaternion_w2(s)),
-            SingularityKind::StoppedReference => (
-                "u_d1 = ẋ_d",
-                self.reference
-                    .and_then(|r| r.flat_outputs(t).ok())
-                    .map_or(f64::NAN, |f| f.rate[0]),
-            ),
-            SingularityKind::Zeta1Zero | SingularityKind::SteeringJammed => (
-                "ζ₁",
-                self.controller.singularity_indicator(&Self::split(s).2),
-            ),
+    /// The terminal events of this loop (ζ at entries `12..`).
+    fn terminal(&self) -> TerminalEvents<'_, C, NC> {
+        TerminalEvents {
+            controller: self.controller,
+            reference: self.reference,
+            zeta_at: 12,
         }
     }
 }
