@@ -1,5 +1,6 @@
 //! Cost of the per-state maps on the hot path of a closed loop: the AUV kinematics G(q)v, the
-//! chained form and its input maps, the power form, and the exact-derivative analysis tools.
+//! chained form and its input maps, the power form, `sin_cos` (the crate's against the
+//! platform's), and the exact-derivative analysis tools.
 //!
 //! `cargo bench -p auv-core --bench kinematics`
 
@@ -92,6 +93,33 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("auv_rhs", |b| {
         b.iter(|| rhs(black_box(1.3), black_box(&q0)))
+    });
+    g.finish();
+
+    // sin_cos of 64 angles spread over a few turns: the crate's (trig) against the platform's.
+    let angles: Vec<f64> = (0..64).map(|k| -7.0 + 0.22 * f64::from(k)).collect();
+    let mut g = c.benchmark_group("sin_cos_x64");
+    g.bench_function("auv_core::trig", |b| {
+        b.iter(|| {
+            black_box(&angles)
+                .iter()
+                .map(|&a| {
+                    let (s, c) = auv_core::trig::sin_cos(a);
+                    s + c
+                })
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("std", |b| {
+        b.iter(|| {
+            black_box(&angles)
+                .iter()
+                .map(|&a| {
+                    let (s, c) = a.sin_cos();
+                    s + c
+                })
+                .sum::<f64>()
+        })
     });
     g.finish();
 

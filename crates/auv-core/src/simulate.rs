@@ -27,6 +27,7 @@ use crate::transforms::chained_form::{
 };
 use crate::transforms::chained_input::body_inputs_with;
 use crate::transforms::to_chained;
+use crate::trig::cos;
 use crate::{Error, Failed, Result};
 
 /// Options of a closed-loop run.
@@ -444,7 +445,7 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
         s0: &SVector<f64, N>,
         margin: f64,
     ) -> Vec<Event<'_, Const<N>>> {
-        let attitude = Event::new(move |_t, s: &SVector<f64, N>| s[4].cos() * s[5].cos() - margin);
+        let attitude = Event::new(move |_t, s: &SVector<f64, N>| cos(s[4]) * cos(s[5]) - margin);
         let by_pi = Event::new(move |_t, s: &SVector<f64, N>| quaternion_w2(s) - margin);
         let mut events = vec![attitude, by_pi];
         if self.controller.singularity().is_some() {

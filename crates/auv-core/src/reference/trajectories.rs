@@ -3,6 +3,7 @@
 use nalgebra::{Vector3, Vector4};
 
 use super::flat_output::{FlatOutputs, FlatTrajectory};
+use crate::trig::sin_cos;
 use crate::{Error, Result};
 
 fn finite(name: &'static str, value: f64) -> Result<f64> {
@@ -74,7 +75,7 @@ impl Sinusoid {
 
 impl FlatTrajectory for Sinusoid {
     fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = sin_cos(self.omega * t);
         let (a, w, o) = (self.amplitude, self.omega, &self.origin);
         Ok(FlatOutputs::new(
             Vector4::new(o.x + self.speed * t, o.y + a * s, o.z, 0.0),
@@ -164,7 +165,7 @@ impl Helix {
 
 impl FlatTrajectory for Helix {
     fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = sin_cos(self.omega * t);
         let (r, w, o) = (self.radius, self.omega, &self.origin);
         Ok(FlatOutputs::new(
             Vector4::new(o.x + self.speed * t, o.y + r * s, o.z + r * (1.0 - c), 0.0),

@@ -34,6 +34,7 @@ use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKi
 use crate::geometry::so2::wrap_angle;
 use crate::models::{DriftlessSystem, check_finite, check_result};
 use crate::scalar::{Real, cst};
+use crate::trig::sin_cos;
 
 const MAP: &str = "chained form (3.23)";
 
@@ -191,9 +192,9 @@ impl HalfAngles {
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
         Self {
-            phi: (0.5 * q[3]).sin_cos(),
-            th: (0.5 * q[4]).sin_cos(),
-            psi: (0.5 * q[5]).sin_cos(),
+            phi: sin_cos(0.5 * q[3]),
+            th: sin_cos(0.5 * q[4]),
+            psi: sin_cos(0.5 * q[5]),
         }
     }
 
