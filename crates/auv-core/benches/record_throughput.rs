@@ -9,7 +9,7 @@
 //! per second, the file size, and the peak RSS while recording. `AUV_BENCH_SAMPLES` changes
 //! the number of samples (to check that memory stays flat).
 //!
-//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL`, `AUV_BENCH_ZSTD_THREADS` and
+//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL`, `AUV_BENCH_ZSTD_THREADS`, `AUV_BENCH_WRITER_THREAD` (0 or 1) and
 //! `AUV_BENCH_CHUNK_SIZE` (bytes) vary the settings.
 
 use std::time::Instant;
@@ -77,6 +77,9 @@ fn main() {
     if let Some(t) = env("AUV_BENCH_ZSTD_THREADS") {
         settings.compression_threads = u32::try_from(t).unwrap();
     }
+    if let Some(w) = env("AUV_BENCH_WRITER_THREAD") {
+        settings.writer_thread = w != 0;
+    }
     if let Some(c) = env("AUV_BENCH_CHUNK_SIZE") {
         settings.chunk_size = c;
     }
@@ -103,7 +106,8 @@ fn main() {
         .sum();
     let (mb, file_mb) = (uncompressed as f64 / 1e6, bytes.len() as f64 / 1e6);
     println!(
-        "recorder alone (zstd level {}, {} worker threads, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s; peak RSS {rss}",
+        "recorder alone (writer thread {}, zstd level {}, {} worker threads, {} MiB chunks, paths of {} poses): {n} samples, {} messages in {secs:.3} s (CPU {cpu} s) = {:.0} messages/s; {mb:.0} MB of messages = {:.0} MB/s; file {file_mb:.1} MB = {:.1} MB/s; peak RSS {rss}",
+        if settings.writer_thread { "on" } else { "off" },
         settings.compression_level,
         settings.compression_threads,
         settings.chunk_size as f64 / f64::from(1 << 20),

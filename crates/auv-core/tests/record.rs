@@ -215,3 +215,131 @@ fn compression_settings_change_the_chunks_not_the_messages() {
     };
     assert!(chunks(&other) > chunks(&default));
 }
+
+/// The raw messages of a file: topic, sequence, log time and bytes.
+fn raw(bytes: &[u8]) -> Vec<(String, u32, u64, Vec<u8>)> {
+    MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (
+                m.channel.topic.clone(),
+                m.sequence,
+                m.log_time,
+                m.data.into_owned(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_writer_thread_writes_the_same_messages_as_the_calling_thread() {
+    let scenario = Scenario::builtin("book-4.4").unwrap();
+    let run = scenario.run().unwrap();
+    let record = |writer_thread: bool, compression_threads: u32| {
+        let settings = RecordSettings {
+            writer_thread,
+            compression_threads,
+            ..RecordSettings::default()
+        };
+        let mut rec = Recorder::new_threaded(Cursor::new(Vec::new()), &scenario, settings).unwrap();
+        for s in &run.samples {
+            rec.sample(s).unwrap();
+        }
+        let (summary, out) = rec.finish_into_inner(&Outcome::of_run(&run, None)).unwrap();
+        let bytes = out.into_inner();
+        assert_eq!(raw(&bytes).len() as u64, summary.messages);
+        bytes
+    };
+    let direct = raw(&record(false, 0));
+    assert!(direct.len() > 4 * run.samples.len());
+    assert_eq!(raw(&record(true, 0)), direct);
+    assert_eq!(raw(&record(true, 1)), direct);
+}
+
+/// A file that fails with "no space left" after `room` bytes.
+struct FullDisk {
+    inner: Cursor<Vec<u8>>,
+    room: usize,
+}
+
+impl std::io::Write for FullDisk {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.inner.get_ref().len() + buf.len() > self.room {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::StorageFull,
+                "no space left on device",
+            ));
+        }
+        self.inner.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for FullDisk {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.inner.seek(pos)
+    }
+}
+
+#[test]
+fn a_failing_writer_thread_is_a_typed_error_not_a_hang() {
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let template = scenario.run().unwrap().samples[0];
+    for writer_thread in [true, false] {
+        let settings = RecordSettings {
+            writer_thread,
+            chunk_size: 256 << 10,
+            ..RecordSettings::default()
+        };
+        let disk = FullDisk {
+            inner: Cursor::new(Vec::new()),
+            room: 1 << 20,
+        };
+        let mut rec = Recorder::new_threaded(disk, &scenario, settings).unwrap();
+        // 200 000 samples are ≈ 600 MB of JSON: far beyond the room; the error must come
+        // back from `sample` (or at the latest from `finish`), never a panic or a hang.
+        let mut failed = None;
+        for k in 0..200_000 {
+            if let Err(e) = rec.sample(&synthetic(k, &template)) {
+                failed = Some(e);
+                break;
+            }
+        }
+        let error = match failed {
+            Some(e) => e,
+            None => rec.finish(&Outcome::Interrupted).unwrap_err(),
+        };
+        let text = error.to_string();
+        assert!(
+            text.contains("no space left"),
+            "writer thread {writer_thread}: {text}"
+        );
+    }
+}
+
+#[test]
+fn a_recorder_dropped_without_finish_leaves_a_valid_file_with_every_message() {
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let run = scenario.run().unwrap();
+    let dir = std::env::temp_dir().join(format!("auv-record-drop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("dropped.mcap");
+    let mut rec = Recorder::create(&path, &scenario, RecordSettings::default()).unwrap();
+    for s in &run.samples[..500] {
+        rec.sample(s).unwrap();
+    }
+    drop(rec);
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    // Finalized: the summary and its CRCs read back, and every state message is there.
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert!(summary.stats.is_some());
+    let states = raw(&bytes)
+        .into_iter()
+        .filter(|m| m.0 == topics::STATE)
+        .count();
+    assert_eq!(states, 500);
+}

@@ -18,6 +18,13 @@ pub enum RecordError {
         #[source]
         source: std::io::Error,
     },
+    /// The writer (not a named file: e.g. a buffer or a stream) failed.
+    #[error("cannot write the MCAP recording: {source}")]
+    Write {
+        /// The writer's error.
+        #[source]
+        source: std::io::Error,
+    },
     /// The MCAP writer failed (most often an I/O error underneath).
     #[error("cannot write the MCAP recording: {0}")]
     Mcap(#[from] mcap::McapError),

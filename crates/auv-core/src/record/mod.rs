@@ -50,6 +50,7 @@ mod messages;
 mod path;
 mod recorder;
 pub mod schemas;
+mod writer_thread;
 
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
@@ -122,12 +123,20 @@ pub struct RecordSettings {
     /// default, 3). On a long run, level 3 makes the file about 5 % smaller for about 1.2× the
     /// CPU time (docs/benchmarks.md).
     pub compression_level: u32,
-    /// zstd worker threads (default `1`; `0` compresses on the recording thread). With a
-    /// worker, a chunk is compressed in pieces of a few MiB while the recorder goes on
-    /// encoding messages (and, in `auv run`, simulating): about 1.2× the throughput when a
-    /// second core is free, for 1.1–1.2× the CPU time and 8 MB more memory. On a busy
-    /// machine `0` costs the least.
+    /// zstd worker threads (default `0`: zstd compresses on the writer's own thread, see
+    /// [`writer_thread`](Self::writer_thread)). With a worker, a chunk is compressed in
+    /// pieces of a few MiB while the writer goes on framing messages: without a writer thread
+    /// (`auv run`, where the simulation and the encoding share the calling thread) one worker
+    /// balances the two cores best; with a writer thread, `0` records fastest and uses the
+    /// least memory (the figures are in docs/benchmarks.md).
     pub compression_threads: u32,
+    /// Whether the MCAP writer runs on a thread of its own (default `true`): the recording
+    /// thread (in `auv run`, the simulation) then only encodes messages as JSON, and the
+    /// writer thread frames them into chunks, computes the CRCs and compresses. It takes
+    /// effect for [`Recorder::create`] and [`Recorder::new_threaded`] (writers that can move
+    /// to another thread); [`Recorder::new`] always writes on the calling thread. Messages
+    /// cross in batches of 1 MiB, at most 6 MiB in flight, so memory stays flat.
+    pub writer_thread: bool,
     /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 16 MiB).
     /// Larger chunks compress a little better and cost less per message, and a worker thread
     /// needs several MiB per chunk to overlap with the encoding (single-threaded, 4 MiB is as
@@ -144,7 +153,8 @@ impl Default for RecordSettings {
             path_period: 0.5,
             path_max_poses: 500,
             compression_level: 1,
-            compression_threads: 1,
+            compression_threads: 0,
+            writer_thread: true,
             chunk_size: CHUNK_SIZE,
             metadata: BTreeMap::new(),
         }

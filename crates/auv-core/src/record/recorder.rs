@@ -15,6 +15,7 @@ use super::messages::{
 };
 use super::path::DecimatedPath;
 use super::schemas::{self, MESSAGE_ENCODING, SchemaDef};
+use super::writer_thread::{Stopped, WriterThread};
 use super::{Level, Outcome, RecordSettings, RecordSummary, frames, topics};
 use crate::Error;
 use crate::scenario::{Scenario, ScenarioSample};
@@ -30,9 +31,17 @@ struct Channels {
     state: u16,
 }
 
+/// Where messages go: the MCAP writer itself, or a thread that owns it.
+enum Backend<W: Write + Seek> {
+    Direct(Box<Writer<W>>),
+    Thread(WriterThread<W>),
+    /// The writer thread failed and the writer did not come back.
+    Lost,
+}
+
 /// The writer with its message buffer (reused for every message) and counters.
 struct Sink<W: Write + Seek> {
-    writer: Writer<W>,
+    backend: Backend<W>,
     buf: Vec<u8>,
     sequence: u32,
     messages: u64,
@@ -46,7 +55,36 @@ impl<W: Write + Seek> Sink<W> {
                 path: path.clone(),
                 source,
             },
+            (mcap::McapError::Io(source), None) => RecordError::Write { source },
             (e, _) => RecordError::Mcap(e),
+        }
+    }
+
+    /// The writer thread stopped on an error: keep the writer (it finalizes the file when
+    /// dropped) and report the error.
+    fn stopped(&mut self, stopped: Stopped<W>) -> RecordError {
+        self.backend = stopped.writer.map_or(Backend::Lost, Backend::Direct);
+        self.error(stopped.error)
+    }
+
+    /// The MCAP writer, taken back from its thread (every message handed over is written
+    /// first).
+    fn writer(&mut self) -> Result<&mut Writer<W>, RecordError> {
+        if matches!(self.backend, Backend::Thread(_)) {
+            let Backend::Thread(thread) = std::mem::replace(&mut self.backend, Backend::Lost)
+            else {
+                unreachable!("matched just above")
+            };
+            match thread.join() {
+                Ok(writer) => self.backend = Backend::Direct(writer),
+                Err(stopped) => return Err(self.stopped(stopped)),
+            }
+        }
+        match &mut self.backend {
+            Backend::Direct(writer) => Ok(writer),
+            _ => Err(RecordError::Mcap(mcap::McapError::Io(
+                std::io::Error::other("the MCAP writer was lost when its thread failed"),
+            ))),
         }
     }
 
@@ -56,8 +94,6 @@ impl<W: Write + Seek> Sink<W> {
         ns: u64,
         msg: &(impl WriteJson + ?Sized),
     ) -> Result<(), RecordError> {
-        self.buf.clear();
-        msg.write_json(&mut self.buf);
         self.sequence = self.sequence.wrapping_add(1);
         let header = MessageHeader {
             channel_id,
@@ -65,11 +101,42 @@ impl<W: Write + Seek> Sink<W> {
             log_time: ns,
             publish_time: ns,
         };
-        self.writer
-            .write_to_known_channel(&header, &self.buf)
-            .map_err(|e| self.error(e))?;
+        if let Backend::Thread(thread) = &mut self.backend {
+            if let Err(stopped) = thread.write(&header, msg) {
+                return Err(self.stopped(stopped));
+            }
+        } else {
+            self.buf.clear();
+            msg.write_json(&mut self.buf);
+            let written = match &mut self.backend {
+                Backend::Direct(writer) => writer.write_to_known_channel(&header, &self.buf),
+                _ => {
+                    return Err(self.writer().err().unwrap_or(RecordError::Mcap(
+                        mcap::McapError::Io(std::io::Error::other("the MCAP writer was lost")),
+                    )));
+                }
+            };
+            written.map_err(|e| self.error(e))?;
+        }
         self.messages += 1;
         Ok(())
+    }
+}
+
+impl<W: Write + Seek + Send + 'static> Sink<W> {
+    /// Moves the writer to a thread of its own (see [`RecordSettings::writer_thread`]); if no
+    /// thread can be started, the recording goes on without one.
+    fn spawn_writer_thread(&mut self) {
+        if let Backend::Direct(_) = self.backend {
+            let Backend::Direct(writer) = std::mem::replace(&mut self.backend, Backend::Lost)
+            else {
+                unreachable!("matched just above")
+            };
+            self.backend = match WriterThread::spawn(writer) {
+                Ok(thread) => Backend::Thread(thread),
+                Err((writer, _)) => Backend::Direct(writer),
+            };
+        }
     }
 }
 
@@ -149,12 +216,44 @@ impl Recorder<BufWriter<File>> {
             )));
         }
         let file = File::create(path).map_err(io)?;
-        Self::with_file(
+        Self::spawn(
             BufWriter::with_capacity(1 << 16, file),
             Some(path),
             scenario,
             settings,
         )
+    }
+}
+
+impl<W: Write + Seek + Send + 'static> Recorder<W> {
+    /// As [`Recorder::new`] (with the file named in errors), then the writer moves to a thread of its own when
+    /// [`RecordSettings::writer_thread`] says so.
+    fn spawn(
+        writer: W,
+        file: Option<&Path>,
+        scenario: &Scenario,
+        settings: RecordSettings,
+    ) -> Result<Self, RecordError> {
+        let threaded = settings.writer_thread;
+        let mut recorder = Self::with_file(writer, file, scenario, settings)?;
+        if threaded {
+            recorder.sink.spawn_writer_thread();
+        }
+        Ok(recorder)
+    }
+
+    /// As [`new`](Recorder::new), with the MCAP writer (framing, CRCs, zstd) on a thread of
+    /// its own when [`RecordSettings::writer_thread`] is set (the default): the recording
+    /// thread only encodes messages. [`Recorder::create`] does this for files.
+    ///
+    /// # Errors
+    /// [`RecordError`] when the writer fails.
+    pub fn new_threaded(
+        writer: W,
+        scenario: &Scenario,
+        settings: RecordSettings,
+    ) -> Result<Self, RecordError> {
+        Self::spawn(writer, None, scenario, settings)
     }
 }
 
@@ -189,7 +288,9 @@ impl<W: Write + Seek> Recorder<W> {
                 mcap::LIBRARY_IDENTIFIER
             ));
         let mut sink = Sink {
-            writer: Writer::with_options(writer, options).map_err(RecordError::Mcap)?,
+            backend: Backend::Direct(Box::new(
+                Writer::with_options(writer, options).map_err(RecordError::Mcap)?,
+            )),
             buf: Vec::with_capacity(2048),
             sequence: 0,
             messages: 0,
@@ -306,10 +407,8 @@ impl<W: Write + Seek> Recorder<W> {
             name: super::METADATA_SCENARIO.to_owned(),
             metadata: m,
         };
-        self.sink
-            .writer
-            .write_metadata(&metadata)
-            .map_err(|e| self.sink.error(e))?;
+        let written = self.sink.writer()?.write_metadata(&metadata);
+        written.map_err(|e| self.sink.error(e))?;
         let attachment = Attachment {
             log_time: start,
             create_time: start,
@@ -317,10 +416,8 @@ impl<W: Write + Seek> Recorder<W> {
             media_type: "application/toml".to_owned(),
             data: std::borrow::Cow::Owned(toml.into_bytes()),
         };
-        self.sink
-            .writer
-            .attach(&attachment)
-            .map_err(|e| self.sink.error(e))
+        let written = self.sink.writer()?.attach(&attachment);
+        written.map_err(|e| self.sink.error(e))
     }
 
     /// Records one sample: `/tf` (vehicle, and reference when tracking), `/auv/pose`,
@@ -478,11 +575,10 @@ impl<W: Write + Seek> Recorder<W> {
         let (level, message) = end_event(outcome, t, self.samples);
         self.event(level, &message)?;
         let result = self.result_metadata(outcome, t, &message);
-        self.sink
-            .writer
-            .write_metadata(&result)
-            .map_err(|e| self.sink.error(e))?;
-        self.sink.writer.finish().map_err(|e| self.sink.error(e))?;
+        let written = self.sink.writer()?.write_metadata(&result);
+        written.map_err(|e| self.sink.error(e))?;
+        let finished = self.sink.writer()?.finish().map(|_| ());
+        finished.map_err(|e| self.sink.error(e))?;
         let summary = RecordSummary {
             samples: self.samples,
             messages: self.sink.messages,
@@ -490,10 +586,14 @@ impl<W: Write + Seek> Recorder<W> {
             end_message: message,
         };
         let file = self.sink.file.clone();
-        let mut inner = self.sink.writer.into_inner();
+        let Backend::Direct(writer) = std::mem::replace(&mut self.sink.backend, Backend::Lost)
+        else {
+            unreachable!("finish took the writer back from its thread")
+        };
+        let mut inner = writer.into_inner();
         inner.flush().map_err(|source| match file {
             Some(path) => RecordError::Io { path, source },
-            None => RecordError::Mcap(mcap::McapError::Io(source)),
+            None => RecordError::Write { source },
         })?;
         Ok((summary, inner))
     }
@@ -593,13 +693,14 @@ fn end_event(outcome: &Outcome<'_>, t: f64, samples: usize) -> (Level, String) {
 
 fn add_channels<W: Write + Seek>(sink: &mut Sink<W>) -> Result<Channels, RecordError> {
     let mut add = |schema: SchemaDef, topic: &str| -> Result<u16, RecordError> {
-        let id = sink
-            .writer
-            .add_schema(schema.name, schema.encoding, schema.data.as_bytes())
-            .map_err(|e| sink.error(e))?;
-        sink.writer
-            .add_channel(id, topic, MESSAGE_ENCODING, &BTreeMap::new())
-            .map_err(|e| sink.error(e))
+        let added = sink
+            .writer()?
+            .add_schema(schema.name, schema.encoding, schema.data.as_bytes());
+        let id = added.map_err(|e| sink.error(e))?;
+        let added = sink
+            .writer()?
+            .add_channel(id, topic, MESSAGE_ENCODING, &BTreeMap::new());
+        added.map_err(|e| sink.error(e))
     };
     Ok(Channels {
         tf: add(schemas::FRAME_TRANSFORM, topics::TF)?,
