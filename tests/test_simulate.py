@@ -178,6 +178,23 @@ def test_result_pickles(book43: auv.Scenario) -> None:
     assert r2.stats == r.stats and r2.message == r.message
 
 
+def test_an_unpickled_result_records_the_same_file(book43: auv.Scenario, tmp_path) -> None:
+    r = auv.simulate(book43, rtol=1e-5, t_eval=np.linspace(0.0, 2.0, 41))
+    a, b = tmp_path / "a.mcap", tmp_path / "b.mcap"
+    assert r.to_mcap(a)["samples"] == 41
+    assert pickle.loads(pickle.dumps(r)).to_mcap(b)["samples"] == 41
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_a_result_with_a_python_reference_records_but_does_not_pickle_the_callable(
+    book43: auv.Scenario, tmp_path
+) -> None:
+    r = auv.simulate(book43, reference=sinusoid_flat, t_eval=[0.0, 0.5, 1.0])
+    assert r.to_mcap(tmp_path / "a.mcap")["samples"] == 3
+    with pytest.raises(ValueError, match="Python reference callable"):
+        pickle.loads(pickle.dumps(r)).to_mcap(tmp_path / "b.mcap")
+
+
 # ---------------------------------------------------------------------------------------------
 # Python objects instead of files
 
