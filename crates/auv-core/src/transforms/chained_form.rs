@@ -273,10 +273,26 @@ pub fn from_chained(x: &Vector6<f64>) -> Result<Vector6<f64>> {
 /// [`from_chained`] without the finiteness check.
 #[must_use]
 pub fn from_chained_unchecked(x: &Vector6<f64>) -> Vector6<f64> {
+    /// Below this size the squares and products of the algebraic form cannot overflow.
+    const MODERATE: f64 = 1e100;
     let psi = x[1].atan();
-    let th = (-x[3] * psi.cos()).atan();
-    let minus_beta = ((0.5 * psi).tan() * (0.5 * th).tan()).atan();
-    let phi = wrap_angle(2.0 * (x[5].atan() + minus_beta));
+    if !(x[1].abs() < MODERATE && x[3].abs() < MODERATE && x[5].abs() < MODERATE) {
+        // The angle form, for extreme (or non-finite) coordinates.
+        let th = (-x[3] * psi.cos()).atan();
+        let minus_beta = ((0.5 * psi).tan() * (0.5 * th).tan()).atan();
+        let phi = wrap_angle(2.0 * (x[5].atan() + minus_beta));
+        return Vector6::new(x[0], x[2], x[4], phi, th, psi);
+    }
+    // The same map without cos and tan: for ψ = atan x₂ ∈ (−π/2, π/2),
+    // r = √(1 + x₂²) = 1/cos ψ and tan(ψ/2) = x₂/(1 + r); then tan θ = m = −x₄/r and
+    // tan(θ/2) = m/(1 + √(1 + m²)); and φ/2 = atan x₆ + atan p with p = tan(ψ/2)·tan(θ/2),
+    // where atan a + atan b = atan2(a + b, 1 − ab) exactly (both sides lie in (−π, π) and
+    // have the sine and cosine of cos α cos β·(a + b, 1 − ab)).
+    let r = (1.0 + x[1] * x[1]).sqrt();
+    let m = -x[3] / r;
+    let th = m.atan();
+    let p = (x[1] / (1.0 + r)) * (m / (1.0 + (1.0 + m * m).sqrt()));
+    let phi = wrap_angle(2.0 * (x[5] + p).atan2(1.0 - x[5] * p));
     Vector6::new(x[0], x[2], x[4], phi, th, psi)
 }
 
@@ -307,4 +323,61 @@ impl DriftlessSystem<6, 4> for ChainedSystem {
 #[must_use]
 pub fn chained_dynamics(x: &SVector<f64, 6>, u: &SVector<f64, 4>) -> SVector<f64, 6> {
     Vector6::new(u[0], u[1], x[1] * u[0], u[2], x[3] * u[0], u[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The inverse in its angle form (the fallback of [`from_chained_unchecked`]).
+    fn angle_form(x: &Vector6<f64>) -> Vector6<f64> {
+        let psi = x[1].atan();
+        let th = (-x[3] * psi.cos()).atan();
+        let minus_beta = ((0.5 * psi).tan() * (0.5 * th).tan()).atan();
+        let phi = wrap_angle(2.0 * (x[5].atan() + minus_beta));
+        Vector6::new(x[0], x[2], x[4], phi, th, psi)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+        /// The algebraic inverse equals the angle form to the angle form's rounding, over many
+        /// orders of magnitude of the coordinates (and across φ = ±π, where both wrap). The
+        /// angle form loses accuracy as ψ or θ nears ±π/2 (it takes cos ψ of a rounded ψ, a
+        /// relative error of ε/cos ψ), so the bound grows with r = 1/cos ψ and s = 1/cos θ;
+        /// the algebraic form's own accuracy is checked by the round trip below.
+        #[test]
+        fn algebraic_inverse_is_the_angle_form(
+            e in prop::array::uniform3(-8.0f64..8.0),
+            s in prop::array::uniform3(-1.0f64..1.0),
+        ) {
+            let c = |k: usize| s[k] * 10f64.powf(e[k]);
+            let x = Vector6::new(1.0, c(0), 2.0, c(1), 3.0, c(2));
+            let (a, b) = (from_chained_unchecked(&x), angle_form(&x));
+            let r = x[1].hypot(1.0);
+            let s = (x[3] / r).hypot(1.0);
+            for i in 3..6 {
+                let d = wrap_angle(a[i] - b[i]).abs();
+                prop_assert!(d <= 1e-15 * r * s + 1e-15, "x = {x:?}: q[{i}] {} vs {}", a[i], b[i]);
+            }
+            // Round trip: T(T⁻¹(x)) = x to the conditioning of the tangents (an angle error δ
+            // moves tan by (1 + tan²)·δ), where q is in the domain (away from the rotation
+            // by π).
+            if let Ok(back) = to_chained(&a) {
+                for i in [1, 3, 5] {
+                    let tol = 1e-15 * (1.0 + x[i] * x[i]) * r * s;
+                    prop_assert!((back[i] - x[i]).abs() <= tol, "x = {x:?}: x[{i}] -> {}", back[i]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn extreme_coordinates_take_the_angle_form() {
+        for v in [1e100, -1e200, f64::MAX, 1e300] {
+            let x = Vector6::new(0.0, v, 0.0, -v, 0.0, v);
+            assert_eq!(from_chained_unchecked(&x), angle_form(&x));
+        }
+    }
 }
