@@ -121,9 +121,14 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
         t_scipy = clock(lambda loop=loop: scipy_run(loop))[0]
         t_auv = clock(lambda s=scenario: auv_run(s))[0]
         inner = max(1, round(t_scipy / max(t_auv, 1e-6) / 4))
+
+        def scipy_outputs(loop=loop):
+            return cl.outputs(loop, scipy_run(loop))
+
         times = alternate(
             {
                 "scipy": lambda loop=loop: scipy_run(loop),
+                "scipy+outputs": scipy_outputs,
                 "auv": lambda s=scenario: auv_run(s),
             },
             reps,
@@ -131,9 +136,14 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
         )
         ratio = median(times["scipy"]) / median(times["auv"])
         best = min(times["scipy"]) / min(times["auv"])
+        ratio_out = median(times["scipy+outputs"]) / median(times["auv"])
         nfev_a, nfev_s = r.stats["nfev"], sol.nfev
         diff = np.abs(final_state(r) - sol.y[:, -1])
         tol = RTOL * np.abs(sol.y[:, -1]) + ATOL
+        # The outputs of the scipy user's loop are the Result's (to the integration
+        # tolerance: the states differ by rounding only, see the verification).
+        out = scipy_outputs()
+        dout = max(float(np.max(np.abs(out[k] - getattr(r, k)))) for k in out)
         rows.append(
             [
                 f"{loop.short} {loop.name}",
@@ -143,6 +153,8 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
                 f"**{ratio:.0f}×** / {best:.0f}×",
                 f"{nfev_s} / {nfev_a} ({100 * (nfev_a - nfev_s) / nfev_s:+.1f} %)",
                 f"{diff.max():.1e} ({'≤' if np.all(diff <= tol) else '>'} rtol·|y|+atol)",
+                spread(times["scipy+outputs"]),
+                f"**{ratio_out:.0f}×** (outputs max |Δ| {dout:.0e})",
             ]
         )
     print(
@@ -155,6 +167,8 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
                 "ratio of medians / of minima",
                 "nfev scipy / auv",
                 "final state max |Δ|",
+                "scipy + the Result's outputs",
+                "ratio with outputs",
             ],
             rows,
         )

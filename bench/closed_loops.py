@@ -246,3 +246,36 @@ def controls_at(loop: Loop, t: float, s) -> tuple[tuple, tuple, tuple]:
     else:
         u = control_time_varying(t, x)
     return x, u, body_inputs(s, u)
+
+
+def outputs(loop: Loop, sol) -> dict[str, np.ndarray]:
+    """What ``auv.simulate`` returns beside the states, from a ``solve_ivp`` solution.
+
+    A user of the scipy loop who wants the book's figures computes these at every output
+    sample: the chained state and inputs, the body inputs, and (when tracking) the reference
+    ``x_d``, ``u_d``, ``q_d = T⁻¹(x_d)``, ``v_d = F(q_d)⁻¹u_d`` and the errors. Written the
+    straightforward way, one sample at a time with the same functions as the RHS.
+    """
+    n = sol.t.size
+    cols = {k: np.empty((n, m)) for k, m in (("x", 6), ("u", 4), ("v", 4))}
+    tracking = loop.short != "C"
+    if tracking:
+        for k, m in (("x_ref", 6), ("u_ref", 4), ("q_ref", 6), ("v_ref", 4)):
+            cols[k] = np.empty((n, m))
+    y = sol.y.T
+    for i in range(n):
+        t, s = float(sol.t[i]), y[i]
+        x, u, v = controls_at(loop, t, s)
+        cols["x"][i], cols["u"][i], cols["v"][i] = x, u, v
+        if tracking:
+            x_d, u_d = chained_reference(t)
+            q_d = from_chained(x_d)
+            cols["x_ref"][i], cols["u_ref"][i] = x_d, u_d
+            cols["q_ref"][i], cols["v_ref"][i] = q_d, body_inputs(q_d, u_d)
+    if tracking:
+        q_error = y[:, :6] - cols["q_ref"]
+        q_error[:, 3:] = np.remainder(q_error[:, 3:] + math.pi, 2.0 * math.pi) - math.pi
+        cols["q_error"] = q_error
+        cols["x_error"] = cols["x"] - cols["x_ref"]
+        cols["u_error"] = cols["u"] - cols["u_ref"]
+    return cols
