@@ -12,7 +12,9 @@ Prints markdown tables (copied into docs/benchmarks.md):
   inputs at every recorded sample of `auv.simulate`, and the trajectories);
 * ``scenarios``: the book's scenarios A, B, C through ``auv.simulate`` and through
   ``scipy.integrate.solve_ivp(method="RK45")`` on the same equations, tolerances and output
-  grid, run alternately; medians, the ratio, nfev of both, the final-state difference;
+  grid, run alternately; medians, the ratio, nfev of both, the final-state difference; and
+  the scipy loop followed by the per-sample outputs a Result holds (x, u, v, references,
+  errors) computed in Python;
 * ``integrate``: ``auv.integrate`` against ``solve_ivp`` on the same Python callables;
 * ``batch``: ``auv.simulate_many`` of perturbed runs on 1 and 2 threads, memory per run and
   RSS across repeated batches (no per-run heap growth);
