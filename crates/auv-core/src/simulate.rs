@@ -274,92 +274,27 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         t_span: (f64, f64),
         q0: &Vector6<f64>,
         options: &SimulationOptions,
-        mut on_sample: impl FnMut(&Sample<NC>),
+        on_sample: impl FnMut(&Sample<NC>),
     ) -> Result<RunSummary, Failed<RunSummary>> {
-        let mut summary = RunSummary {
-            t: t_span.0,
-            samples: 0,
-            stats: Stats::default(),
-            status: Status::Failed,
-            message: String::new(),
-        };
-        let fail = |mut summary: RunSummary, error: Error| {
-            summary.status = Status::Failed;
-            summary.message = error.to_string();
-            Err(Failed {
-                error,
-                partial: summary,
-            })
-        };
+        let summary = RunSummary::start(t_span.0);
         let margin = options.singularity_margin;
-        if !(margin.is_finite() && margin > 0.0 && margin < 0.5) {
-            let e = Error::InvalidParameter {
-                name: "singularity_margin",
-                value: margin,
-                reason: "must be in (0, 0.5)",
-            };
-            return fail(summary, e);
+        if let Err(e) = check_margin(margin) {
+            return failed(summary, e);
         }
         let s0 = match self.initial_state(t_span.0, q0) {
             Ok(s0) => s0,
-            Err(e) => return fail(summary, with_time(e, t_span.0)),
+            Err(e) => return failed(summary, with_time(e, t_span.0)),
         };
-
-        let terminal = self.terminal();
-        let kinds = terminal.kinds();
-        let mut events = terminal.events(t_span.0, &s0, margin);
-        let mut sample_error: Option<Error> = None;
-        let mut count = 0usize;
-        let result = solve_ivp_streaming(
+        drive(
+            &self.terminal(),
             |t, s| self.rhs(t, s),
-            t_span,
-            s0,
+            |t, s| self.sample(t, s),
+            (t_span, s0),
             &options.solve,
-            &mut events,
-            |t, s| {
-                if sample_error.is_some() {
-                    return;
-                }
-                match self.sample(t, s) {
-                    Ok(sample) => {
-                        count += 1;
-                        on_sample(&sample);
-                    }
-                    Err(e) => sample_error = Some(with_time(e, t)),
-                }
-            },
-        );
-        drop(events);
-        summary.samples = count;
-        match result {
-            Ok(end) => {
-                summary.t = end.t;
-                summary.stats = end.stats;
-                summary.status = end.status;
-                summary.message = end.message;
-                if let Some(e) = sample_error {
-                    return fail(summary, e);
-                }
-                if end.status == Status::TerminalEvent {
-                    let fired = end
-                        .t_events
-                        .iter()
-                        .position(|ts| !ts.is_empty())
-                        .unwrap_or(0);
-                    let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
-                    let (quantity, value) = terminal.indicator(kind, end.t, &end.y);
-                    let e = SingularityError::new(kind, quantity, value, end.y.as_slice())
-                        .at_time(end.t);
-                    return fail(summary, e.into());
-                }
-                Ok(summary)
-            }
-            Err(failed) => {
-                summary.t = failed.partial.t;
-                summary.stats = failed.partial.stats;
-                fail(summary, unwrap_rhs(failed.error))
-            }
-        }
+            margin,
+            summary,
+            on_sample,
+        )
     }
 
     /// Runs the closed loop and collects every sample.
@@ -517,6 +452,110 @@ fn kinematics(h: &HalfAngles, v: &Vector4<f64>) -> Vector6<f64> {
 /// `(1 + tr R)/4` of the attitude in `s[3..6]`.
 pub(crate) fn quaternion_w2<const N: usize>(s: &SVector<f64, N>) -> f64 {
     rotation_by_pi_indicator(&s.fixed_rows::<6>(0).into_owned())
+}
+
+impl RunSummary {
+    /// The summary of a run that has not started (at `t0`, no samples, failed until told).
+    pub(crate) fn start(t0: f64) -> Self {
+        Self {
+            t: t0,
+            samples: 0,
+            stats: Stats::default(),
+            status: Status::Failed,
+            message: String::new(),
+        }
+    }
+}
+
+/// The run ended with `error`: the summary so far, marked failed.
+#[allow(clippy::result_large_err)]
+pub(crate) fn failed(
+    mut summary: RunSummary,
+    error: Error,
+) -> std::result::Result<RunSummary, Failed<RunSummary>> {
+    summary.status = Status::Failed;
+    summary.message = error.to_string();
+    Err(Failed {
+        error,
+        partial: summary,
+    })
+}
+
+/// [`SimulationOptions::singularity_margin`] must be in (0, 0.5).
+pub(crate) fn check_margin(margin: f64) -> Result<()> {
+    if margin.is_finite() && margin > 0.0 && margin < 0.5 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name: "singularity_margin",
+            value: margin,
+            reason: "must be in (0, 0.5)",
+        })
+    }
+}
+
+/// What the kinematic and the 6-DOF closed loops share once their initial state `s0` is built:
+/// integrate `rhs` over `t_span` with the terminal singularity events, hand each sample to
+/// `on_sample` as it is computed, and turn the integrator's end into the run's summary or its
+/// typed failure (every sample up to it delivered).
+#[allow(clippy::result_large_err, clippy::too_many_arguments)]
+pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
+    terminal: &TerminalEvents<'_, C, NC>,
+    rhs: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>>,
+    mut sample: impl FnMut(f64, &SVector<f64, N>) -> Result<S>,
+    (t_span, s0): ((f64, f64), SVector<f64, N>),
+    solve: &SolveOptions,
+    margin: f64,
+    mut summary: RunSummary,
+    mut on_sample: impl FnMut(&S),
+) -> std::result::Result<RunSummary, Failed<RunSummary>> {
+    let kinds = terminal.kinds();
+    let mut events = terminal.events(t_span.0, &s0, margin);
+    let mut sample_error: Option<Error> = None;
+    let mut count = 0usize;
+    let result = solve_ivp_streaming(rhs, t_span, s0, solve, &mut events, |t, s| {
+        if sample_error.is_some() {
+            return;
+        }
+        match sample(t, s) {
+            Ok(sample) => {
+                count += 1;
+                on_sample(&sample);
+            }
+            Err(e) => sample_error = Some(with_time(e, t)),
+        }
+    });
+    drop(events);
+    summary.samples = count;
+    match result {
+        Ok(end) => {
+            summary.t = end.t;
+            summary.stats = end.stats;
+            summary.status = end.status;
+            summary.message = end.message;
+            if let Some(e) = sample_error {
+                return failed(summary, e);
+            }
+            if end.status == Status::TerminalEvent {
+                let fired = end
+                    .t_events
+                    .iter()
+                    .position(|ts| !ts.is_empty())
+                    .unwrap_or(0);
+                let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
+                let (quantity, value) = terminal.indicator(kind, end.t, &end.y);
+                let e =
+                    SingularityError::new(kind, quantity, value, end.y.as_slice()).at_time(end.t);
+                return failed(summary, e.into());
+            }
+            Ok(summary)
+        }
+        Err(integration) => {
+            summary.t = integration.partial.t;
+            summary.stats = integration.partial.stats;
+            failed(summary, unwrap_rhs(integration.error))
+        }
+    }
 }
 
 /// Which factor of `cos ψ cos θ` vanished.

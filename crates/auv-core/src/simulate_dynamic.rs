@@ -54,13 +54,12 @@ use nalgebra::{SVector, Vector4, Vector6};
 
 use crate::controllers::{Controller, VelocityLoop};
 use crate::disturbance::InputDisturbance;
-use crate::error::SingularityError;
 use crate::geometry::so2::wrap_angle;
-use crate::integrate::{Stats, Status, solve_ivp_streaming};
+use crate::integrate::{Stats, Status};
 use crate::models::MarineCraft;
 use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::simulate::{
-    RunSummary, SimulationOptions, TerminalEvents, classify_attitude, unwrap_rhs, with_time,
+    RunSummary, SimulationOptions, TerminalEvents, check_margin, drive, failed, with_time,
 };
 use crate::transforms::chained_form::{to_chained, to_chained_unchecked};
 use crate::transforms::chained_input::body_inputs_unchecked;
@@ -423,31 +422,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         q0: &Vector6<f64>,
         nu0: Option<&Vector6<f64>>,
         options: &DynamicSimulationOptions,
-        mut on_sample: impl FnMut(&DynamicSample<NC>),
+        on_sample: impl FnMut(&DynamicSample<NC>),
     ) -> Result<RunSummary, Failed<RunSummary>> {
-        let mut summary = RunSummary {
-            t: t_span.0,
-            samples: 0,
-            stats: Stats::default(),
-            status: Status::Failed,
-            message: String::new(),
-        };
-        let fail = |mut summary: RunSummary, error: Error| {
-            summary.status = Status::Failed;
-            summary.message = error.to_string();
-            Err(Failed {
-                error,
-                partial: summary,
-            })
-        };
+        let summary = RunSummary::start(t_span.0);
         let margin = options.simulation.singularity_margin;
-        if !(margin.is_finite() && margin > 0.0 && margin < 0.5) {
-            let e = Error::InvalidParameter {
-                name: "singularity_margin",
-                value: margin,
-                reason: "must be in (0, 0.5)",
-            };
-            return fail(summary, e);
+        if let Err(e) = check_margin(margin) {
+            return failed(summary, e);
         }
         let feedforward = options.feedforward;
         if let CommandFeedforward::AlongMotion { step } = feedforward
@@ -458,68 +438,22 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
                 value: step,
                 reason: "the difference step of the command derivative must be finite and positive",
             };
-            return fail(summary, e);
+            return failed(summary, e);
         }
         let s0 = match self.initial_state(t_span.0, q0, nu0) {
             Ok(s0) => s0,
-            Err(e) => return fail(summary, with_time(e, t_span.0)),
+            Err(e) => return failed(summary, with_time(e, t_span.0)),
         };
-
-        let terminal = self.terminal();
-        let kinds = terminal.kinds();
-        let mut events = terminal.events(t_span.0, &s0, margin);
-        let mut sample_error: Option<Error> = None;
-        let mut count = 0usize;
-        let result = solve_ivp_streaming(
+        drive(
+            &self.terminal(),
             |t, s| self.rhs(t, s, feedforward),
-            t_span,
-            s0,
+            |t, s| self.sample(t, s, feedforward),
+            (t_span, s0),
             &options.simulation.solve,
-            &mut events,
-            |t, s| {
-                if sample_error.is_some() {
-                    return;
-                }
-                match self.sample(t, s, feedforward) {
-                    Ok(sample) => {
-                        count += 1;
-                        on_sample(&sample);
-                    }
-                    Err(e) => sample_error = Some(with_time(e, t)),
-                }
-            },
-        );
-        drop(events);
-        summary.samples = count;
-        match result {
-            Ok(end) => {
-                summary.t = end.t;
-                summary.stats = end.stats;
-                summary.status = end.status;
-                summary.message = end.message;
-                if let Some(e) = sample_error {
-                    return fail(summary, e);
-                }
-                if end.status == Status::TerminalEvent {
-                    let fired = end
-                        .t_events
-                        .iter()
-                        .position(|ts| !ts.is_empty())
-                        .unwrap_or(0);
-                    let kind = kinds[fired].unwrap_or_else(|| classify_attitude(&end.y));
-                    let (quantity, value) = terminal.indicator(kind, end.t, &end.y);
-                    let e = SingularityError::new(kind, quantity, value, end.y.as_slice())
-                        .at_time(end.t);
-                    return fail(summary, e.into());
-                }
-                Ok(summary)
-            }
-            Err(failed) => {
-                summary.t = failed.partial.t;
-                summary.stats = failed.partial.stats;
-                fail(summary, unwrap_rhs(failed.error))
-            }
-        }
+            margin,
+            summary,
+            on_sample,
+        )
     }
 
     /// Runs the closed loop and collects every sample.

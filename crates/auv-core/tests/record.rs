@@ -188,20 +188,6 @@ fn compression_settings_change_the_chunks_not_the_messages() {
         chunk_size: 64 << 10,
         ..RecordSettings::default()
     });
-    let raw = |bytes: &[u8]| -> Vec<(String, u32, u64, Vec<u8>)> {
-        MessageStream::new(bytes)
-            .unwrap()
-            .map(|m| {
-                let m = m.unwrap();
-                (
-                    m.channel.topic.clone(),
-                    m.sequence,
-                    m.log_time,
-                    m.data.into_owned(),
-                )
-            })
-            .collect()
-    };
     assert_eq!(raw(&default), raw(&other));
     let chunks = |bytes: &[u8]| {
         let summary = mcap::Summary::read(bytes).unwrap().unwrap();
