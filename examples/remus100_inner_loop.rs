@@ -142,6 +142,7 @@ fn main() -> Result<(), BoxError> {
                     .atol(spec.solver.atol)
                     .t_eval(grid),
                 singularity_margin: spec.solver.singularity_margin,
+                ..SimulationOptions::default()
             },
             feedforward: CommandFeedforward::default(),
         };

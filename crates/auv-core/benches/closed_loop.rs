@@ -227,9 +227,10 @@ fn bench(c: &mut Criterion) {
     let floors = [a.plain(), b.plain(), cc.plain()];
     println!(
         "\n| scenario | nfev | samples | run | run, end points only | nfev × RHS (floor) | \
-         overhead over the floor | one RHS | one sample |"
+         overhead over the floor | one RHS | one sample | run, parallel_samples | end points only, \
+         parallel_samples |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (i, scenario) in scenarios.iter().enumerate() {
         let run = scenario.run().expect("the scenario runs");
         let (rhs, sample) = floors[i];
@@ -247,9 +248,28 @@ fn bench(c: &mut Criterion) {
                 black_box(s);
             }));
         });
+        let parallel = RunOverrides {
+            parallel_samples: true,
+            ..RunOverrides::default()
+        };
+        let beside = best_time(61, || {
+            let _ = black_box(scenario.run_streaming_with(&parallel, |s| {
+                black_box(s);
+            }));
+        });
+        let parallel_ends = RunOverrides {
+            t_eval: Some(&ends[i]),
+            parallel_samples: true,
+            ..RunOverrides::default()
+        };
+        let beside_bare = best_time(61, || {
+            let _ = black_box(scenario.run_streaming_with(&parallel_ends, |s| {
+                black_box(s);
+            }));
+        });
         let floor = run.stats.nfev as f64 * rhs;
         println!(
-            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} µs | {:+.0} % | {:.0} ns | {:.0} ns |",
+            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} µs | {:+.0} % | {:.0} ns | {:.0} ns | {:.0} µs | {:.0} µs |",
             NAMES[i],
             run.stats.nfev,
             run.samples.len(),
@@ -259,6 +279,8 @@ fn bench(c: &mut Criterion) {
             100.0 * (bare - floor) / floor,
             rhs * 1e9,
             sample * 1e9,
+            beside * 1e6,
+            beside_bare * 1e6,
         );
     }
 }

@@ -29,6 +29,7 @@ use crate::transforms::chained_input::body_inputs_with;
 use crate::transforms::to_chained;
 use crate::trig::cos;
 use crate::{Error, Failed, Result};
+use std::sync::mpsc::TryRecvError;
 
 /// Options of a closed-loop run.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,6 +40,14 @@ pub struct SimulationOptions {
     /// fire when `cos ψ cos θ`, `(1 + tr R)/4`, `|u_d1|` or a controller's singularity
     /// indicator (e.g. `|ζ₁|`) fall to it.
     pub singularity_margin: f64,
+    /// Integrate on a second thread (a worker of rayon's pool) while the calling thread
+    /// computes the recorded samples (default `false`). The samples, the summary and the
+    /// errors are the same, bit for bit; on an idle machine with two cores the run takes
+    /// about the longer of the two halves instead of their sum (docs/benchmarks.md). Leave it
+    /// off where the cores are already busy (batches of runs: [`crate::monte_carlo`] and
+    /// `simulate_many` run one sequential run per core), and on a rayon worker thread whose
+    /// pool has no other thread to run the integration.
+    pub parallel_samples: bool,
 }
 
 impl Default for SimulationOptions {
@@ -46,6 +55,7 @@ impl Default for SimulationOptions {
         Self {
             solve: SolveOptions::default(),
             singularity_margin: 1e-6,
+            parallel_samples: false,
         }
     }
 }
@@ -290,8 +300,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             |t, s| self.rhs(t, s),
             |t, s| self.sample(t, s),
             (t_span, s0),
-            &options.solve,
-            margin,
+            options,
             summary,
             on_sample,
         )
@@ -501,31 +510,47 @@ pub(crate) fn check_margin(margin: f64) -> Result<()> {
 #[allow(clippy::result_large_err, clippy::too_many_arguments)]
 pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     terminal: &TerminalEvents<'_, C, NC>,
-    rhs: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>>,
-    mut sample: impl FnMut(f64, &SVector<f64, N>) -> Result<S>,
+    rhs: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>> + Send,
+    sample: impl Fn(f64, &SVector<f64, N>) -> Result<S>,
     (t_span, s0): ((f64, f64), SVector<f64, N>),
-    solve: &SolveOptions,
-    margin: f64,
+    options: &SimulationOptions,
     mut summary: RunSummary,
     mut on_sample: impl FnMut(&S),
 ) -> std::result::Result<RunSummary, Failed<RunSummary>> {
+    let margin = options.singularity_margin;
     let kinds = terminal.kinds();
-    let mut events = terminal.events(t_span.0, &s0, margin);
     let mut sample_error: Option<Error> = None;
     let mut count = 0usize;
-    let result = solve_ivp_streaming(rhs, t_span, s0, solve, &mut events, |t, s| {
+    // Delivers the samples in order; after the first that fails, none (the run then ends
+    // with that error).
+    let mut deliver = |t: f64, sample: Result<S>| {
         if sample_error.is_some() {
             return;
         }
-        match sample(t, s) {
+        match sample {
             Ok(sample) => {
                 count += 1;
                 on_sample(&sample);
             }
             Err(e) => sample_error = Some(with_time(e, t)),
         }
-    });
-    drop(events);
+    };
+    let integrate = |on_point: &mut dyn FnMut(f64, &SVector<f64, N>)| {
+        let mut events = terminal.events(t_span.0, &s0, margin);
+        solve_ivp_streaming(rhs, t_span, s0, &options.solve, &mut events, on_point)
+    };
+    let result = if options.parallel_samples {
+        integrate_beside(integrate, &sample, &mut deliver)
+    } else {
+        let mut failed_sample = false;
+        integrate(&mut |t, s| {
+            if !failed_sample {
+                let x = sample(t, s);
+                failed_sample = x.is_err();
+                deliver(t, x);
+            }
+        })
+    };
     summary.samples = count;
     match result {
         Ok(end) => {
@@ -556,6 +581,92 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
             failed(summary, unwrap_rhs(integration.error))
         }
     }
+}
+
+/// States handed from the integrating thread to the sampling one per message.
+const STATES_PER_BATCH: usize = 32;
+/// Polls of an empty channel before the sampling thread sleeps (a few ms).
+const SPINS_BEFORE_SLEEP: u32 = 200_000;
+
+/// What the integrating thread sends to the sampling one.
+enum Handoff<const N: usize, R> {
+    /// Output points, in order.
+    Points(Vec<(f64, SVector<f64, N>)>),
+    /// The integration's end.
+    Done(R),
+}
+
+/// Runs `integrate` on a rayon worker and hands its output points, in batches through a
+/// bounded channel, to this thread, which evaluates `sample` at them and calls `deliver` in
+/// order ([`SimulationOptions::parallel_samples`]).
+///
+/// The sampling thread waits by spinning (up to [`SPINS_BEFORE_SLEEP`] polls, then it sleeps):
+/// the next batch is usually microseconds away, and a sleep and wake-up through the kernel
+/// costs tens of microseconds on a virtual machine. The end comes through the channel too, so
+/// the scope closes without another wake-up. (Letting the integrating thread evaluate some of
+/// the samples itself when the sampling thread lags was measured: no faster on book-4.3, and
+/// slower when it took every other batch.)
+fn integrate_beside<const N: usize, S, R: Send>(
+    integrate: impl FnOnce(&mut dyn FnMut(f64, &SVector<f64, N>)) -> R + Send,
+    sample: &impl Fn(f64, &SVector<f64, N>) -> Result<S>,
+    deliver: &mut dyn FnMut(f64, Result<S>),
+) -> R {
+    let (to_sampler, handoffs) = std::sync::mpsc::sync_channel::<Handoff<N, R>>(8);
+    let mut done = None;
+    rayon::in_place_scope(|scope| {
+        scope.spawn(move |_| {
+            let mut batch = Vec::with_capacity(STATES_PER_BATCH);
+            // The sampler receives until `Done`.
+            let r = integrate(&mut |t, s| {
+                batch.push((t, *s));
+                if batch.len() == STATES_PER_BATCH {
+                    let full = std::mem::replace(&mut batch, Vec::with_capacity(STATES_PER_BATCH));
+                    let _ = to_sampler.send(Handoff::Points(full));
+                }
+            });
+            if !batch.is_empty() {
+                let _ = to_sampler.send(Handoff::Points(batch));
+            }
+            let _ = to_sampler.send(Handoff::Done(r));
+        });
+        let mut failed_sample = false;
+        loop {
+            let mut next = handoffs.try_recv();
+            let mut spins = 0u32;
+            while matches!(next, Err(TryRecvError::Empty)) && spins < SPINS_BEFORE_SLEEP {
+                std::hint::spin_loop();
+                spins += 1;
+                next = handoffs.try_recv();
+            }
+            let handoff = match next {
+                Ok(h) => h,
+                Err(TryRecvError::Empty) => match handoffs.recv() {
+                    Ok(h) => h,
+                    Err(_) => break,
+                },
+                // The integration ended without `Done`: it panicked, and the scope re-raises
+                // that panic here when it closes.
+                Err(TryRecvError::Disconnected) => break,
+            };
+            match handoff {
+                Handoff::Points(batch) => {
+                    for (t, s) in &batch {
+                        if failed_sample {
+                            break;
+                        }
+                        let x = sample(*t, s);
+                        failed_sample = x.is_err();
+                        deliver(*t, x);
+                    }
+                }
+                Handoff::Done(r) => {
+                    done = Some(r);
+                    break;
+                }
+            }
+        }
+    });
+    done.expect("the integration sends Done, or its panic is re-raised by the scope")
 }
 
 /// Which factor of `cos ψ cos θ` vanished.

@@ -449,8 +449,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
             |t, s| self.rhs(t, s, feedforward),
             |t, s| self.sample(t, s, feedforward),
             (t_span, s0),
-            &options.simulation.solve,
-            margin,
+            &options.simulation,
             summary,
             on_sample,
         )

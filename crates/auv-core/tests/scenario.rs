@@ -289,3 +289,42 @@ fn a_disturbed_run_stays_bounded_but_does_not_converge() {
     );
     assert!(tail(&clean) < 1e-3);
 }
+
+/// Every built-in scenario, and one that meets a singularity, run with the integration on a
+/// second thread (`parallel_samples`) give the same samples and the same end, bit for bit.
+#[test]
+fn parallel_samples_change_nothing_but_the_threads() {
+    use auv_core::scenario::RunOverrides;
+    let run = |s: &Scenario, parallel: bool| {
+        let mut samples = Vec::new();
+        let o = RunOverrides {
+            parallel_samples: parallel,
+            ..RunOverrides::default()
+        };
+        let end = s.run_streaming_with(&o, |x| samples.push(*x));
+        let end = match end {
+            Ok(summary) => (format!("{summary:?}"), None),
+            Err(f) => (format!("{:?}", f.partial), Some(f.error.to_string())),
+        };
+        (samples, end)
+    };
+    let mut scenarios: Vec<Scenario> = BUILTIN
+        .iter()
+        .map(|(name, _)| Scenario::builtin(name).unwrap())
+        .collect();
+    let failing = GOOD.replace(
+        "chained = [1.0, 3.141592653589793, 2.0, 0.0, 3.0, 0.0]",
+        "chained = [0.0, 60.0, 0.0, 0.0, 1.0, 0.0]",
+    );
+    scenarios.push(Scenario::from_toml_str(&failing).unwrap());
+    for s in &scenarios {
+        let (a, end_a) = run(s, false);
+        let (b, end_b) = run(s, true);
+        assert_eq!(end_a, end_b, "{}", s.name());
+        assert_eq!(a.len(), b.len(), "{}", s.name());
+        for (x, y) in a.iter().zip(&b) {
+            // Bitwise equality (NaN fields included): compare the debug text of each sample.
+            assert_eq!(format!("{x:?}"), format!("{y:?}"), "{}", s.name());
+        }
+    }
+}

@@ -59,6 +59,7 @@ fn direct<C: Controller<NC>, const N: usize, const NC: usize>(
                 .atol(spec.solver.atol)
                 .t_eval(grid),
             singularity_margin: spec.solver.singularity_margin,
+            ..SimulationOptions::default()
         },
         ..DynamicSimulationOptions::default()
     };

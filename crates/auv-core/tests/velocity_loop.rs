@@ -415,6 +415,7 @@ fn run_dynamic<C: Controller<NC>, const N: usize, const NC: usize>(
                 .atol(spec.solver.atol)
                 .t_eval(kinematic.samples.iter().map(|s| s.t).collect()),
             singularity_margin: spec.solver.singularity_margin,
+            ..SimulationOptions::default()
         },
         feedforward: CommandFeedforward::default(),
     };

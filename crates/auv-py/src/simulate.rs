@@ -13,7 +13,7 @@ use auv_core::integrate::Status;
 use auv_core::reference::{FlatOutputs, FlatTrajectory, ReferencePoint};
 use auv_core::scenario::schema::ModelSpec;
 use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioSample};
-use auv_core::simulate::{RunSummary, Sample};
+use auv_core::simulate::RunSummary;
 use nalgebra::{Vector4, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -426,9 +426,8 @@ fn zero_reference(t: f64) -> ReferencePoint {
 // `build_result` stores every row in a `[f64; 6]`.
 const _: () = assert!(MAX_COMPENSATOR <= 6);
 
-/// The columns of a `Result`, filled one sample at a time (one pass over the samples, each
-/// column written once into its own buffer): 13 arrays of n rows, and the 6-DOF ones when
-/// the model has them.
+/// The columns of a `Result`, filled one sample at a time, each column written once into its
+/// own buffer: 13 arrays of n rows, and the 6-DOF ones when the model has them.
 struct Columns {
     compensator_dim: usize,
     dynamic: bool,
@@ -488,7 +487,7 @@ impl Columns {
         let s = if sample.reference.is_some() {
             &sample.base
         } else {
-            filled = Sample {
+            filled = auv_core::simulate::Sample {
                 reference: Some(zero_reference(sample.t)),
                 ..sample.base
             };
@@ -590,31 +589,52 @@ impl Overrides {
             atol: self.atol,
             t_eval: self.t_eval.as_deref(),
             reference,
+            parallel_samples: false,
         }
     }
 }
 
+/// Whether a single run should integrate on a second core while this thread computes the
+/// samples (the same results bit for bit): when the machine has one.
+fn second_core() -> bool {
+    std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
+}
+
 /// What one run produced, before it meets Python.
 struct Outcome {
-    samples: Vec<ScenarioSample>,
+    columns: Columns,
     summary: RunSummary,
     error: Option<Error>,
 }
 
 fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
-    // The samples are gathered first and turned into columns after the run: filling the 16
-    // columns inside the integrator's callback was measured slower (≈ 170 ns per sample on
-    // book-4.3), the copy of a sample costs less than the interleaved stores.
-    let mut samples = Vec::with_capacity(expected_samples(scenario, overrides));
-    let (summary, error) = match scenario
-        .inner
-        .run_streaming_with(overrides, |s| samples.push(*s))
-    {
+    let dynamic = matches!(scenario.inner.spec().model, ModelSpec::Remus100 { .. });
+    let n = expected_samples(scenario, overrides);
+    let mut columns = Columns::new(n, scenario.inner.compensator_dim(), dynamic);
+    let end = if overrides.parallel_samples {
+        // The integration runs on the other core: filling the columns as the samples come
+        // overlaps with it (book-4.3: 545–554 µs against 600 µs gathering the samples first).
+        scenario
+            .inner
+            .run_streaming_with(overrides, |s| columns.push(s))
+    } else {
+        // On one thread, gathering the samples and filling the columns after the run is the
+        // faster order (book-4.3: 843 µs against 1022 µs filling them inside the callback).
+        let mut samples = Vec::with_capacity(n);
+        let end = scenario
+            .inner
+            .run_streaming_with(overrides, |s| samples.push(*s));
+        for s in &samples {
+            columns.push(s);
+        }
+        end
+    };
+    let (summary, error) = match end {
         Ok(s) => (s, None),
         Err(f) => (f.partial, Some(f.error)),
     };
     Outcome {
-        samples,
+        columns,
         summary,
         error,
     }
@@ -650,17 +670,9 @@ fn finish(
     recording: Recording,
     ignore_errors: bool,
 ) -> PyResult<Py<PyAny>> {
-    let dynamic = matches!(scenario.inner.spec().model, ModelSpec::Remus100 { .. });
-    let mut columns = Columns::new(
-        outcome.samples.len(),
-        scenario.inner.compensator_dim(),
-        dynamic,
-    );
-    for s in &outcome.samples {
-        columns.push(s);
-    }
-    drop(outcome.samples);
-    let mut result = columns.into_result(py, scenario.inner.name(), &outcome.summary)?;
+    let mut result = outcome
+        .columns
+        .into_result(py, scenario.inner.name(), &outcome.summary)?;
     result.recording = Some(recording);
     let result = Py::new(py, result)?.into_any();
     match outcome.error {
@@ -715,7 +727,13 @@ pub fn simulate(
     let o = overrides(rtol, atol, t_eval)?;
     let reference = reference.filter(|r| !r.is_none());
     let outcome = match reference {
-        None => py.detach(|| run_one(scenario, &o.as_core(None))),
+        None => py.detach(|| {
+            let core = RunOverrides {
+                parallel_samples: second_core(),
+                ..o.as_core(None)
+            };
+            run_one(scenario, &core)
+        }),
         Some(r) => {
             if !r.is_callable() {
                 return Err(PyTypeError::new_err(
@@ -790,7 +808,7 @@ pub fn simulate_many<'py>(
             .into_iter()
             .map(|m| {
                 m.into_inner().ok().flatten().unwrap_or_else(|| Outcome {
-                    samples: Vec::new(),
+                    columns: Columns::new(0, 0, false),
                     summary: RunSummary {
                         t: f64::NAN,
                         samples: 0,

@@ -35,7 +35,10 @@ use crate::reference::ReferencePoint;
 ///
 /// The closed loop integrates the vehicle configuration q (6 states) together with the
 /// compensator state ζ (`NC` states); the controller sees the chained coordinates `x = T(q)`.
-pub trait Controller<const NC: usize> {
+///
+/// A controller is a function of its inputs (`Sync`): a run may evaluate it on two threads
+/// ([`SimulationOptions::parallel_samples`](crate::simulate::SimulationOptions)).
+pub trait Controller<const NC: usize>: Sync {
     /// A short name, e.g. `"approximate-linearization"`.
     fn name(&self) -> &'static str;
 

@@ -271,6 +271,7 @@ impl Scenario {
             options: SimulationOptions {
                 solve,
                 singularity_margin: margin,
+                parallel_samples: false,
             },
             disturbance,
             input_uncertainty,

@@ -115,6 +115,10 @@ pub struct RunOverrides<'a> {
     /// A reference trajectory that replaces the scenario's `[reference]` (for a tracking
     /// controller; ignored by a point stabilizer), e.g. one implemented outside this crate.
     pub reference: Option<&'a dyn FlatTrajectory>,
+    /// Integrate on a second thread while this one computes the samples
+    /// ([`SimulationOptions::parallel_samples`](crate::simulate::SimulationOptions); the
+    /// results are the same bit for bit).
+    pub parallel_samples: bool,
 }
 
 impl std::fmt::Debug for RunOverrides<'_> {
@@ -124,6 +128,7 @@ impl std::fmt::Debug for RunOverrides<'_> {
             .field("atol", &self.atol)
             .field("t_eval", &self.t_eval)
             .field("reference", &self.reference.map(|_| "dyn FlatTrajectory"))
+            .field("parallel_samples", &self.parallel_samples)
             .finish()
     }
 }
@@ -202,6 +207,11 @@ impl Scenario {
         overrides: &RunOverrides<'_>,
         mut on_sample: impl FnMut(&ScenarioSample),
     ) -> Result<RunSummary, Failed<RunSummary>> {
+        if overrides.parallel_samples {
+            // Wake a worker of the pool now, so that it is running (not waking up, which takes
+            // tens of µs on a virtual machine) when the integration is handed to it below.
+            rayon::spawn(|| {});
+        }
         let mut built = match self.build() {
             Ok(b) => b,
             Err(e) => {
@@ -228,6 +238,7 @@ impl Scenario {
         if let Some(t_eval) = overrides.t_eval {
             solve.t_eval = Some(t_eval.into());
         }
+        built.options.parallel_samples |= overrides.parallel_samples;
         let reference = match (overrides.reference, built.reference.as_deref()) {
             (Some(r), Some(_)) => Some(r),
             (_, own) => own,
@@ -417,6 +428,7 @@ mod tests {
             atol: Some(1e-12),
             t_eval: Some(&grid),
             reference: None,
+            parallel_samples: false,
         };
         let (samples, summary) = collect(&s, &o);
         assert_eq!(samples.iter().map(|x| x.t).collect::<Vec<_>>(), grid);
