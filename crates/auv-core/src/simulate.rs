@@ -521,13 +521,13 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     let kinds = terminal.kinds();
     let mut sample_error: Option<Error> = None;
     let mut count = 0usize;
-    // Delivers the samples in order; after the first that fails, none (the run then ends
-    // with that error).
-    let mut deliver = |t: f64, sample: Result<S>| {
+    // Evaluates and delivers the samples in order; after the first that fails, none (the run
+    // then ends with that error).
+    let mut deliver = |t: f64, s: &SVector<f64, N>| {
         if sample_error.is_some() {
             return;
         }
-        match sample {
+        match sample(t, s) {
             Ok(sample) => {
                 count += 1;
                 on_sample(&sample);
@@ -540,16 +540,9 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
         solve_ivp_streaming(rhs, t_span, s0, &options.solve, &mut events, on_point)
     };
     let result = if options.parallel_samples {
-        integrate_beside(integrate, &sample, &mut deliver)
+        integrate_beside(integrate, &mut deliver)
     } else {
-        let mut failed_sample = false;
-        integrate(&mut |t, s| {
-            if !failed_sample {
-                let x = sample(t, s);
-                failed_sample = x.is_err();
-                deliver(t, x);
-            }
-        })
+        integrate(&mut deliver)
     };
     summary.samples = count;
     match result {
@@ -597,8 +590,8 @@ enum Handoff<const N: usize, R> {
 }
 
 /// Runs `integrate` on a rayon worker and hands its output points, in batches through a
-/// bounded channel, to this thread, which evaluates `sample` at them and calls `deliver` in
-/// order ([`SimulationOptions::parallel_samples`]).
+/// bounded channel, to `deliver` on this thread, in order
+/// ([`SimulationOptions::parallel_samples`]).
 ///
 /// The sampling thread waits by spinning (up to [`SPINS_BEFORE_SLEEP`] polls, then it sleeps):
 /// the next batch is usually microseconds away, and a sleep and wake-up through the kernel
@@ -606,10 +599,9 @@ enum Handoff<const N: usize, R> {
 /// the scope closes without another wake-up. (Letting the integrating thread evaluate some of
 /// the samples itself when the sampling thread lags was measured: no faster on book-4.3, and
 /// slower when it took every other batch.)
-fn integrate_beside<const N: usize, S, R: Send>(
+fn integrate_beside<const N: usize, R: Send>(
     integrate: impl FnOnce(&mut dyn FnMut(f64, &SVector<f64, N>)) -> R + Send,
-    sample: &impl Fn(f64, &SVector<f64, N>) -> Result<S>,
-    deliver: &mut dyn FnMut(f64, Result<S>),
+    deliver: &mut dyn FnMut(f64, &SVector<f64, N>),
 ) -> R {
     let (to_sampler, handoffs) = std::sync::mpsc::sync_channel::<Handoff<N, R>>(8);
     let mut done = None;
@@ -629,7 +621,6 @@ fn integrate_beside<const N: usize, S, R: Send>(
             }
             let _ = to_sampler.send(Handoff::Done(r));
         });
-        let mut failed_sample = false;
         loop {
             let mut next = handoffs.try_recv();
             let mut spins = 0u32;
@@ -651,12 +642,7 @@ fn integrate_beside<const N: usize, S, R: Send>(
             match handoff {
                 Handoff::Points(batch) => {
                     for (t, s) in &batch {
-                        if failed_sample {
-                            break;
-                        }
-                        let x = sample(*t, s);
-                        failed_sample = x.is_err();
-                        deliver(*t, x);
+                        deliver(*t, s);
                     }
                 }
                 Handoff::Done(r) => {

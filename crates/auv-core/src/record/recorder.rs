@@ -70,21 +70,16 @@ impl<W: Write + Seek> Sink<W> {
     /// The MCAP writer, taken back from its thread (every message handed over is written
     /// first).
     fn writer(&mut self) -> Result<&mut Writer<W>, RecordError> {
-        if matches!(self.backend, Backend::Thread(_)) {
-            let Backend::Thread(thread) = std::mem::replace(&mut self.backend, Backend::Lost)
-            else {
-                unreachable!("matched just above")
-            };
-            match thread.join() {
+        match std::mem::replace(&mut self.backend, Backend::Lost) {
+            Backend::Thread(thread) => match thread.join() {
                 Ok(writer) => self.backend = Backend::Direct(writer),
                 Err(stopped) => return Err(self.stopped(stopped)),
-            }
+            },
+            other => self.backend = other,
         }
         match &mut self.backend {
             Backend::Direct(writer) => Ok(writer),
-            _ => Err(RecordError::Mcap(mcap::McapError::Io(
-                std::io::Error::other("the MCAP writer was lost when its thread failed"),
-            ))),
+            _ => Err(lost()),
         }
     }
 
@@ -101,42 +96,44 @@ impl<W: Write + Seek> Sink<W> {
             log_time: ns,
             publish_time: ns,
         };
-        if let Backend::Thread(thread) = &mut self.backend {
-            if let Err(stopped) = thread.write(&header, msg) {
-                return Err(self.stopped(stopped));
-            }
-        } else {
-            self.buf.clear();
-            msg.write_json(&mut self.buf);
-            let written = match &mut self.backend {
-                Backend::Direct(writer) => writer.write_to_known_channel(&header, &self.buf),
-                _ => {
-                    return Err(self.writer().err().unwrap_or(RecordError::Mcap(
-                        mcap::McapError::Io(std::io::Error::other("the MCAP writer was lost")),
-                    )));
+        match &mut self.backend {
+            Backend::Thread(thread) => {
+                if let Err(stopped) = thread.write(&header, msg) {
+                    return Err(self.stopped(stopped));
                 }
-            };
-            written.map_err(|e| self.error(e))?;
+            }
+            Backend::Direct(writer) => {
+                self.buf.clear();
+                msg.write_json(&mut self.buf);
+                if let Err(e) = writer.write_to_known_channel(&header, &self.buf) {
+                    return Err(self.error(e));
+                }
+            }
+            Backend::Lost => return Err(lost()),
         }
         self.messages += 1;
         Ok(())
     }
 }
 
+/// The error once the writer is gone (its thread failed without handing it back).
+fn lost() -> RecordError {
+    RecordError::Mcap(mcap::McapError::Io(std::io::Error::other(
+        "the MCAP writer was lost when its thread failed",
+    )))
+}
+
 impl<W: Write + Seek + Send + 'static> Sink<W> {
     /// Moves the writer to a thread of its own (see [`RecordSettings::writer_thread`]); if no
     /// thread can be started, the recording goes on without one.
     fn spawn_writer_thread(&mut self) {
-        if let Backend::Direct(_) = self.backend {
-            let Backend::Direct(writer) = std::mem::replace(&mut self.backend, Backend::Lost)
-            else {
-                unreachable!("matched just above")
-            };
-            self.backend = match WriterThread::spawn(writer) {
+        self.backend = match std::mem::replace(&mut self.backend, Backend::Lost) {
+            Backend::Direct(writer) => match WriterThread::spawn(writer) {
                 Ok(thread) => Backend::Thread(thread),
                 Err((writer, _)) => Backend::Direct(writer),
-            };
-        }
+            },
+            other => other,
+        };
     }
 }
 

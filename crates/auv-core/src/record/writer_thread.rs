@@ -135,6 +135,11 @@ impl<W: Write + Seek> WriterThread<W> {
     /// # Errors
     /// The error that stopped the thread, with the writer.
     pub(crate) fn join(mut self) -> Result<Box<Writer<W>>, Stopped<W>> {
+        self.drain()
+    }
+
+    /// Hands over the last batch, then stops the thread and takes the writer back.
+    fn drain(&mut self) -> Result<Box<Writer<W>>, Stopped<W>> {
         if !self.batch.is_empty() {
             self.hand_over()?;
         }
@@ -170,10 +175,7 @@ impl<W: Write + Seek> Drop for WriterThread<W> {
     /// back finalizes the file when dropped here.
     fn drop(&mut self) {
         if self.handle.is_some() {
-            if !self.batch.is_empty() {
-                let _ = self.hand_over();
-            }
-            drop(self.join_inner());
+            drop(self.drain());
         }
     }
 }

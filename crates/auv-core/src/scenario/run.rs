@@ -207,11 +207,6 @@ impl Scenario {
         overrides: &RunOverrides<'_>,
         mut on_sample: impl FnMut(&ScenarioSample),
     ) -> Result<RunSummary, Failed<RunSummary>> {
-        if overrides.parallel_samples {
-            // Wake a worker of the pool now, so that it is running (not waking up, which takes
-            // tens of µs on a virtual machine) when the integration is handed to it below.
-            rayon::spawn(|| {});
-        }
         let mut built = match self.build() {
             Ok(b) => b,
             Err(e) => {
