@@ -329,3 +329,128 @@ fn a_recorder_dropped_without_finish_leaves_a_valid_file_with_every_message() {
         .count();
     assert_eq!(states, 500);
 }
+
+/// The recorder's own MCAP writer, checked by the `mcap` crate's readers: every record parses,
+/// every CRC (each chunk, the data section, the summary, the attachment) is validated, the
+/// statistics count the messages, and each chunk index and message index points at what it
+/// says (several chunks, from a small chunk size).
+#[test]
+fn the_file_passes_every_check_of_the_mcap_readers() {
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    use std::collections::BTreeMap;
+
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let run = scenario.run().unwrap();
+    for threaded in [false, true] {
+        let settings = RecordSettings {
+            chunk_size: 64 << 10,
+            writer_thread: threaded,
+            ..RecordSettings::default()
+        };
+        let out = if threaded {
+            let mut recorder =
+                Recorder::new_threaded(Cursor::new(Vec::new()), &scenario, settings).unwrap();
+            for s in &run.samples {
+                recorder.sample(s).unwrap();
+            }
+            recorder
+                .finish_into_inner(&Outcome::of_run(&run, None))
+                .unwrap()
+                .1
+        } else {
+            record::write_run_to(Cursor::new(Vec::new()), &scenario, &run, None, settings)
+                .unwrap()
+                .1
+        };
+        let bytes = out.into_inner();
+
+        // Linear read with every validation on.
+        let options = LinearReaderOptions::default()
+            .with_validate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_validate_summary_section_crc(true)
+            .with_check_finishes_after_end_magic(true);
+        let mut reader = LinearReader::new_with_options(options);
+        let mut fed = false;
+        let mut counts: BTreeMap<u16, u64> = BTreeMap::new();
+        let mut opcodes: BTreeMap<u8, usize> = BTreeMap::new();
+        while let Some(event) = reader.next_event() {
+            match event.unwrap() {
+                LinearReadEvent::ReadRequest(_) => {
+                    let n = if fed { 0 } else { bytes.len() };
+                    if !fed {
+                        reader.insert(n).copy_from_slice(&bytes);
+                        fed = true;
+                    }
+                    reader.notify_read(n);
+                }
+                LinearReadEvent::Record { data, opcode } => {
+                    *opcodes.entry(opcode).or_default() += 1;
+                    if let mcap::records::Record::Message { header, .. } =
+                        mcap::parse_record(opcode, data).unwrap()
+                    {
+                        *counts.entry(header.channel_id).or_default() += 1;
+                    }
+                }
+            }
+        }
+        for opcode in [
+            0x01, 0x02, 0x03, 0x04, 0x09, 0x0A, 0x0B, 0x0C, 0x0D, 0x0E, 0x0F,
+        ] {
+            assert!(
+                opcodes.contains_key(&opcode),
+                "no record of opcode {opcode:#x}"
+            );
+        }
+
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let stats = summary.stats.as_ref().unwrap();
+        assert_eq!(stats.channel_message_counts, counts);
+        assert_eq!(stats.message_count, counts.values().sum::<u64>());
+        assert_eq!(stats.channel_count as usize, topics::ALL.len());
+        assert_eq!(stats.attachment_count, 1);
+        assert_eq!(stats.metadata_count, 2);
+        assert!(
+            summary.chunk_indexes.len() > 3,
+            "{} chunks",
+            summary.chunk_indexes.len()
+        );
+        assert_eq!(stats.chunk_count as usize, summary.chunk_indexes.len());
+        let mut in_chunks = 0;
+        let mut previous_end = 0;
+        for index in &summary.chunk_indexes {
+            assert_eq!(index.compression, "zstd");
+            assert!(index.message_start_time >= previous_end);
+            previous_end = index.message_end_time;
+            let messages: Vec<_> = summary
+                .stream_chunk(&bytes, index)
+                .unwrap()
+                .map(Result::unwrap)
+                .collect();
+            in_chunks += messages.len();
+            assert_eq!(messages.first().unwrap().log_time, index.message_start_time);
+            assert_eq!(messages.last().unwrap().log_time, index.message_end_time);
+            let indexes = summary.read_message_indexes(&bytes, index).unwrap();
+            let indexed: usize = indexes.values().map(Vec::len).sum();
+            assert_eq!(indexed, messages.len());
+            for (channel, entries) in &indexes {
+                for entry in entries.iter().step_by(97) {
+                    let m = summary.seek_message(&bytes, index, entry).unwrap();
+                    assert_eq!(m.channel.id, channel.id);
+                    assert_eq!(m.log_time, entry.log_time);
+                }
+            }
+        }
+        assert_eq!(in_chunks as u64, stats.message_count);
+        for a in &summary.attachment_indexes {
+            let attachment = mcap::read::attachment(&bytes, a).unwrap();
+            assert_eq!(attachment.data.as_ref(), scenario.to_toml().as_bytes());
+        }
+        for m in &summary.metadata_indexes {
+            let metadata = mcap::read::metadata(&bytes, m).unwrap();
+            assert_eq!(metadata.name, m.name);
+        }
+        let footer = mcap::read::footer(&bytes).unwrap();
+        assert!(footer.summary_crc != 0 && footer.summary_start > 0);
+    }
+}

@@ -30,15 +30,10 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     let settings = RunSettings::resolve(args)?;
     let printer = Printer::new(settings.quiet);
     let scenario = &settings.scenario;
-    // The simulation runs on this thread and encodes the messages as it goes; one zstd
-    // worker compresses beside it. A writer thread (the library's default, fastest when a
-    // finished run is recorded) would leave framing and compression on one core, which on
-    // real trajectories is slower than the simulation (docs/benchmarks.md, "MCAP recording").
-    let mut record = RecordSettings {
-        writer_thread: false,
-        compression_threads: 1,
-        ..RecordSettings::default()
-    };
+    // The simulation runs on this thread and encodes the messages straight into chunks; the
+    // writer thread compresses and writes them, and this thread compresses a chunk itself
+    // when the writer is still busy (the library's defaults, docs/benchmarks.md).
+    let mut record = RecordSettings::default();
     record.metadata.insert(
         "source".to_owned(),
         match &settings.source {

@@ -46,6 +46,7 @@
 
 mod error;
 mod json;
+mod mcap_writer;
 mod messages;
 mod path;
 mod recorder;
@@ -106,9 +107,9 @@ pub const ATTACHMENT_SCENARIO: &str = "scenario.toml";
 /// O(1) per sample however long the run.
 pub const PATH_POSES_PER_SAMPLE: f64 = 4.0;
 
-/// Default target size of a chunk before compression (16 MiB): see
+/// Default target size of a chunk before compression (1 MiB): see
 /// [`RecordSettings::chunk_size`].
-pub const CHUNK_SIZE: u64 = 16 << 20;
+pub const CHUNK_SIZE: u64 = 1 << 20;
 
 /// Settings of a recording.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,25 +124,24 @@ pub struct RecordSettings {
     /// default, 3). On a long run, level 3 makes the file about 5 % smaller for about 1.2× the
     /// CPU time (docs/benchmarks.md).
     pub compression_level: u32,
-    /// zstd worker threads (default `0`: zstd compresses on the writer's own thread, see
-    /// [`writer_thread`](Self::writer_thread)). With a worker, a chunk is compressed in
-    /// pieces of a few MiB while the writer goes on framing messages: without a writer thread
-    /// (`auv run`, where the simulation and the encoding share the calling thread) one worker
-    /// balances the two cores best; with a writer thread, `0` records fastest and uses the
-    /// least memory (the figures are in docs/benchmarks.md).
+    /// zstd worker threads for each chunk (default `0`: a chunk is compressed in one call on
+    /// the thread that compresses it, see [`writer_thread`](Self::writer_thread)). Workers
+    /// help only with chunks of several MiB; with the writer thread the two cores already
+    /// share the compression.
     pub compression_threads: u32,
     /// Whether the MCAP writer runs on a thread of its own (default `true`): the recording
-    /// thread (in `auv run`, the simulation) then only encodes messages as JSON, and the
-    /// writer thread frames them into chunks, computes the CRCs and compresses. It takes
-    /// effect for [`Recorder::create`] and [`Recorder::new_threaded`] (writers that can move
-    /// to another thread); [`Recorder::new`] always writes on the calling thread. Messages
-    /// cross in batches of 1 MiB, at most 6 MiB in flight, so memory stays flat.
+    /// thread (in `auv run`, the simulation) encodes the messages as JSON straight into a
+    /// chunk, and the writer thread compresses the full chunk (one zstd call), computes its
+    /// CRC and writes it. When a chunk is full while the writer thread is still busy with the
+    /// previous one, the recording thread compresses it itself, so the two cores share
+    /// zstd's work. It takes effect for [`Recorder::create`] and [`Recorder::new_threaded`]
+    /// (writers that can move to another thread); [`Recorder::new`] always writes on the
+    /// calling thread. At most four chunks exist, so memory stays flat.
     pub writer_thread: bool,
-    /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 16 MiB).
-    /// Larger chunks compress a little better and cost less per message, and a worker thread
-    /// needs several MiB per chunk to overlap with the encoding (single-threaded, 4 MiB is as
-    /// fast); a reader seeking into the file decompresses one chunk. Memory does not grow
-    /// with it: chunks stream to the file.
+    /// Target size of a chunk before compression, in bytes (default [`CHUNK_SIZE`], 1 MiB;
+    /// a chunk closes with the first message that reaches it). Smaller chunks let the two
+    /// threads take turns more evenly and use less memory; larger ones compress a little
+    /// better. A reader seeking into the file decompresses one chunk.
     pub chunk_size: u64,
     /// Extra entries of the `scenario` metadata record (e.g. the command line).
     pub metadata: BTreeMap<String, String>,

@@ -5,11 +5,12 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
+use mcap::Attachment;
 use mcap::records::{MessageHeader, Metadata};
-use mcap::{Attachment, Compression, WriteOptions, Writer};
 
 use super::error::RecordError;
 use super::json::WriteJson;
+use super::mcap_writer::{McapWriter, WriterOptions};
 use super::messages::{
     self, FrameTransform, Log, Pose, PoseInFrame, PoseJson, PosesInFrame, State, Time,
 };
@@ -33,30 +34,29 @@ struct Channels {
 
 /// Where messages go: the MCAP writer itself, or a thread that owns it.
 enum Backend<W: Write + Seek> {
-    Direct(Box<Writer<W>>),
-    Thread(WriterThread<W>),
+    Direct(Box<McapWriter<W>>),
+    Thread(Box<WriterThread<W>>),
     /// The writer thread failed and the writer did not come back.
     Lost,
 }
 
-/// The writer with its message buffer (reused for every message) and counters.
+/// The writer with its options and counters.
 struct Sink<W: Write + Seek> {
     backend: Backend<W>,
-    buf: Vec<u8>,
+    options: WriterOptions,
     sequence: u32,
     messages: u64,
     file: Option<PathBuf>,
 }
 
 impl<W: Write + Seek> Sink<W> {
-    fn error(&self, e: mcap::McapError) -> RecordError {
-        match (e, &self.file) {
-            (mcap::McapError::Io(source), Some(path)) => RecordError::Io {
+    fn error(&self, source: std::io::Error) -> RecordError {
+        match &self.file {
+            Some(path) => RecordError::Io {
                 path: path.clone(),
                 source,
             },
-            (mcap::McapError::Io(source), None) => RecordError::Write { source },
-            (e, _) => RecordError::Mcap(e),
+            None => RecordError::Write { source },
         }
     }
 
@@ -69,7 +69,7 @@ impl<W: Write + Seek> Sink<W> {
 
     /// The MCAP writer, taken back from its thread (every message handed over is written
     /// first).
-    fn writer(&mut self) -> Result<&mut Writer<W>, RecordError> {
+    fn writer(&mut self) -> Result<&mut McapWriter<W>, RecordError> {
         match std::mem::replace(&mut self.backend, Backend::Lost) {
             Backend::Thread(thread) => match thread.join() {
                 Ok(writer) => self.backend = Backend::Direct(writer),
@@ -103,9 +103,7 @@ impl<W: Write + Seek> Sink<W> {
                 }
             }
             Backend::Direct(writer) => {
-                self.buf.clear();
-                msg.write_json(&mut self.buf);
-                if let Err(e) = writer.write_to_known_channel(&header, &self.buf) {
+                if let Err(e) = writer.write_message(&header, |b| msg.write_json(b)) {
                     return Err(self.error(e));
                 }
             }
@@ -118,9 +116,9 @@ impl<W: Write + Seek> Sink<W> {
 
 /// The error once the writer is gone (its thread failed without handing it back).
 fn lost() -> RecordError {
-    RecordError::Mcap(mcap::McapError::Io(std::io::Error::other(
-        "the MCAP writer was lost when its thread failed",
-    )))
+    RecordError::Write {
+        source: std::io::Error::other("the MCAP writer was lost when its thread failed"),
+    }
 }
 
 impl<W: Write + Seek + Send + 'static> Sink<W> {
@@ -128,8 +126,8 @@ impl<W: Write + Seek + Send + 'static> Sink<W> {
     /// thread can be started, the recording goes on without one.
     fn spawn_writer_thread(&mut self) {
         self.backend = match std::mem::replace(&mut self.backend, Backend::Lost) {
-            Backend::Direct(writer) => match WriterThread::spawn(writer) {
-                Ok(thread) => Backend::Thread(thread),
+            Backend::Direct(writer) => match WriterThread::spawn(writer, self.options.clone()) {
+                Ok(thread) => Backend::Thread(Box::new(thread)),
                 Err((writer, _)) => Backend::Direct(writer),
             },
             other => other,
@@ -274,21 +272,22 @@ impl<W: Write + Seek> Recorder<W> {
         scenario: &Scenario,
         settings: RecordSettings,
     ) -> Result<Self, RecordError> {
-        let options = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
-            .compression_level(settings.compression_level)
-            .compression_threads(settings.compression_threads)
-            .chunk_size(Some(settings.chunk_size))
-            .library(format!(
-                "auv-core/{} ({})",
-                env!("CARGO_PKG_VERSION"),
-                mcap::LIBRARY_IDENTIFIER
-            ));
+        let options = WriterOptions {
+            compression_level: settings.compression_level,
+            compression_threads: settings.compression_threads,
+            chunk_size: settings.chunk_size,
+            library: format!("auv-core/{}", env!("CARGO_PKG_VERSION")),
+        };
+        let created = McapWriter::new(writer, &options).map_err(|source| match file {
+            Some(path) => RecordError::Io {
+                path: path.to_owned(),
+                source,
+            },
+            None => RecordError::Write { source },
+        });
         let mut sink = Sink {
-            backend: Backend::Direct(Box::new(
-                Writer::with_options(writer, options).map_err(RecordError::Mcap)?,
-            )),
-            buf: Vec::with_capacity(2048),
+            backend: Backend::Direct(Box::new(created?)),
+            options,
             sequence: 0,
             messages: 0,
             file: file.map(Path::to_owned),
@@ -574,7 +573,7 @@ impl<W: Write + Seek> Recorder<W> {
         let result = self.result_metadata(outcome, t, &message);
         let written = self.sink.writer()?.write_metadata(&result);
         written.map_err(|e| self.sink.error(e))?;
-        let finished = self.sink.writer()?.finish().map(|_| ());
+        let finished = self.sink.writer()?.finish();
         finished.map_err(|e| self.sink.error(e))?;
         let summary = RecordSummary {
             samples: self.samples,
@@ -587,11 +586,15 @@ impl<W: Write + Seek> Recorder<W> {
         else {
             unreachable!("finish took the writer back from its thread")
         };
-        let mut inner = writer.into_inner();
-        inner.flush().map_err(|source| match file {
+        let error = |source| match file {
             Some(path) => RecordError::Io { path, source },
             None => RecordError::Write { source },
-        })?;
+        };
+        let Some(inner) = writer.into_inner() else {
+            return Err(error(std::io::Error::other(
+                "the MCAP writer no longer holds its output",
+            )));
+        };
         Ok((summary, inner))
     }
 

@@ -1,56 +1,57 @@
-//! The MCAP writer on a thread of its own: the recording thread encodes messages into batches,
-//! the writer thread frames them into chunks and compresses them.
+//! The MCAP writer on a thread of its own: the recording thread encodes messages straight
+//! into a chunk, the writer thread compresses the chunk and writes it.
 //!
-//! A batch is a byte buffer of records `[channel u16][sequence u32][log time u64][length u32]`
-//! (little-endian) each followed by its JSON. Batches go to the writer thread through a
-//! bounded channel ([`QUEUE_BATCHES`] deep) and come back empty for reuse, so memory is flat
-//! (at most `QUEUE_BATCHES + 2` batches exist) and nothing is allocated per message.
+//! Chunks go to the writer thread through a channel one chunk deep and come back empty for
+//! reuse, so memory is flat (at most four chunks exist) and nothing is allocated per message.
+//! When a full chunk finds the writer thread still busy with the one before, the recording
+//! thread compresses it itself before handing it over: the two cores share zstd's work
+//! (the larger part of a recording, docs/benchmarks.md) and chunks stay in order.
 //!
 //! When the writer fails (a full disk), the thread stops and hands the error and the
-//! [`Writer`] back; the recording thread sees it at its next batch, or when it joins.
+//! writer back; the recording thread sees it at its next chunk, or when it joins.
 
-use std::io::{Seek, Write};
-use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, channel, sync_channel};
+use std::io::Write;
+use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, TrySendError, channel, sync_channel};
 use std::thread::JoinHandle;
 
 use mcap::records::MessageHeader;
-use mcap::{McapError, Writer};
 
 use super::json::WriteJson;
-
-/// Bytes of JSON gathered before a batch is handed over (1 MiB).
-pub(crate) const BATCH_BYTES: usize = 1 << 20;
-/// Batches in flight between the two threads.
-const QUEUE_BATCHES: usize = 4;
-/// Bytes of a record's header in a batch.
-const HEADER: usize = 2 + 4 + 8 + 4;
+use super::mcap_writer::{Chunk, McapWriter as Writer, WriterOptions, compressor};
 
 /// The writer thread stopped on an error: the error, and the writer when it came back (it
 /// finalizes the file when dropped).
-pub(crate) struct Stopped<W: Write + Seek> {
+pub(crate) struct Stopped<W: Write> {
     pub(crate) writer: Option<Box<Writer<W>>>,
-    pub(crate) error: McapError,
+    pub(crate) error: std::io::Error,
 }
 
 /// What the thread returns: the writer, and the error that stopped it.
-type Joined<W> = Option<(Box<Writer<W>>, Option<McapError>)>;
+type Joined<W> = Option<(Box<Writer<W>>, Option<std::io::Error>)>;
 
 /// The handle of a writer thread.
-pub(crate) struct WriterThread<W: Write + Seek> {
-    batch: Vec<u8>,
-    queue: Option<SyncSender<Vec<u8>>>,
-    spare: Receiver<Vec<u8>>,
+pub(crate) struct WriterThread<W: Write> {
+    chunk: Chunk,
+    chunk_size: usize,
+    options: WriterOptions,
+    /// This thread's compressor, made when it first compresses a chunk.
+    compressor: Option<zstd::bulk::Compressor<'static>>,
+    queue: Option<SyncSender<Chunk>>,
+    spare: Receiver<Chunk>,
     handle: Option<JoinHandle<Joined<W>>>,
 }
 
-impl<W: Write + Seek + Send + 'static> WriterThread<W> {
+impl<W: Write + Send + 'static> WriterThread<W> {
     /// Moves `writer` to a new thread.
     ///
     /// # Errors
     /// The writer back, with the error, when the thread cannot be started.
-    pub(crate) fn spawn(writer: Box<Writer<W>>) -> Result<Self, (Box<Writer<W>>, std::io::Error)> {
-        let (queue, batches) = sync_channel::<Vec<u8>>(QUEUE_BATCHES);
-        let (give_back, spare) = channel::<Vec<u8>>();
+    pub(crate) fn spawn(
+        writer: Box<Writer<W>>,
+        options: WriterOptions,
+    ) -> Result<Self, (Box<Writer<W>>, std::io::Error)> {
+        let (queue, chunks) = sync_channel::<Chunk>(1);
+        let (give_back, spare) = channel::<Chunk>();
         // The writer follows through a channel once the thread exists, so that a failed spawn
         // leaves it here.
         let (hand, take) = channel::<Box<Writer<W>>>();
@@ -58,20 +59,23 @@ impl<W: Write + Seek + Send + 'static> WriterThread<W> {
             .name("auv-mcap-writer".to_owned())
             .spawn(move || {
                 let mut writer = take.recv().ok()?;
-                for mut batch in batches {
-                    if let Err(e) = write_batch(&mut writer, &batch) {
+                for mut chunk in chunks {
+                    if let Err(e) = writer.write_chunk(&mut chunk) {
                         return Some((writer, Some(e)));
                     }
-                    batch.clear();
-                    // The recording thread may have stopped taking batches back: fine.
-                    let _ = give_back.send(batch);
+                    // The recording thread may have stopped taking chunks back: fine.
+                    let _ = give_back.send(chunk);
                 }
                 Some((writer, None))
             });
+        let chunk_size = writer.chunk_size();
         match spawned {
             Ok(handle) => match hand.send(writer) {
                 Ok(()) => Ok(Self {
-                    batch: Vec::with_capacity(BATCH_BYTES + (64 << 10)),
+                    chunk: Chunk::with_capacity(capacity(chunk_size)),
+                    chunk_size,
+                    options,
+                    compressor: None,
                     queue: Some(queue),
                     spare,
                     handle: Some(handle),
@@ -83,8 +87,13 @@ impl<W: Write + Seek + Send + 'static> WriterThread<W> {
     }
 }
 
-impl<W: Write + Seek> WriterThread<W> {
-    /// Appends a message to the current batch, handing the batch over when it is full.
+/// Room for a chunk of `chunk_size` bytes and the message that crosses it.
+fn capacity(chunk_size: usize) -> usize {
+    chunk_size.min(64 << 20) + (64 << 10)
+}
+
+impl<W: Write> WriterThread<W> {
+    /// Appends a message to the current chunk, handing the chunk over when it is full.
     ///
     /// # Errors
     /// When the writer thread has stopped on an error.
@@ -93,16 +102,8 @@ impl<W: Write + Seek> WriterThread<W> {
         header: &MessageHeader,
         msg: &(impl WriteJson + ?Sized),
     ) -> Result<(), Stopped<W>> {
-        let start = self.batch.len();
-        self.batch.extend_from_slice(&[0; HEADER]);
-        msg.write_json(&mut self.batch);
-        let len = u32::try_from(self.batch.len() - start - HEADER).unwrap_or(u32::MAX);
-        let h = &mut self.batch[start..start + HEADER];
-        h[0..2].copy_from_slice(&header.channel_id.to_le_bytes());
-        h[2..6].copy_from_slice(&header.sequence.to_le_bytes());
-        h[6..14].copy_from_slice(&header.log_time.to_le_bytes());
-        h[14..18].copy_from_slice(&len.to_le_bytes());
-        if self.batch.len() >= BATCH_BYTES {
+        self.chunk.push_message(header, |b| msg.write_json(b));
+        if self.chunk.len() >= self.chunk_size {
             self.hand_over()?;
         }
         Ok(())
@@ -110,23 +111,52 @@ impl<W: Write + Seek> WriterThread<W> {
 
     fn hand_over(&mut self) -> Result<(), Stopped<W>> {
         let next = match self.spare.try_recv() {
-            Ok(buf) => buf,
+            Ok(chunk) => chunk,
             Err(TryRecvError::Empty | TryRecvError::Disconnected) => {
-                Vec::with_capacity(BATCH_BYTES + (64 << 10))
+                Chunk::with_capacity(capacity(self.chunk_size))
             }
         };
-        let full = std::mem::replace(&mut self.batch, next);
-        let sent = self.queue.as_ref().is_some_and(|q| q.send(full).is_ok());
+        let full = std::mem::replace(&mut self.chunk, next);
+        let Some(queue) = self.queue.as_ref() else {
+            return Err(self.stopped_thread());
+        };
+        let sent = match queue.try_send(full) {
+            Ok(()) => true,
+            Err(TrySendError::Full(mut full)) => {
+                // The writer thread is still busy: compress this chunk here meanwhile.
+                if let Err(error) = self.compress_here(&mut full) {
+                    return Err(Stopped {
+                        writer: self.join_inner().ok(),
+                        error,
+                    });
+                }
+                self.queue.as_ref().is_some_and(|q| q.send(full).is_ok())
+            }
+            Err(TrySendError::Disconnected(_)) => false,
+        };
         if sent {
-            return Ok(());
+            Ok(())
+        } else {
+            Err(self.stopped_thread())
         }
-        // The thread stopped on an error: collect it.
+    }
+
+    fn compress_here(&mut self, chunk: &mut Chunk) -> std::io::Result<()> {
+        let compressor = match &mut self.compressor {
+            Some(c) => c,
+            None => self.compressor.insert(compressor(&self.options)?),
+        };
+        chunk.compress(compressor)
+    }
+
+    /// The thread stopped on an error: collect it.
+    fn stopped_thread(&mut self) -> Stopped<W> {
         match self.join_inner() {
-            Ok(writer) => Err(Stopped {
+            Ok(writer) => Stopped {
                 writer: Some(writer),
-                error: McapError::Io(std::io::Error::other("the MCAP writer thread stopped")),
-            }),
-            Err(stopped) => Err(stopped),
+                error: std::io::Error::other("the MCAP writer thread stopped"),
+            },
+            Err(stopped) => stopped,
         }
     }
 
@@ -138,9 +168,9 @@ impl<W: Write + Seek> WriterThread<W> {
         self.drain()
     }
 
-    /// Hands over the last batch, then stops the thread and takes the writer back.
+    /// Hands over the last chunk, then stops the thread and takes the writer back.
     fn drain(&mut self) -> Result<Box<Writer<W>>, Stopped<W>> {
-        if !self.batch.is_empty() {
+        if !self.chunk.is_empty() {
             self.hand_over()?;
         }
         self.join_inner()
@@ -150,9 +180,7 @@ impl<W: Write + Seek> WriterThread<W> {
         self.queue = None;
         let lost = |what: &str| Stopped {
             writer: None,
-            error: McapError::Io(std::io::Error::other(format!(
-                "the MCAP writer thread {what}"
-            ))),
+            error: std::io::Error::other(format!("the MCAP writer thread {what}")),
         };
         let Some(handle) = self.handle.take() else {
             return Err(lost("was already stopped"));
@@ -169,7 +197,7 @@ impl<W: Write + Seek> WriterThread<W> {
     }
 }
 
-impl<W: Write + Seek> Drop for WriterThread<W> {
+impl<W: Write> Drop for WriterThread<W> {
     /// A recorder dropped without `finish` (an error or a panic on the recording thread) still
     /// writes every message it encoded: the thread drains its queue, and the writer it hands
     /// back finalizes the file when dropped here.
@@ -178,28 +206,4 @@ impl<W: Write + Seek> Drop for WriterThread<W> {
             drop(self.drain());
         }
     }
-}
-
-/// Writes the records of one batch.
-fn write_batch<W: Write + Seek>(writer: &mut Writer<W>, batch: &[u8]) -> Result<(), McapError> {
-    let mut at = 0;
-    while at + HEADER <= batch.len() {
-        let h = &batch[at..at + HEADER];
-        let channel_id = u16::from_le_bytes([h[0], h[1]]);
-        let sequence = u32::from_le_bytes([h[2], h[3], h[4], h[5]]);
-        let log_time = u64::from_le_bytes([h[6], h[7], h[8], h[9], h[10], h[11], h[12], h[13]]);
-        let len = u32::from_le_bytes([h[14], h[15], h[16], h[17]]) as usize;
-        let data = &batch[at + HEADER..at + HEADER + len];
-        writer.write_to_known_channel(
-            &MessageHeader {
-                channel_id,
-                sequence,
-                log_time,
-                publish_time: log_time,
-            },
-            data,
-        )?;
-        at += HEADER + len;
-    }
-    Ok(())
 }
