@@ -25,9 +25,6 @@ pub enum RecordError {
         #[source]
         source: std::io::Error,
     },
-    /// The MCAP writer failed (most often an I/O error underneath).
-    #[error("cannot write the MCAP recording: {0}")]
-    Mcap(#[from] mcap::McapError),
     /// A message could not be encoded as JSON.
     #[error("cannot encode a message as JSON: {0}")]
     Json(#[from] serde_json::Error),
