@@ -141,17 +141,11 @@ struct AttachmentIndex {
     media_type: String,
 }
 
-/// A schema or channel as written, kept for the summary section.
-#[derive(Debug, Clone)]
-struct Kept {
-    record: Vec<u8>,
-}
-
 /// The zstd compressor of `options` (one per thread that compresses chunks).
 ///
 /// # Errors
 /// zstd refusing the level or the worker count.
-pub(crate) fn compressor(options: &WriterOptions) -> io::Result<zstd::bulk::Compressor<'static>> {
+fn compressor(options: &WriterOptions) -> io::Result<zstd::bulk::Compressor<'static>> {
     #[allow(clippy::cast_possible_wrap)]
     let level = options.compression_level as i32;
     let mut compressor = zstd::bulk::Compressor::new(level)?;
@@ -270,11 +264,13 @@ pub(crate) struct McapWriter<W: Write> {
     /// The chunk [`write_message`](Self::write_message) fills.
     chunk: Chunk,
     chunk_size: usize,
+    options: WriterOptions,
     compressor: zstd::bulk::Compressor<'static>,
     /// A record being built.
     scratch: Vec<u8>,
-    schemas: Vec<Kept>,
-    channels: Vec<Kept>,
+    /// The schema and channel records as written, repeated in the summary section.
+    schemas: Vec<Vec<u8>>,
+    channels: Vec<Vec<u8>>,
     chunk_indexes: Vec<ChunkIndex>,
     attachment_indexes: Vec<AttachmentIndex>,
     /// `(offset, length, name)` of each metadata record.
@@ -308,6 +304,7 @@ impl<W: Write> McapWriter<W> {
             data_crc: crc32fast::Hasher::new(),
             chunk: Chunk::default(),
             chunk_size,
+            options: options.clone(),
             compressor,
             scratch: Vec::with_capacity(1 << 12),
             schemas: Vec::new(),
@@ -320,14 +317,11 @@ impl<W: Write> McapWriter<W> {
             state: State::Open,
         };
         w.emit_data(mcap::MAGIC)?;
-        let mut buf = std::mem::take(&mut w.scratch);
-        record(&mut buf, op::HEADER, |b| {
+        record(&mut w.scratch, op::HEADER, |b| {
             b.string("");
             b.string(&options.library);
         });
-        let written = w.emit_data(&buf);
-        w.scratch = buf;
-        written?;
+        w.emit_scratch()?;
         Ok(w)
     }
 
@@ -382,9 +376,7 @@ impl<W: Write> McapWriter<W> {
             b.string(encoding);
             b.bytes32(data);
         });
-        self.schemas.push(Kept {
-            record: self.scratch.clone(),
-        });
+        self.schemas.push(self.scratch.clone());
         self.emit_scratch()?;
         Ok(id)
     }
@@ -411,9 +403,7 @@ impl<W: Write> McapWriter<W> {
                 b.string(v);
             });
         });
-        self.channels.push(Kept {
-            record: self.scratch.clone(),
-        });
+        self.channels.push(self.scratch.clone());
         self.emit_scratch()?;
         Ok(id)
     }
@@ -438,6 +428,15 @@ impl<W: Write> McapWriter<W> {
     /// The chunk size of the options.
     pub(crate) fn chunk_size(&self) -> usize {
         self.chunk_size
+    }
+
+    /// A compressor like this writer's, for another thread that compresses chunks
+    /// ([`Chunk::compress`]) before they are written here.
+    ///
+    /// # Errors
+    /// zstd failing to set it up.
+    pub(crate) fn compressor(&self) -> io::Result<zstd::bulk::Compressor<'static>> {
+        compressor(&self.options)
     }
 
     /// Writes the open chunk (nothing if empty).
@@ -605,13 +604,13 @@ impl<W: Write> McapWriter<W> {
         };
         let mut rec = Vec::new();
         group(&mut summary, op::SCHEMA, &mut |s| {
-            for k in &self.schemas {
-                s.extend_from_slice(&k.record);
+            for r in &self.schemas {
+                s.extend_from_slice(r);
             }
         });
         group(&mut summary, op::CHANNEL, &mut |s| {
-            for k in &self.channels {
-                s.extend_from_slice(&k.record);
+            for r in &self.channels {
+                s.extend_from_slice(r);
             }
         });
         let (start, end) = self.message_bounds.unwrap_or((0, 0));

@@ -40,10 +40,9 @@ enum Backend<W: Write + Seek> {
     Lost,
 }
 
-/// The writer with its options and counters.
+/// The writer with its counters.
 struct Sink<W: Write + Seek> {
     backend: Backend<W>,
-    options: WriterOptions,
     sequence: u32,
     messages: u64,
     file: Option<PathBuf>,
@@ -51,13 +50,7 @@ struct Sink<W: Write + Seek> {
 
 impl<W: Write + Seek> Sink<W> {
     fn error(&self, source: std::io::Error) -> RecordError {
-        match &self.file {
-            Some(path) => RecordError::Io {
-                path: path.clone(),
-                source,
-            },
-            None => RecordError::Write { source },
-        }
+        io_error(self.file.as_deref(), source)
     }
 
     /// The writer thread stopped on an error: keep the writer (it finalizes the file when
@@ -114,6 +107,17 @@ impl<W: Write + Seek> Sink<W> {
     }
 }
 
+/// A write to `file` (or to an unnamed writer) failed.
+fn io_error(file: Option<&Path>, source: std::io::Error) -> RecordError {
+    match file {
+        Some(path) => RecordError::Io {
+            path: path.to_owned(),
+            source,
+        },
+        None => RecordError::Write { source },
+    }
+}
+
 /// The error once the writer is gone (its thread failed without handing it back).
 fn lost() -> RecordError {
     RecordError::Write {
@@ -126,7 +130,7 @@ impl<W: Write + Seek + Send + 'static> Sink<W> {
     /// thread can be started, the recording goes on without one.
     fn spawn_writer_thread(&mut self) {
         self.backend = match std::mem::replace(&mut self.backend, Backend::Lost) {
-            Backend::Direct(writer) => match WriterThread::spawn(writer, self.options.clone()) {
+            Backend::Direct(writer) => match WriterThread::spawn(writer) {
                 Ok(thread) => Backend::Thread(Box::new(thread)),
                 Err((writer, _)) => Backend::Direct(writer),
             },
@@ -278,16 +282,9 @@ impl<W: Write + Seek> Recorder<W> {
             chunk_size: settings.chunk_size,
             library: format!("auv-core/{}", env!("CARGO_PKG_VERSION")),
         };
-        let created = McapWriter::new(writer, &options).map_err(|source| match file {
-            Some(path) => RecordError::Io {
-                path: path.to_owned(),
-                source,
-            },
-            None => RecordError::Write { source },
-        });
+        let created = McapWriter::new(writer, &options).map_err(|e| io_error(file, e))?;
         let mut sink = Sink {
-            backend: Backend::Direct(Box::new(created?)),
-            options,
+            backend: Backend::Direct(Box::new(created)),
             sequence: 0,
             messages: 0,
             file: file.map(Path::to_owned),
@@ -586,14 +583,11 @@ impl<W: Write + Seek> Recorder<W> {
         else {
             unreachable!("finish took the writer back from its thread")
         };
-        let error = |source| match file {
-            Some(path) => RecordError::Io { path, source },
-            None => RecordError::Write { source },
-        };
         let Some(inner) = writer.into_inner() else {
-            return Err(error(std::io::Error::other(
-                "the MCAP writer no longer holds its output",
-            )));
+            return Err(io_error(
+                file.as_deref(),
+                std::io::Error::other("the MCAP writer no longer holds its output"),
+            ));
         };
         Ok((summary, inner))
     }

@@ -17,7 +17,7 @@ use std::thread::JoinHandle;
 use mcap::records::MessageHeader;
 
 use super::json::WriteJson;
-use super::mcap_writer::{Chunk, McapWriter as Writer, WriterOptions, compressor};
+use super::mcap_writer::{Chunk, McapWriter as Writer};
 
 /// The writer thread stopped on an error: the error, and the writer when it came back (it
 /// finalizes the file when dropped).
@@ -33,9 +33,8 @@ type Joined<W> = Option<(Box<Writer<W>>, Option<std::io::Error>)>;
 pub(crate) struct WriterThread<W: Write> {
     chunk: Chunk,
     chunk_size: usize,
-    options: WriterOptions,
-    /// This thread's compressor, made when it first compresses a chunk.
-    compressor: Option<zstd::bulk::Compressor<'static>>,
+    /// This thread's compressor, like the writer's.
+    compressor: zstd::bulk::Compressor<'static>,
     queue: Option<SyncSender<Chunk>>,
     spare: Receiver<Chunk>,
     handle: Option<JoinHandle<Joined<W>>>,
@@ -46,10 +45,11 @@ impl<W: Write + Send + 'static> WriterThread<W> {
     ///
     /// # Errors
     /// The writer back, with the error, when the thread cannot be started.
-    pub(crate) fn spawn(
-        writer: Box<Writer<W>>,
-        options: WriterOptions,
-    ) -> Result<Self, (Box<Writer<W>>, std::io::Error)> {
+    pub(crate) fn spawn(writer: Box<Writer<W>>) -> Result<Self, (Box<Writer<W>>, std::io::Error)> {
+        let compressor = match writer.compressor() {
+            Ok(c) => c,
+            Err(e) => return Err((writer, e)),
+        };
         let (queue, chunks) = sync_channel::<Chunk>(1);
         let (give_back, spare) = channel::<Chunk>();
         // The writer follows through a channel once the thread exists, so that a failed spawn
@@ -74,8 +74,7 @@ impl<W: Write + Send + 'static> WriterThread<W> {
                 Ok(()) => Ok(Self {
                     chunk: Chunk::with_capacity(capacity(chunk_size)),
                     chunk_size,
-                    options,
-                    compressor: None,
+                    compressor,
                     queue: Some(queue),
                     spare,
                     handle: Some(handle),
@@ -124,7 +123,7 @@ impl<W: Write> WriterThread<W> {
             Ok(()) => true,
             Err(TrySendError::Full(mut full)) => {
                 // The writer thread is still busy: compress this chunk here meanwhile.
-                if let Err(error) = self.compress_here(&mut full) {
+                if let Err(error) = full.compress(&mut self.compressor) {
                     return Err(Stopped {
                         writer: self.join_inner().ok(),
                         error,
@@ -139,14 +138,6 @@ impl<W: Write> WriterThread<W> {
         } else {
             Err(self.stopped_thread())
         }
-    }
-
-    fn compress_here(&mut self, chunk: &mut Chunk) -> std::io::Result<()> {
-        let compressor = match &mut self.compressor {
-            Some(c) => c,
-            None => self.compressor.insert(compressor(&self.options)?),
-        };
-        chunk.compress(compressor)
     }
 
     /// The thread stopped on an error: collect it.
