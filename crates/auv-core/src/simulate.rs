@@ -83,7 +83,7 @@ impl<const NC: usize> Sample<NC> {
     /// `q − q_d`, with the angle errors wrapped to (−π, π].
     #[must_use]
     pub fn q_error(&self) -> Option<Vector6<f64>> {
-        self.reference.map(|r| {
+        self.reference.as_ref().map(|r| {
             let mut e = self.q - r.q;
             for i in 3..6 {
                 e[i] = wrap_angle(e[i]);
@@ -95,13 +95,13 @@ impl<const NC: usize> Sample<NC> {
     /// `x − x_d` in chained coordinates.
     #[must_use]
     pub fn x_error(&self) -> Option<Vector6<f64>> {
-        self.reference.map(|r| self.x - r.x)
+        self.reference.as_ref().map(|r| self.x - r.x)
     }
 
     /// `u − u_d` in chained inputs.
     #[must_use]
     pub fn u_error(&self) -> Option<Vector4<f64>> {
-        self.reference.map(|r| self.u - r.u)
+        self.reference.as_ref().map(|r| self.u - r.u)
     }
 }
 
@@ -580,6 +580,8 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
 const STATES_PER_BATCH: usize = 32;
 /// Polls of an empty channel before the sampling thread sleeps (a few ms).
 const SPINS_BEFORE_SLEEP: u32 = 200_000;
+/// Polls between two yields of the spinning sampling thread to the scheduler.
+const YIELD_EVERY: u32 = 64;
 
 /// What the integrating thread sends to the sampling one.
 enum Handoff<const N: usize, R> {
@@ -595,7 +597,11 @@ enum Handoff<const N: usize, R> {
 ///
 /// The sampling thread waits by spinning (up to [`SPINS_BEFORE_SLEEP`] polls, then it sleeps):
 /// the next batch is usually microseconds away, and a sleep and wake-up through the kernel
-/// costs tens of microseconds on a virtual machine. The end comes through the channel too, so
+/// costs tens of microseconds on a virtual machine. It yields to the scheduler every
+/// [`YIELD_EVERY`] polls: the kernel may wake the pool's sleeping worker on this thread's own
+/// CPU, and a thread that only spins there keeps it off until the next timer tick (without
+/// the yield, 6–16 % of back-to-back runs of book-4.3 with two output points took 4 ms, one
+/// tick, instead of 0.23 ms; with it, 0–3 in 3000). The end comes through the channel too, so
 /// the scope closes without another wake-up. (Letting the integrating thread evaluate some of
 /// the samples itself when the sampling thread lags was measured: no faster on book-4.3, and
 /// slower when it took every other batch.)
@@ -627,6 +633,9 @@ fn integrate_beside<const N: usize, R: Send>(
             while matches!(next, Err(TryRecvError::Empty)) && spins < SPINS_BEFORE_SLEEP {
                 std::hint::spin_loop();
                 spins += 1;
+                if spins.is_multiple_of(YIELD_EVERY) {
+                    std::thread::yield_now();
+                }
                 next = handoffs.try_recv();
             }
             let handoff = match next {
