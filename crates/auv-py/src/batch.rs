@@ -269,7 +269,7 @@ where
     W: Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync,
 {
     let threads = if rows >= PARALLEL_ROWS {
-        std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+        crate::available_cores()
     } else {
         1
     };

@@ -27,6 +27,15 @@ mod transforms;
 
 use pyo3::prelude::*;
 
+/// The number of cores this process may run on, asked once: `available_parallelism` reads the
+/// affinity mask and the cgroup quota files at every call (≈ 16 µs here, as much as the whole
+/// Python edge of a `simulate` call is allowed); like rayon's pool, the count is fixed at its
+/// first use.
+pub(crate) fn available_cores() -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get))
+}
+
 /// The compiled extension module `auv._auv`.
 #[pymodule]
 #[pyo3(name = "_auv")]

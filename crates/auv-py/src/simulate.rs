@@ -493,7 +493,14 @@ impl Columns {
             };
             &filled
         };
-        let r = s.reference.unwrap_or_else(|| zero_reference(s.t));
+        let origin;
+        let r = match &s.reference {
+            Some(r) => r,
+            None => {
+                origin = zero_reference(s.t);
+                &origin
+            }
+        };
         self.t.push(s.t);
         self.q.extend_from_slice(s.q.as_slice());
         self.v.extend_from_slice(s.v.as_slice());
@@ -597,7 +604,7 @@ impl Overrides {
 /// Whether a single run should integrate on a second core while this thread computes the
 /// samples (the same results bit for bit): when the machine has one.
 fn second_core() -> bool {
-    std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
+    crate::available_cores() >= 2
 }
 
 /// What one run produced, before it meets Python.
@@ -782,7 +789,7 @@ pub fn simulate_many<'py>(
     let threads = match threads {
         Some(0) => return Err(PyValueError::new_err("threads must be at least 1")),
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+        None => crate::available_cores(),
     }
     .min(list.len().max(1));
     let o = overrides(rtol, atol, t_eval)?;
