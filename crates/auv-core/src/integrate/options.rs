@@ -328,10 +328,24 @@ impl SolveOptions {
     /// * `atol` has a negative or non-finite entry, or the wrong length;
     /// * `max_step` is NaN or `≤ 0` (`∞` is allowed);
     /// * `first_step` is not finite, `≤ 0`, or longer than `|tf − t0|`;
+    /// * `max_steps` is 0;
     /// * `t_eval` has a non-finite value, a value outside `t_span`, or is not strictly
-    ///   monotone in the direction of integration;
-    /// * `max_steps` is 0.
+    ///   monotone in the direction of integration.
     pub fn validate<D: Dim>(&self, t_span: (f64, f64), y0: &OVector<f64, D>) -> Result<(), Error>
+    where
+        DefaultAllocator: Allocator<D>,
+    {
+        self.validate_solver(t_span, y0)?;
+        self.validate_output_times(t_span)
+    }
+
+    /// [`validate`](Self::validate) without the `t_eval` check: what the stepper itself reads
+    /// (it ignores `t_eval`, which the driver checks once).
+    pub(crate) fn validate_solver<D: Dim>(
+        &self,
+        t_span: (f64, f64),
+        y0: &OVector<f64, D>,
+    ) -> Result<(), Error>
     where
         DefaultAllocator: Allocator<D>,
     {
@@ -369,6 +383,14 @@ impl SolveOptions {
                 return Err(invalid("first_step", h, "exceeds the length of t_span"));
             }
         }
+        if self.max_steps == 0 {
+            return Err(invalid("max_steps", 0.0, "must be at least 1"));
+        }
+        Ok(())
+    }
+
+    /// The `t_eval` part of [`validate`](Self::validate).
+    fn validate_output_times(&self, (t0, tf): (f64, f64)) -> Result<(), Error> {
         if let Some(te) = &self.t_eval {
             let (lo, hi) = if t0 <= tf { (t0, tf) } else { (tf, t0) };
             let mut previous: Option<f64> = None;
@@ -391,9 +413,6 @@ impl SolveOptions {
                 }
                 previous = Some(t);
             }
-        }
-        if self.max_steps == 0 {
-            return Err(invalid("max_steps", 0.0, "must be at least 1"));
         }
         Ok(())
     }

@@ -148,7 +148,7 @@ where
     ) -> Result<Self, (Error, Stats)> {
         let none = Stats::default();
         options
-            .validate((t0, t_bound), &y0)
+            .validate_solver((t0, t_bound), &y0)
             .map_err(|e| (e, none))?;
         let dim = y0.shape_generic().0;
         let atol = options.atol.to_vector_generic(dim).map_err(|e| (e, none))?;
