@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pickle
 import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -458,3 +459,19 @@ def test_integer_too_large_for_toml_is_a_value_error() -> None:
     d["controller"]["poles"] = 2**63
     with pytest.raises(ValueError, match="controller.poles"):
         auv.Scenario.from_dict(d)
+
+
+def test_simulate_is_the_same_on_one_core_and_two(book43: auv.Scenario) -> None:
+    """Whether a call integrates beside its samples (back to back, or 4096 samples and more)
+    or on the calling thread only (an isolated call, or simulate_many) changes no bit."""
+    fine = np.linspace(0.0, 10.0, 5001)  # always beside, on a machine with two cores
+    arrays = ("t", "q", "v", "x", "u", "q_ref", "v_ref", "x_ref", "u_ref", "q_error")
+    for t_eval in (None, fine):
+        time.sleep(0.01)  # the first call after a pause runs on one thread
+        first = auv.simulate(book43, t_eval=t_eval)
+        runs = [auv.simulate(book43, t_eval=t_eval) for _ in range(3)]  # back to back
+        (single,) = auv.simulate_many([book43], threads=1, t_eval=t_eval)
+        for r in [*runs, single]:
+            for name in arrays:
+                np.testing.assert_array_equal(getattr(r, name), getattr(first, name))
+            assert r.stats == first.stats

@@ -186,9 +186,10 @@ def simulate(
     The real kinematics ``q̇ = G(q) F(q)⁻¹ u`` (eqs. 3.6-3.25) are integrated with the
     controller in the loop (RK45, as :func:`auv.integrate`), with the GIL released unless
     the reference is a Python callable. On a machine with two or more cores (and without a
-    Python reference), the integration runs on a second core while this thread computes the
-    recorded samples; the results are the same bit for bit as on one thread (the time is
-    about the longer of the two halves; docs/benchmarks.md).
+    Python reference), the integration may run on a second core while this thread computes
+    the recorded samples: for calls that follow one another within a millisecond (a loop over
+    runs), or for 4096 samples or more, when waking the other core costs less than it saves.
+    The results are the same bit for bit either way (docs/benchmarks.md).
 
     Parameters
     ----------

@@ -601,10 +601,51 @@ impl Overrides {
     }
 }
 
-/// Whether a single run should integrate on a second core while this thread computes the
-/// samples (the same results bit for bit): when the machine has one.
-fn second_core() -> bool {
+/// Whether a single run of `samples` output points should integrate on a second core while
+/// this thread computes the samples (the results are the same bit for bit either way).
+///
+/// It pays when the other core is there, the samples are many enough to be worth handing over,
+/// and the pool's worker is awake: waking a sleeping worker on an idle virtual CPU costs
+/// 100–250 µs here, more than the samples of book-4.3 (1001 points, ≈ 0.15 ms) save. So a
+/// call within [`LastRun::WARM`] of the previous one (a loop over runs) goes parallel, a first
+/// or isolated call runs on this thread, and a run with very many samples always goes parallel
+/// (`cargo bench -p auv-core --bench call_latency`, `bench/bench.py --only edge`).
+fn parallel_samples_pay(samples: usize) -> bool {
+    /// Below this many output points the samples cost less than the hand-over.
+    const MIN_SAMPLES: usize = 64;
+    /// From this many output points the samples outweigh a cold start of the worker.
+    const ALWAYS_SAMPLES: usize = 4096;
     crate::available_cores() >= 2
+        && samples >= MIN_SAMPLES
+        && (samples >= ALWAYS_SAMPLES || LastRun::recent())
+}
+
+/// When the last `simulate` call of this process ended: the pool's worker is still awake for
+/// about a millisecond after a run.
+struct LastRun;
+
+impl LastRun {
+    /// How recent the last run must be for the worker to be counted awake.
+    const WARM: std::time::Duration = std::time::Duration::from_millis(1);
+
+    fn clock() -> &'static Mutex<Option<std::time::Instant>> {
+        static LAST: Mutex<Option<std::time::Instant>> = Mutex::new(None);
+        &LAST
+    }
+
+    fn ended() {
+        if let Ok(mut last) = Self::clock().lock() {
+            *last = Some(std::time::Instant::now());
+        }
+    }
+
+    fn recent() -> bool {
+        Self::clock()
+            .lock()
+            .ok()
+            .and_then(|last| *last)
+            .is_some_and(|t| t.elapsed() < Self::WARM)
+    }
 }
 
 /// What one run produced, before it meets Python.
@@ -618,24 +659,14 @@ fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
     let dynamic = matches!(scenario.inner.spec().model, ModelSpec::Remus100 { .. });
     let n = expected_samples(scenario, overrides);
     let mut columns = Columns::new(n, scenario.inner.compensator_dim(), dynamic);
-    let end = if overrides.parallel_samples {
-        // The integration runs on the other core: filling the columns as the samples come
-        // overlaps with it (book-4.3: 545–554 µs against 600 µs gathering the samples first).
-        scenario
-            .inner
-            .run_streaming_with(overrides, |s| columns.push(s))
-    } else {
-        // On one thread, gathering the samples and filling the columns after the run is the
-        // faster order (book-4.3: 843 µs against 1022 µs filling them inside the callback).
-        let mut samples = Vec::with_capacity(n);
-        let end = scenario
-            .inner
-            .run_streaming_with(overrides, |s| samples.push(*s));
-        for s in &samples {
-            columns.push(s);
-        }
-        end
-    };
+    // Each sample goes into the columns as it comes, on this thread (with parallel samples
+    // beside the integration on the other core). Gathering the samples first and filling the
+    // columns after the run was measured too: no faster on one thread (book-4.3, 1 ms between
+    // calls: 473–481 against 470–478 µs), slower after 20 ms of other work (530 against
+    // 483–490 µs: 600 kB more memory to bring back into the caches).
+    let end = scenario
+        .inner
+        .run_streaming_with(overrides, |s| columns.push(s));
     let (summary, error) = match end {
         Ok(s) => (s, None),
         Err(f) => (f.partial, Some(f.error)),
@@ -735,11 +766,11 @@ pub fn simulate(
     let reference = reference.filter(|r| !r.is_none());
     let outcome = match reference {
         None => py.detach(|| {
-            let core = RunOverrides {
-                parallel_samples: second_core(),
-                ..o.as_core(None)
-            };
-            run_one(scenario, &core)
+            let mut core = o.as_core(None);
+            core.parallel_samples = parallel_samples_pay(expected_samples(scenario, &core));
+            let outcome = run_one(scenario, &core);
+            LastRun::ended();
+            outcome
         }),
         Some(r) => {
             if !r.is_callable() {
