@@ -19,7 +19,10 @@ Prints markdown tables (copied into docs/benchmarks.md):
 * ``batch``: ``auv.simulate_many`` of perturbed runs on 1 and 2 threads, memory per run and
   RSS across repeated batches (no per-run heap growth);
 * ``growth``: time against the simulated horizon and against the tolerance;
-* ``transforms``: ``auv.transforms.*`` on 10⁶ states against numpy.
+* ``transforms``: ``auv.transforms.*`` on 10⁶ states against numpy;
+* ``edge``: the latency of one ``auv.simulate`` call of book-4.3 (1001 samples and two end
+  points; back to back and after 1 or 20 ms of the caller's own work), to hold against the
+  same run in Rust (``cargo bench -p auv-core --bench call_latency``, the same table).
 """
 
 from __future__ import annotations
@@ -374,6 +377,48 @@ def cpu_pressure() -> str:
         return "unknown"
 
 
+# --- edge -------------------------------------------------------------------------------------
+EDGE_GAPS = (("nothing", 0.0, 1000), ("1 ms busy", 1e-3, 300), ("20 ms busy", 20e-3, 100))
+
+
+def edge(scale: float) -> None:
+    """Latency of one `auv.simulate` call: min, median, p99, calls over 2 ms."""
+    print("\n## The Python edge: one `auv.simulate` call of book-4.3\n")
+    scenario = auv.Scenario.builtin("book-4.3-approximate-linearization")
+    rows = []
+    for output, t_eval in (("1001 samples", None), ("2 end points", [0.0, 10.0])):
+        for between, gap, reps in EDGE_GAPS:
+            reps = max(20, int(reps * scale))
+            times = []
+            for _ in range(reps):
+                start = time.perf_counter()
+                while time.perf_counter() - start < gap:
+                    pass
+                t0 = time.perf_counter()
+                auv.simulate(scenario, t_eval=t_eval)
+                times.append(time.perf_counter() - t0)
+            times.sort()
+            slow = sum(t > 2e-3 for t in times)
+            rows.append(
+                [
+                    output,
+                    between,
+                    reps,
+                    fmt_time(times[0]),
+                    fmt_time(times[reps // 2]),
+                    fmt_time(times[reps * 99 // 100]),
+                    slow,
+                ]
+            )
+    print(
+        table(
+            ["`auv.simulate`, output", "between calls", "calls", "min", "median", "p99",
+             "over 2 ms"],
+            rows,
+        )
+    )  # fmt: skip
+
+
 # --- growth -----------------------------------------------------------------------------------
 def growth(loops: list[cl.Loop], reps: int, plot: str | None) -> None:
     loop = loops[0]
@@ -519,7 +564,8 @@ def main() -> None:
     ap.add_argument(
         "--only",
         default="verify,scenarios,integrate,batch,growth,transforms",
-        help="comma-separated sections",
+        help="comma-separated sections (edge: not in the default, scripts/bench.sh runs it "
+        "right after its Rust counterpart)",
     )
     ap.add_argument("--plot", default=None, help="write the cost-growth plot (PNG) here")
     args = ap.parse_args()
@@ -542,6 +588,8 @@ def main() -> None:
         growth(loops, reps, args.plot)
     if "transforms" in only:
         transforms(10**6, max(3, reps // 2))
+    if "edge" in only:
+        edge(0.3 if args.quick else 1.0)
     print(f"\nload average at the end: {load_average()}")
 
 

@@ -2,7 +2,8 @@
 # Reproduces the figures of docs/benchmarks.md (issue #7): the criterion benches of auv-core
 # (RK45 on Arenstorf, per-state transforms, the book's closed loops with their RHS floor), then
 # bench/bench.py (auv against a hand-written scipy loop, integrate, simulate_many scaling, cost
-# growth, transforms on 10⁶ states). About 4 minutes on 2 cores once built. CI does not run it.
+# growth, transforms on 10⁶ states), and the latency of one run in Rust and through auv.simulate
+# (the Python edge). About 5 minutes on 2 cores once built. CI does not run it.
 #
 # Needs a Python with auv installed in release mode and the test extra (scipy), e.g.
 #   python3 -m venv .venv && .venv/bin/pip install '.[test]'
@@ -41,3 +42,7 @@ if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
     plot=(--plot "$out/growth.png")
 fi
 "$PYTHON" bench/bench.py "${plot[@]}" "$@" | tee "$out/python.txt"
+
+step "the Python edge: one run in Rust, then one auv.simulate call (call_latency, bench.py --only edge)"
+cargo bench -p auv-core --bench call_latency 2>&1 | tee "$out/call_latency.txt" | grep -E '^\|'
+"$PYTHON" bench/bench.py --only edge | tee "$out/edge.txt"

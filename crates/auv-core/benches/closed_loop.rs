@@ -7,7 +7,11 @@
 //! Under `cargo bench` a plain wall-clock table follows the criterion figures: per scenario
 //! the run time with and without the output grid, the floor nfev × (one RHS) and the
 //! integrator's overhead over it. The RHS and sample costs are averaged over 64 states taken
-//! along the scenario's own trajectory (so the branches are those of a real run). Every figure
+//! along the scenario's own trajectory (so the branches are those of a real run). The RHS is
+//! timed twice: on independent states (the processor overlaps consecutive evaluations: their
+//! throughput) and as a dependent chain, each state moved by `0 · f` of the evaluation before
+//! it (their latency: a Runge–Kutta stage cannot start before the stage it is built from
+//! ends, so nfev × the chained cost is the floor an explicit RK method can reach). Every figure
 //! of that table is the best of many repetitions: on a shared machine the minimum is the run
 //! least disturbed by other processes, and the same estimator is used for the run and for the
 //! floor it is compared with.
@@ -73,6 +77,22 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
         acc
     }
 
+    /// The same evaluations as a dependent chain: each state is moved by `0 · f` of the
+    /// evaluation before it, as a Runge–Kutta stage depends on the stage before it, so that
+    /// the processor cannot overlap one evaluation with the next (the latency, not the
+    /// throughput, of one RHS).
+    fn rhs_chain(&self) -> f64 {
+        let zero = black_box(0.0);
+        let mut carry = SVector::<f64, N>::zeros();
+        for (t, s) in &self.points {
+            let state = s + carry;
+            if let Ok(f) = self.cl.rhs(black_box(*t), &state) {
+                carry = f * zero;
+            }
+        }
+        carry[0]
+    }
+
     fn sample_all(&self) -> f64 {
         let mut acc = 0.0;
         for (t, s) in &self.points {
@@ -89,14 +109,17 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
         g.bench_function(format!("{}/rhs_x64", self.name), |b| {
             b.iter(|| self.rhs_all())
         });
+        g.bench_function(format!("{}/rhs_chained_x64", self.name), |b| {
+            b.iter(|| self.rhs_chain())
+        });
         g.bench_function(format!("{}/sample_x64", self.name), |b| {
             b.iter(|| self.sample_all())
         });
         g.finish();
     }
 
-    /// Best wall time (s) of one RHS evaluation and one sample.
-    fn plain(&self) -> (f64, f64) {
+    /// Best wall time (s) of one RHS evaluation (independent, then chained) and one sample.
+    fn plain(&self) -> (f64, f64, f64) {
         let per = |f: &dyn Fn() -> f64| {
             let mut times: Vec<f64> = (0..31)
                 .map(|_| {
@@ -110,7 +133,11 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
             times.sort_by(f64::total_cmp);
             times[0]
         };
-        (per(&|| self.rhs_all()), per(&|| self.sample_all()))
+        (
+            per(&|| self.rhs_all()),
+            per(&|| self.rhs_chain()),
+            per(&|| self.sample_all()),
+        )
     }
 }
 
@@ -226,14 +253,14 @@ fn bench(c: &mut Criterion) {
     }
     let floors = [a.plain(), b.plain(), cc.plain()];
     println!(
-        "\n| scenario | nfev | samples | run | run, end points only | nfev × RHS (floor) | \
-         overhead over the floor | one RHS | one sample | run, parallel_samples | end points only, \
-         parallel_samples |"
+        "\n| scenario | nfev | samples | run | run, end points only | one RHS, independent / \
+         chained | floor nfev × RHS, independent / chained | overhead over the floor, independent \
+         / chained | one sample | run, parallel_samples | end points only, parallel_samples |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (i, scenario) in scenarios.iter().enumerate() {
         let run = scenario.run().expect("the scenario runs");
-        let (rhs, sample) = floors[i];
+        let (rhs, rhs_chain, sample) = floors[i];
         let full = best_time(61, || {
             let _ = black_box(scenario.run_streaming(|s| {
                 black_box(s);
@@ -268,16 +295,20 @@ fn bench(c: &mut Criterion) {
             }));
         });
         let floor = run.stats.nfev as f64 * rhs;
+        let floor_chained = run.stats.nfev as f64 * rhs_chain;
         println!(
-            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} µs | {:+.0} % | {:.0} ns | {:.0} ns | {:.0} µs | {:.0} µs |",
+            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} / {:.0} ns | {:.0} / {:.0} µs | {:+.0} / {:+.0} % | {:.0} ns | {:.0} µs | {:.0} µs |",
             NAMES[i],
             run.stats.nfev,
             run.samples.len(),
             full * 1e6,
             bare * 1e6,
-            floor * 1e6,
-            100.0 * (bare - floor) / floor,
             rhs * 1e9,
+            rhs_chain * 1e9,
+            floor * 1e6,
+            floor_chained * 1e6,
+            100.0 * (bare - floor) / floor,
+            100.0 * (bare - floor_chained) / floor_chained,
             sample * 1e9,
             beside * 1e6,
             beside_bare * 1e6,
