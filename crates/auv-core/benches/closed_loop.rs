@@ -12,9 +12,10 @@
 //! throughput) and as a dependent chain, each state moved by `0 · f` of the evaluation before
 //! it (their latency: a Runge–Kutta stage cannot start before the stage it is built from
 //! ends, so nfev × the chained cost is the floor an explicit RK method can reach). Every figure
-//! of that table is the best of many repetitions: on a shared machine the minimum is the run
-//! least disturbed by other processes, and the same estimator is used for the run and for the
-//! floor it is compared with.
+//! of that table is the best of 61 rounds: on a shared machine the minimum is the run least
+//! disturbed by other processes, the same estimator is used for the run and for the floor it
+//! is compared with, and a round measures every figure in turn, so that the bests come from
+//! the same stretch of time.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -118,26 +119,21 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
         g.finish();
     }
 
-    /// Best wall time (s) of one RHS evaluation (independent, then chained) and one sample.
-    fn plain(&self) -> (f64, f64, f64) {
+    /// One measurement (s) of one RHS evaluation (independent, then chained) and one sample,
+    /// each averaged over 200 passes over the states.
+    fn plain_once(&self) -> [f64; 3] {
         let per = |f: &dyn Fn() -> f64| {
-            let mut times: Vec<f64> = (0..31)
-                .map(|_| {
-                    let start = Instant::now();
-                    for _ in 0..200 {
-                        black_box(f());
-                    }
-                    start.elapsed().as_secs_f64() / (200 * STATES) as f64
-                })
-                .collect();
-            times.sort_by(f64::total_cmp);
-            times[0]
+            let start = Instant::now();
+            for _ in 0..200 {
+                black_box(f());
+            }
+            start.elapsed().as_secs_f64() / (200 * STATES) as f64
         };
-        (
+        [
             per(&|| self.rhs_all()),
             per(&|| self.rhs_chain()),
             per(&|| self.sample_all()),
-        )
+        ]
     }
 }
 
@@ -147,17 +143,11 @@ const NAMES: [&str; 3] = [
     "book-4.5-point-stabilization",
 ];
 
-/// Best wall time (s) of `f` over `n` calls.
-fn best_time(n: usize, mut f: impl FnMut()) -> f64 {
-    let mut times: Vec<f64> = (0..n)
-        .map(|_| {
-            let start = Instant::now();
-            f();
-            start.elapsed().as_secs_f64()
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[0]
+/// Wall time (s) of one call of `f`.
+fn time_once(f: impl FnOnce()) -> f64 {
+    let start = Instant::now();
+    f();
+    start.elapsed().as_secs_f64()
 }
 
 fn bench(c: &mut Criterion) {
@@ -251,7 +241,8 @@ fn bench(c: &mut Criterion) {
     if !std::env::args().any(|a| a == "--bench") {
         return;
     }
-    let floors = [a.plain(), b.plain(), cc.plain()];
+    let plains: [&dyn Fn() -> [f64; 3]; 3] =
+        [&|| a.plain_once(), &|| b.plain_once(), &|| cc.plain_once()];
     println!(
         "\n| scenario | nfev | samples | run | run, end points only | one RHS, independent / \
          chained | floor nfev × RHS, independent / chained | overhead over the floor, independent \
@@ -260,40 +251,46 @@ fn bench(c: &mut Criterion) {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (i, scenario) in scenarios.iter().enumerate() {
         let run = scenario.run().expect("the scenario runs");
-        let (rhs, rhs_chain, sample) = floors[i];
-        let full = best_time(61, || {
-            let _ = black_box(scenario.run_streaming(|s| {
-                black_box(s);
-            }));
-        });
-        let o = RunOverrides {
+        let ends = RunOverrides {
             t_eval: Some(&ends[i]),
             ..RunOverrides::default()
         };
-        let bare = best_time(61, || {
-            let _ = black_box(scenario.run_streaming_with(&o, |s| {
-                black_box(s);
-            }));
-        });
         let parallel = RunOverrides {
             parallel_samples: true,
             ..RunOverrides::default()
         };
-        let beside = best_time(61, || {
-            let _ = black_box(scenario.run_streaming_with(&parallel, |s| {
-                black_box(s);
-            }));
-        });
         let parallel_ends = RunOverrides {
-            t_eval: Some(&ends[i]),
             parallel_samples: true,
-            ..RunOverrides::default()
+            ..ends
         };
-        let beside_bare = best_time(61, || {
-            let _ = black_box(scenario.run_streaming_with(&parallel_ends, |s| {
-                black_box(s);
-            }));
-        });
+        let timed = |o: &RunOverrides<'_>| {
+            time_once(|| {
+                let _ = black_box(scenario.run_streaming_with(o, |s| {
+                    black_box(s);
+                }));
+            })
+        };
+        // Every figure is the best of 61 rounds, and a round measures all of them in turn, so
+        // the floor and the run it is compared with are bests of the same stretch of time (on
+        // a host whose speed varies from one minute to the next, bests taken a minute apart
+        // are not of the same machine).
+        let mut best = [f64::INFINITY; 7];
+        for _ in 0..61 {
+            let [rhs, chained, sample] = plains[i]();
+            let round = [
+                timed(&RunOverrides::default()),
+                timed(&ends),
+                timed(&parallel),
+                timed(&parallel_ends),
+                rhs,
+                chained,
+                sample,
+            ];
+            for (b, r) in best.iter_mut().zip(round) {
+                *b = b.min(r);
+            }
+        }
+        let [full, bare, beside, beside_bare, rhs, rhs_chain, sample] = best;
         let floor = run.stats.nfev as f64 * rhs;
         let floor_chained = run.stats.nfev as f64 * rhs_chain;
         println!(
