@@ -96,6 +96,12 @@ impl Atol {
     }
 }
 
+/// The spacing of the doubles at `x` (`x` finite): `next_up(|x|) − |x|`.
+fn ulp(x: f64) -> f64 {
+    let a = x.abs();
+    a.next_up() - a
+}
+
 /// The output times of a solve (`t_eval`): a list, or a uniform grid generated on the fly so
 /// that a long run at a fine output rate holds no list of times (memory flat in run length).
 #[derive(Debug, Clone, PartialEq)]
@@ -173,6 +179,32 @@ impl OutputTimes {
                 _ => None,
             },
         }
+    }
+
+    /// Whether this is a uniform grid that is finite, lies within `[t0, tf]` (`t0 < tf`) and
+    /// is strictly increasing, decided in O(1) (a long run's grid has up to 10⁸ points): with
+    /// `step ≥ 4 ulp` of the largest time, `start + i·step` rounds to strictly increasing
+    /// values (two consecutive exact values differ by `step`, and each rounded value lies within
+    /// 1.5 ulp of its exact one: half an ulp of `i·step ≤ 2·largest`, half of the sum), the capping at `end` keeps them increasing, and the appended
+    /// `end` lies above the last of them by construction. `false` means "check point by point".
+    pub(crate) fn is_uniform_within(&self, t0: f64, tf: f64) -> bool {
+        let Self::Uniform {
+            start,
+            step,
+            n,
+            end,
+        } = *self
+        else {
+            return false;
+        };
+        let largest = start.abs().max(end.abs());
+        let last = (start + n as f64 * step).min(end);
+        [start, step, end, last].iter().all(|v| v.is_finite())
+            && t0 < tf
+            && start >= t0
+            && end <= tf
+            && start <= end
+            && step >= 4.0 * ulp(largest)
     }
 
     /// The output times in order.
@@ -392,6 +424,9 @@ impl SolveOptions {
     /// The `t_eval` part of [`validate`](Self::validate).
     fn validate_output_times(&self, (t0, tf): (f64, f64)) -> Result<(), Error> {
         if let Some(te) = &self.t_eval {
+            if te.is_uniform_within(t0, tf) {
+                return Ok(());
+            }
             let (lo, hi) = if t0 <= tf { (t0, tf) } else { (tf, t0) };
             let mut previous: Option<f64> = None;
             for t in te.iter() {
@@ -420,6 +455,34 @@ impl SolveOptions {
 
 #[cfg(test)]
 mod tests {
+    /// Whenever the O(1) check accepts a uniform grid, the point-by-point check accepts it too:
+    /// grids with steps at and near the 4-ulp threshold, far from zero, across zero.
+    #[test]
+    fn the_constant_time_grid_check_implies_the_pointwise_one() {
+        use super::*;
+        let mut accepted = 0;
+        for start in [0.0_f64, -3.0, 1.0, 1e6, -1e9, 1e12] {
+            for ulps in [0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 8.0, 1e3, 1e6] {
+                for n in [0_usize, 1, 7, 1000] {
+                    let step = ulps * ulp(start.abs().max(1.0));
+                    let end = start + n as f64 * step * 0.999_7;
+                    let grid = OutputTimes::uniform(start, end, step);
+                    let (t0, tf) = (start - 1.0, end + 1.0);
+                    if grid.is_uniform_within(t0, tf) {
+                        accepted += 1;
+                        let times: Vec<f64> = grid.iter().collect();
+                        assert!(
+                            times.windows(2).all(|w| w[0] < w[1]),
+                            "start {start}, step {step:e}, n {n}: {times:?}"
+                        );
+                        assert!(times.iter().all(|&t| t >= t0 && t <= tf));
+                    }
+                }
+            }
+        }
+        assert!(accepted > 50, "{accepted}");
+    }
+
     /// The uniform grid is the list the scenarios used to build: same values, same length.
     #[test]
     fn uniform_output_times_equal_the_listed_grid() {
