@@ -462,7 +462,7 @@ def test_integer_too_large_for_toml_is_a_value_error() -> None:
 
 
 def test_simulate_is_the_same_on_one_core_and_two(book43: auv.Scenario) -> None:
-    """Whether a call integrates beside its samples (back to back, or 4096 samples and more)
+    """Whether a call integrates beside its samples (back to back, or 2048 samples and more)
     or on the calling thread only (an isolated call, or simulate_many) changes no bit."""
     fine = np.linspace(0.0, 10.0, 5001)  # always beside, on a machine with two cores
     arrays = ("t", "q", "v", "x", "u", "q_ref", "v_ref", "x_ref", "u_ref", "q_error")

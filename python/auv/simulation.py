@@ -188,7 +188,7 @@ def simulate(
     the reference is a Python callable. On a machine with two or more cores (and without a
     Python reference), the integration may run on a second core while this thread computes
     the recorded samples: for calls that follow one another within a millisecond (a loop over
-    runs), or for 4096 samples or more, when waking the other core costs less than it saves.
+    runs), or for 2048 samples or more, when waking the other core costs less than it saves.
     The results are the same bit for bit either way (docs/benchmarks.md).
 
     Parameters

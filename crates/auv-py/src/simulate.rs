@@ -608,13 +608,14 @@ impl Overrides {
 /// and the pool's worker is awake: waking a sleeping worker on an idle virtual CPU costs
 /// 100–250 µs here, more than the samples of book-4.3 (1001 points, ≈ 0.15 ms) save. So a
 /// call within [`LastRun::WARM`] of the previous one (a loop over runs) goes parallel, a first
-/// or isolated call runs on this thread, and a run with very many samples always goes parallel
+/// or isolated call runs on this thread, and a run with many samples always goes parallel
 /// (`cargo bench -p auv-core --bench call_latency`, `bench/bench.py --only edge`).
 fn parallel_samples_pay(samples: usize) -> bool {
     /// Below this many output points the samples cost less than the hand-over.
     const MIN_SAMPLES: usize = 64;
-    /// From this many output points the samples outweigh a cold start of the worker.
-    const ALWAYS_SAMPLES: usize = 4096;
+    /// From this many output points the samples outweigh a cold start of the worker (at 1001,
+    /// book-4.3's grid, the two are even; at 2001 the samples take ≈ 0.5 ms on this thread).
+    const ALWAYS_SAMPLES: usize = 2048;
     crate::available_cores() >= 2
         && samples >= MIN_SAMPLES
         && (samples >= ALWAYS_SAMPLES || LastRun::recent())
