@@ -126,7 +126,8 @@ where
     /// handled by the driver).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for invalid options (see [`SolveOptions::validate`]);
+    /// [`Error::InvalidParameter`] for invalid options (see [`SolveOptions::validate`]; `t_eval`,
+    /// which the stepper ignores, is not checked here);
     /// [`Error::Integration`] if the right-hand side fails or is non-finite at the start.
     pub fn new(
         rhs: F,
