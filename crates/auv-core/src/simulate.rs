@@ -402,10 +402,9 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
             }));
         }
         if let Some(r) = self.reference {
-            let sign = r.flat_outputs(t0).map_or(1.0, |f| f.rate[0].signum());
+            let sign = r.forward_speed(t0).map_or(1.0, f64::signum);
             events.push(Event::new(move |t, _s: &SVector<f64, N>| {
-                r.flat_outputs(t)
-                    .map_or(f64::NAN, |f| sign * f.rate[0] - margin)
+                r.forward_speed(t).map_or(f64::NAN, |u| sign * u - margin)
             }));
         }
         events
@@ -428,8 +427,8 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
             SingularityKind::StoppedReference => (
                 "u_d1 = ẋ_d",
                 self.reference
-                    .and_then(|r| r.flat_outputs(t).ok())
-                    .map_or(f64::NAN, |f| f.rate[0]),
+                    .and_then(|r| r.forward_speed(t).ok())
+                    .unwrap_or(f64::NAN),
             ),
             SingularityKind::Zeta1Zero | SingularityKind::SteeringJammed => {
                 ("ζ₁", self.controller.singularity_indicator(&self.zeta(s)))

@@ -232,3 +232,29 @@ fn reference_inputs_reproduce_the_reference_states() {
         }
     }
 }
+
+/// `forward_speed` (read by the stopped-reference event at every accepted step) is the rate of
+/// the first flat output, bit for bit, for every built-in trajectory and for the trait's
+/// default (a closure reference).
+#[test]
+fn forward_speed_is_the_first_flat_rate() {
+    let mut all = trajectories();
+    all.push((
+        "closure",
+        Box::new(FlatFn::new(|t: f64| {
+            FlatOutputs::new(
+                Vector4::new(t * t, 0.0, 0.0, 0.0),
+                Vector4::new(2.0 * t + 0.5, 0.0, 0.0, 0.0),
+                Vector4::new(2.0, 0.0, 0.0, 0.0),
+            )
+        })),
+    ));
+    for (name, r) in &all {
+        for i in 0..2000 {
+            let t = -50.0 + 0.0731 * f64::from(i);
+            let rate = r.flat_outputs(t).unwrap().rate[0];
+            let speed = r.forward_speed(t).unwrap();
+            assert_eq!(speed.to_bits(), rate.to_bits(), "{name} at t = {t}");
+        }
+    }
+}

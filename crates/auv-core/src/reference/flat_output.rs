@@ -107,6 +107,18 @@ pub trait FlatTrajectory: Send + Sync {
     /// Implementations that can fail (user callbacks) return their error here.
     fn flat_outputs(&self, t: f64) -> Result<FlatOutputs>;
 
+    /// `ẋ_d(t)`: the rate of the first flat output, which is the chained input `u_d1` of
+    /// eq. (4.3) and must not vanish (a stopped reference). The terminal event of a run
+    /// watches it at every accepted step. The default reads it from
+    /// [`flat_outputs`](Self::flat_outputs); a trajectory that knows it more cheaply
+    /// overrides this, with the same value bit for bit.
+    ///
+    /// # Errors
+    /// As [`flat_outputs`](Self::flat_outputs).
+    fn forward_speed(&self, t: f64) -> Result<f64> {
+        Ok(self.flat_outputs(t)?.rate[0])
+    }
+
     /// The reference point at time `t`.
     ///
     /// # Errors

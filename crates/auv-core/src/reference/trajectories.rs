@@ -83,6 +83,11 @@ impl FlatTrajectory for Sinusoid {
             Vector4::new(0.0, -a * w * w * s, 0.0, 0.0),
         ))
     }
+
+    /// The constant `ẋ_d` (no trigonometry).
+    fn forward_speed(&self, _t: f64) -> Result<f64> {
+        Ok(self.speed)
+    }
 }
 
 /// A straight line at constant velocity: `p(t) = p₀ + v·t`, `x₆ = 0`.
@@ -118,6 +123,11 @@ impl FlatTrajectory for StraightLine {
             Vector4::new(v.x, v.y, v.z, 0.0),
             Vector4::zeros(),
         ))
+    }
+
+    /// The constant `ẋ_d` (no trigonometry).
+    fn forward_speed(&self, _t: f64) -> Result<f64> {
+        Ok(self.velocity.x)
     }
 }
 
@@ -172,5 +182,10 @@ impl FlatTrajectory for Helix {
             Vector4::new(self.speed, r * w * c, r * w * s, 0.0),
             Vector4::new(0.0, -r * w * w * s, r * w * w * c, 0.0),
         ))
+    }
+
+    /// The constant `ẋ_d` (no trigonometry).
+    fn forward_speed(&self, _t: f64) -> Result<f64> {
+        Ok(self.speed)
     }
 }
