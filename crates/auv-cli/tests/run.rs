@@ -3,13 +3,13 @@
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use auv_core::record::topics;
 use auv_core::scenario::{BUILTIN, Scenario};
-use common::{auv, check_messages, read, root, run_in, scratch, stderr, stdout};
+use common::{Scratch, auv, check_messages, read, root, run_in, scratch, stderr, stdout};
 
 /// Number of points of the scenario's output grid.
 fn grid_size(s: &Scenario) -> usize {
@@ -258,7 +258,9 @@ fn sigterm_mid_run_leaves_a_valid_file() {
     interrupt_with("-TERM", "sigterm");
 }
 
-fn bad_scenario(name: &str, from: &str, to: &str) -> (std::process::Output, std::path::PathBuf) {
+/// Runs a built-in scenario with `from` replaced by `to`: the output, the scenario file and its
+/// scratch directory (which holds the file while the caller reads it).
+fn bad_scenario(name: &str, from: &str, to: &str) -> (std::process::Output, PathBuf, Scratch) {
     let dir = scratch(name);
     let text = BUILTIN[0].1;
     assert!(text.contains(from));
@@ -266,7 +268,7 @@ fn bad_scenario(name: &str, from: &str, to: &str) -> (std::process::Output, std:
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
     let out = run_in(&dir, &["run", path.to_str().unwrap(), "-o", "x.mcap"]);
     assert!(!dir.join("x.mcap").exists(), "no file for a bad scenario");
-    (out, path)
+    (out, path, dir)
 }
 
 fn line_of(path: &Path, needle: &str) -> usize {
@@ -289,7 +291,7 @@ fn located(err: &str, path: &Path, needles: &[&str], key: &str) {
 
 #[test]
 fn malformed_toml_exits_2_naming_file_and_line() {
-    let (out, path) = bad_scenario("malformed", "end = 10.0", "end = 10.0.0");
+    let (out, path, _dir) = bad_scenario("malformed", "end = 10.0", "end = 10.0.0");
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
     assert!(err.starts_with("auv: error: "), "{err}");
@@ -301,7 +303,7 @@ fn malformed_toml_exits_2_naming_file_and_line() {
 
 #[test]
 fn unknown_key_exits_2_naming_it() {
-    let (out, path) = bad_scenario(
+    let (out, path, _dir) = bad_scenario(
         "unknown",
         "amplitude = 1.0",
         "amplitude = 1.0\nampltude = 2.0",
@@ -320,7 +322,7 @@ fn unknown_key_exits_2_naming_it() {
 
 #[test]
 fn wrong_type_exits_2_naming_it() {
-    let (out, path) = bad_scenario("type", "end = 10.0", "end = \"ten\"");
+    let (out, path, _dir) = bad_scenario("type", "end = 10.0", "end = \"ten\"");
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
     located(&err, &path, &["\"ten\"", "[time]"], "time");
@@ -329,7 +331,7 @@ fn wrong_type_exits_2_naming_it() {
 
 #[test]
 fn out_of_range_value_exits_2_naming_it() {
-    let (out, path) = bad_scenario("range", "step = 0.01", "step = -0.01");
+    let (out, path, _dir) = bad_scenario("range", "step = 0.01", "step = -0.01");
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
     let line = line_of(&path, "step = -0.01");
