@@ -493,14 +493,7 @@ impl Columns {
             };
             &filled
         };
-        let origin;
-        let r = match &s.reference {
-            Some(r) => r,
-            None => {
-                origin = zero_reference(s.t);
-                &origin
-            }
-        };
+        let r = s.reference.unwrap_or_else(|| zero_reference(s.t));
         self.t.push(s.t);
         self.q.extend_from_slice(s.q.as_slice());
         self.v.extend_from_slice(s.v.as_slice());
@@ -607,7 +600,7 @@ impl Overrides {
 /// It pays when the other core is there, the samples are many enough to be worth handing over,
 /// and the pool's worker is awake: waking a sleeping worker on an idle virtual CPU costs
 /// 100–250 µs here, more than the samples of book-4.3 (1001 points, ≈ 0.15 ms) save. So a
-/// call within [`LastRun::WARM`] of the previous one (a loop over runs) goes parallel, a first
+/// call within [`WARM`] of the previous one (a loop over runs) goes parallel, a first
 /// or isolated call runs on this thread, and a run with many samples always goes parallel
 /// (`cargo bench -p auv-core --bench call_latency`, `bench/bench.py --only edge`).
 fn parallel_samples_pay(samples: usize) -> bool {
@@ -618,36 +611,19 @@ fn parallel_samples_pay(samples: usize) -> bool {
     const ALWAYS_SAMPLES: usize = 2048;
     crate::available_cores() >= 2
         && samples >= MIN_SAMPLES
-        && (samples >= ALWAYS_SAMPLES || LastRun::recent())
+        && (samples >= ALWAYS_SAMPLES
+            || LAST_RUN_END
+                .lock()
+                .ok()
+                .and_then(|last| *last)
+                .is_some_and(|t| t.elapsed() < WARM))
 }
 
 /// When the last `simulate` call of this process ended: the pool's worker is still awake for
-/// about a millisecond after a run.
-struct LastRun;
-
-impl LastRun {
-    /// How recent the last run must be for the worker to be counted awake.
-    const WARM: std::time::Duration = std::time::Duration::from_millis(1);
-
-    fn clock() -> &'static Mutex<Option<std::time::Instant>> {
-        static LAST: Mutex<Option<std::time::Instant>> = Mutex::new(None);
-        &LAST
-    }
-
-    fn ended() {
-        if let Ok(mut last) = Self::clock().lock() {
-            *last = Some(std::time::Instant::now());
-        }
-    }
-
-    fn recent() -> bool {
-        Self::clock()
-            .lock()
-            .ok()
-            .and_then(|last| *last)
-            .is_some_and(|t| t.elapsed() < Self::WARM)
-    }
-}
+/// about [`WARM`] after a run.
+static LAST_RUN_END: Mutex<Option<std::time::Instant>> = Mutex::new(None);
+/// How recent the last run must be for the pool's worker to be counted awake.
+const WARM: std::time::Duration = std::time::Duration::from_millis(1);
 
 /// What one run produced, before it meets Python.
 struct Outcome {
@@ -770,7 +746,9 @@ pub fn simulate(
             let mut core = o.as_core(None);
             core.parallel_samples = parallel_samples_pay(expected_samples(scenario, &core));
             let outcome = run_one(scenario, &core);
-            LastRun::ended();
+            if let Ok(mut last) = LAST_RUN_END.lock() {
+                *last = Some(std::time::Instant::now());
+            }
             outcome
         }),
         Some(r) => {
