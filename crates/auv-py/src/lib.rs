@@ -27,6 +27,19 @@ mod transforms;
 
 use pyo3::prelude::*;
 
+/// The allocator of what this extension allocates, on Linux: jemalloc (Python and numpy keep
+/// their own allocators; numpy frees the columns we move into it through this one).
+///
+/// A `Result` of book-4.3 is 13 columns, 456 kB. With glibc's allocator they come from the top
+/// of the heap, and when the previous `Result` is dropped glibc trims that memory back to the
+/// kernel, so every call faulted its columns in again: 79 page faults per call, which on a
+/// virtual machine cost 3.4 µs each (the EPYC machine of docs/benchmarks.md), ≈ 0.3 ms of a
+/// 0.6 ms run. jemalloc keeps freed pages for reuse (for seconds, then returns them): no page
+/// faults after the first call. This is what polars does for its Python module.
+#[cfg(target_os = "linux")]
+#[global_allocator]
+static ALLOCATOR: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
+
 /// The number of cores this process may run on, asked once: `available_parallelism` reads the
 /// affinity mask and the cgroup quota files at every call (≈ 16 µs here, as much as the whole
 /// Python edge of a `simulate` call is allowed); like rayon's pool, the count is fixed at its
