@@ -131,6 +131,11 @@ def test_point_stabilizer_reference_is_the_origin() -> None:
     assert not r.tracking
     assert not r.q_ref.any() and not r.x_ref.any()
     np.testing.assert_allclose(r.x_error, r.x)
+    np.testing.assert_array_equal(r.u_error, r.u)
+    # The errors are taken against the origin, the angle errors wrapped to (-pi, pi].
+    np.testing.assert_array_equal(r.q_error[:, :3], r.q[:, :3])
+    wrapped = np.angle(np.exp(1j * r.q[:, 3:]))
+    np.testing.assert_allclose(r.q_error[:, 3:], wrapped, atol=1e-15)
 
 
 def test_overrides(book43: auv.Scenario) -> None:

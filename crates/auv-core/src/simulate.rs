@@ -17,7 +17,6 @@ use nalgebra::{Const, SVector, Vector4, Vector6};
 use crate::controllers::Controller;
 use crate::disturbance::InputDisturbance;
 use crate::error::{SingularityError, SingularityKind};
-use crate::geometry::so2::wrap_angle;
 use crate::integrate::{
     Direction, Event, IntegrationError, SolveOptions, Stats, Status, solve_ivp_streaming,
 };
@@ -80,28 +79,22 @@ pub struct Sample<const NC: usize> {
 }
 
 impl<const NC: usize> Sample<NC> {
-    /// `q − q_d`, with the angle errors wrapped to (−π, π].
+    /// `q − q_d`, with the angle errors wrapped to (−π, π] ([`ReferencePoint::q_error`]).
     #[must_use]
     pub fn q_error(&self) -> Option<Vector6<f64>> {
-        self.reference.as_ref().map(|r| {
-            let mut e = self.q - r.q;
-            for i in 3..6 {
-                e[i] = wrap_angle(e[i]);
-            }
-            e
-        })
+        self.reference.as_ref().map(|r| r.q_error(&self.q))
     }
 
     /// `x − x_d` in chained coordinates.
     #[must_use]
     pub fn x_error(&self) -> Option<Vector6<f64>> {
-        self.reference.as_ref().map(|r| self.x - r.x)
+        self.reference.as_ref().map(|r| r.x_error(&self.x))
     }
 
     /// `u − u_d` in chained inputs.
     #[must_use]
     pub fn u_error(&self) -> Option<Vector4<f64>> {
-        self.reference.as_ref().map(|r| self.u - r.u)
+        self.reference.as_ref().map(|r| r.u_error(&self.u))
     }
 }
 

@@ -258,3 +258,30 @@ fn forward_speed_is_the_first_flat_rate() {
         }
     }
 }
+
+proptest! {
+    /// `q − q_d` with the angle errors wrapped: positions subtract plainly, each angle error
+    /// lies in (−π, π] and differs from the plain difference by a whole number of turns.
+    #[test]
+    fn configuration_error_wraps_the_angles(
+        q in proptest::array::uniform6(-20.0f64..20.0),
+        qd in proptest::array::uniform6(-20.0f64..20.0),
+        t in 0.0f64..10.0,
+    ) {
+        let (q, qd) = (Vector6::from(q), Vector6::from(qd));
+        let flat = FlatOutputs::new(Vector4::new(t, 0.0, 0.0, 0.0), Vector4::new(1.0, 0.0, 0.0, 0.0), Vector4::zeros());
+        let mut r = flat.reference_point(t).unwrap();
+        r.q = qd;
+        let e = r.q_error(&q);
+        for i in 0..3 {
+            prop_assert_eq!(e[i], q[i] - qd[i]);
+        }
+        for i in 3..6 {
+            prop_assert!(e[i] > -PI && e[i] <= PI, "e[{}] = {}", i, e[i]);
+            let turns = (q[i] - qd[i] - e[i]) / (2.0 * PI);
+            prop_assert!((turns - turns.round()).abs() < 1e-9, "{} turns", turns);
+        }
+        // Chained errors subtract plainly (any 6-vector stands in for x).
+        prop_assert_eq!(r.x_error(&q), q - r.x);
+    }
+}

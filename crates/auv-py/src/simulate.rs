@@ -480,20 +480,18 @@ impl Columns {
     }
 
     fn push(&mut self, sample: &ScenarioSample) {
-        self.tracking.get_or_insert(sample.reference.is_some());
+        let s = &sample.base;
+        self.tracking.get_or_insert(s.reference.is_some());
         // A point stabilizer has no reference: it is the origin (zeros) in every column, and
-        // the errors are taken against it.
-        let filled;
-        let s = if sample.reference.is_some() {
-            &sample.base
-        } else {
-            filled = auv_core::simulate::Sample {
-                reference: Some(zero_reference(sample.t)),
-                ..sample.base
-            };
-            &filled
+        // the errors are taken against it. The sample is read in place (it is 592 bytes).
+        let origin;
+        let r = match &s.reference {
+            Some(r) => r,
+            None => {
+                origin = zero_reference(s.t);
+                &origin
+            }
         };
-        let r = s.reference.unwrap_or_else(|| zero_reference(s.t));
         self.t.push(s.t);
         self.q.extend_from_slice(s.q.as_slice());
         self.v.extend_from_slice(s.v.as_slice());
@@ -504,12 +502,9 @@ impl Columns {
         self.v_ref.extend_from_slice(r.v.as_slice());
         self.x_ref.extend_from_slice(r.x.as_slice());
         self.u_ref.extend_from_slice(r.u.as_slice());
-        self.q_error
-            .extend_from_slice(s.q_error().unwrap_or_default().as_slice());
-        self.x_error
-            .extend_from_slice(s.x_error().unwrap_or_default().as_slice());
-        self.u_error
-            .extend_from_slice(s.u_error().unwrap_or_default().as_slice());
+        self.q_error.extend_from_slice(r.q_error(&s.q).as_slice());
+        self.x_error.extend_from_slice(r.x_error(&s.x).as_slice());
+        self.u_error.extend_from_slice(r.u_error(&s.u).as_slice());
         if self.dynamic {
             // The 6-DOF quantities (NaN in a sample without them, which a 6-DOF run does not
             // have).

@@ -18,6 +18,7 @@ use nalgebra::{Vector4, Vector6};
 
 use crate::Result;
 use crate::error::{SINGULARITY_TOL, SingularityError, SingularityKind};
+use crate::geometry::so2::wrap_angle;
 use crate::models::check_finite;
 use crate::transforms::{body_inputs, from_chained};
 
@@ -143,6 +144,30 @@ pub struct ReferencePoint {
     pub q: Vector6<f64>,
     /// Reference body inputs `v_d = F(q_d)⁻¹ u_d` (eq. 4.5).
     pub v: Vector4<f64>,
+}
+
+impl ReferencePoint {
+    /// The configuration error `q − q_d`, with the angle errors (φ, θ, ψ) wrapped to (−π, π].
+    #[must_use]
+    pub fn q_error(&self, q: &Vector6<f64>) -> Vector6<f64> {
+        let mut e = q - self.q;
+        for i in 3..6 {
+            e[i] = wrap_angle(e[i]);
+        }
+        e
+    }
+
+    /// The chained-state error `x − x_d`.
+    #[must_use]
+    pub fn x_error(&self, x: &Vector6<f64>) -> Vector6<f64> {
+        x - self.x
+    }
+
+    /// The chained-input error `u − u_d`.
+    #[must_use]
+    pub fn u_error(&self, u: &Vector4<f64>) -> Vector4<f64> {
+        u - self.u
+    }
 }
 
 /// A user-supplied trajectory: a closure returning the flat outputs at `t`.
