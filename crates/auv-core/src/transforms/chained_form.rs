@@ -217,11 +217,6 @@ impl HalfAngles {
         Self::double(self.psi)
     }
 
-    /// `a·b = tan(ψ/2)·tan(θ/2)`
-    pub(crate) fn tan_half_psi_theta(&self) -> (f64, f64) {
-        (self.psi.0 / self.psi.1, self.th.0 / self.th.1)
-    }
-
     /// `(q₀, q₁)` of the unit quaternion `qz(ψ)⊗qy(θ)⊗qx(φ)` of R.
     fn quaternion_w_x(&self) -> (f64, f64) {
         let (sf, cf) = self.phi;
@@ -231,7 +226,7 @@ impl HalfAngles {
     }
 
     /// `q₀ = cos(α/2)` of R; `1 + tr R = 4q₀²`.
-    fn quaternion_w(&self) -> f64 {
+    pub(crate) fn quaternion_w(&self) -> f64 {
         self.quaternion_w_x().0
     }
 

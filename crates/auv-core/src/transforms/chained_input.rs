@@ -31,6 +31,13 @@ use crate::Result;
 use crate::models::{check_finite, check_result};
 
 /// Trigonometric quantities shared by F and F⁻¹ at one state.
+///
+/// With `a = tan(ψ/2)`, `b = tan(θ/2)` and `w = 1 + a²b²`, the coefficients of −β̇ are
+/// `p_ψ = ½(1+a²)b/w` and `p_θ = ½a(1+b²)/w`. Multiplied through by `cos²(ψ/2) cos²(θ/2)`
+/// they need no tangent: `p_ψ = ½ sin(θ/2) cos(θ/2) / D`, `p_θ = ½ sin(ψ/2) cos(ψ/2) / D` with
+/// `D = cos²(ψ/2) cos²(θ/2) + sin²(ψ/2) sin²(θ/2)`, which is `q₀² + q₁²` of the quaternion; and
+/// `k = 1 + x₆² = D/q₀²`. So F⁻¹ takes one division for all three where the tangent form took
+/// five (`a`, `b`, two by `w`, one by `k`).
 struct Trig {
     sphi: f64,
     cphi: f64,
@@ -40,6 +47,8 @@ struct Trig {
     cpsi: f64,
     /// `k = 1 + x₆²`
     k: f64,
+    /// `1/k = q₀²/D`
+    inv_k: f64,
     /// `½(1+a²) b / w`: coefficient of ψ̇ in −β̇
     p_psi: f64,
     /// `½ a (1+b²) / w`: coefficient of θ̇ in −β̇
@@ -52,9 +61,11 @@ impl Trig {
         let (sphi, cphi) = h.phi();
         let (sth, cth) = h.theta();
         let (spsi, cpsi) = h.psi();
-        let (a, b) = h.tan_half_psi_theta();
-        let w = 1.0 + a * a * b * b;
+        let ((sp2, cp2), (st2, ct2)) = (h.psi, h.th);
+        let (a0, a1) = (cp2 * ct2, sp2 * st2);
+        let inv_d = 1.0 / (a0 * a0 + a1 * a1);
         let x6 = h.x6();
+        let q0 = h.quaternion_w();
         Self {
             sphi,
             cphi,
@@ -63,8 +74,9 @@ impl Trig {
             spsi,
             cpsi,
             k: 1.0 + x6 * x6,
-            p_psi: 0.5 * (1.0 + a * a) * b / w,
-            p_th: 0.5 * a * (1.0 + b * b) / w,
+            inv_k: q0 * q0 * inv_d,
+            p_psi: 0.5 * st2 * ct2 * inv_d,
+            p_th: 0.5 * sp2 * cp2 * inv_d,
         }
     }
 }
@@ -156,7 +168,7 @@ pub(crate) fn body_inputs_with(h: &HalfAngles, u: &Vector4<f64>) -> Vector4<f64>
     let th_dot = -t.cth * t.cth * t.cpsi * u[2] - t.cth * t.sth * t.spsi * t.cpsi * u[1];
     let wy = t.cphi * th_dot + t.sphi * t.cth * psi_dot;
     let wz = -t.sphi * th_dot + t.cphi * t.cth * psi_dot;
-    let phi_dot = 2.0 * (u[3] / t.k + t.p_psi * psi_dot + t.p_th * th_dot);
+    let phi_dot = 2.0 * (u[3] * t.inv_k + t.p_psi * psi_dot + t.p_th * th_dot);
     let wx = phi_dot - t.sth * psi_dot;
     Vector4::new(vx, wx, wy, wz)
 }
