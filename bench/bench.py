@@ -22,7 +22,9 @@ Prints markdown tables (copied into docs/benchmarks.md):
 * ``transforms``: ``auv.transforms.*`` on 10⁶ states against numpy;
 * ``edge``: the latency of one ``auv.simulate`` call of book-4.3 (1001 samples and two end
   points; back to back and after 1 or 20 ms of the caller's own work), to hold against the
-  same run in Rust (``cargo bench -p auv-core --bench call_latency``, the same table).
+  same run in Rust (``cargo bench -p auv-core --bench call_latency``, the same table); then the
+  same calls alternating in blocks with the Rust runs (``call_latency -- --serve``, started
+  here with cargo), whose difference of medians is the cost of the edge.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from __future__ import annotations
 import argparse
 import gc
 import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -419,6 +422,81 @@ def edge(scale: float) -> None:
     )  # fmt: skip
 
 
+EDGE_AB_GAPS = (("nothing", 0.0, 25), ("1 ms busy", 1e-3, 20), ("20 ms busy", 20e-3, 8))
+
+
+def edge_interleaved(scale: float) -> None:
+    """The calls of `edge`, alternating in blocks with the same run in Rust.
+
+    The Rust runs come from ``cargo bench --bench call_latency -- --serve`` (started here),
+    which times blocks of runs on request. Alternating blocks puts both sides on the same
+    machine state, which two tables taken one after the other do not: on a host whose speed
+    drifts by tens of percent from minute to minute, only this difference is the cost of the
+    edge. The first call of each block is not counted on either side (Python's first call after
+    the other side's block finds the pool's worker asleep). The busy gap spins on the clock on
+    both sides.
+    """
+    print("\n## The Python edge, interleaved with the same run in Rust (book-4.3)\n")
+    root = Path(__file__).resolve().parent.parent
+    cmd = ["cargo", "bench", "-q", "-p", "auv-core", "--bench", "call_latency", "--", "--serve"]
+    try:
+        server = subprocess.Popen(
+            cmd, cwd=root, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True
+        )
+    except FileNotFoundError:
+        print("cargo is not on PATH: skipped")
+        return
+    assert server.stdin is not None and server.stdout is not None
+    scenario = auv.Scenario.builtin("book-4.3-approximate-linearization")
+    two_cores = (os.cpu_count() or 1) >= 2
+    outputs = (("1001 samples", None, "all"), ("2 end points", [0.0, 10.0], "ends"))
+    rows = []
+    for output, t_eval, which in outputs:
+        for between, gap, per in EDGE_AB_GAPS:
+            # What auv.simulate chooses (simulate.rs: parallel_samples_pay): parallel samples
+            # for 1001 points on two cores when the previous call ended under 1 ms ago.
+            parallel = two_cores and gap < 1e-3 and which == "all"
+            rust: list[float] = []
+            python: list[float] = []
+            for _ in range(max(4, int(12 * scale))):
+                server.stdin.write(f"{per + 1} {gap} {int(parallel)} {which}\n")
+                server.stdin.flush()
+                reply = server.stdout.readline().split()
+                if not reply:
+                    print(f"`{' '.join(cmd)}` ended early: skipped")
+                    return
+                rust += [float(x) for x in reply[1:]]
+                for i in range(per + 1):
+                    start = time.perf_counter()
+                    while time.perf_counter() - start < gap:
+                        pass
+                    t0 = time.perf_counter()
+                    auv.simulate(scenario, t_eval=t_eval)
+                    if i:
+                        python.append(time.perf_counter() - t0)
+            r, p = median(rust), median(python)
+            rows.append(
+                [
+                    output,
+                    between,
+                    "parallel samples" if parallel else "one thread",
+                    len(python),
+                    f"{fmt_time(r)} ({fmt_time(min(rust))})",
+                    f"{fmt_time(p)} ({fmt_time(min(python))})",
+                    f"{(p - r) * 1e6:+.0f} µs",
+                ]
+            )
+    server.stdin.close()
+    server.wait()
+    print(
+        table(
+            ["output", "between calls", "run", "calls per side", "Rust median (min)",
+             "`auv.simulate` median (min)", "difference of medians"],
+            rows,
+        )
+    )  # fmt: skip
+
+
 # --- growth -----------------------------------------------------------------------------------
 def growth(loops: list[cl.Loop], reps: int, plot: str | None) -> None:
     loop = loops[0]
@@ -590,6 +668,7 @@ def main() -> None:
         transforms(10**6, max(3, reps // 2))
     if "edge" in only:
         edge(0.3 if args.quick else 1.0)
+        edge_interleaved(0.3 if args.quick else 1.0)
     print(f"\nload average at the end: {load_average()}")
 
 

@@ -10,6 +10,13 @@
 //! is the cost of the Python edge (issue #4: "the Rust run plus ~20 µs").
 //!
 //! `cargo bench -p auv-core --bench call_latency` (a plain main, not criterion).
+//!
+//! With `-- --serve` it prints no table but answers requests on stdin, one per line,
+//! `runs gap_seconds parallel(0|1) output(all|ends)`, with the latencies of those runs in
+//! seconds on one line of stdout. `bench/bench.py --only edge` drives it so that the Rust runs
+//! and the `auv.simulate` calls alternate in blocks, and both sides see the same machine: on a
+//! host whose speed drifts by tens of percent from minute to minute, two tables taken one
+//! after the other cannot resolve a 20 µs difference.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -42,6 +49,54 @@ fn latency(reps: usize, gap: Duration, mut f: impl FnMut()) -> (f64, f64, f64, u
     (times[0], times[reps / 2], times[reps * 99 / 100], slow)
 }
 
+/// One run of `scenario` with its samples collected, as the Python `Result` collects them.
+fn collect_run(scenario: &Scenario, o: &RunOverrides<'_>) {
+    let mut samples: Vec<ScenarioSample> = Vec::with_capacity(1001);
+    let end = scenario.run_streaming_with(o, |s| samples.push(*s));
+    black_box((end.is_ok(), samples));
+}
+
+/// The `--serve` mode: answers `runs gap parallel output` requests until stdin closes.
+fn serve(scenario: &Scenario, ends: &[f64]) {
+    use std::io::{BufRead, Write};
+    let mut out = std::io::stdout().lock();
+    for line in std::io::stdin().lock().lines() {
+        let Ok(line) = line else { return };
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let [runs, gap, parallel, output] = words[..] else {
+            eprintln!("call_latency --serve: expected `runs gap parallel output`, got {line:?}");
+            return;
+        };
+        let (Ok(runs), Ok(gap)) = (runs.parse::<usize>(), gap.parse::<f64>()) else {
+            eprintln!("call_latency --serve: bad numbers in {line:?}");
+            return;
+        };
+        let o = RunOverrides {
+            t_eval: (output == "ends").then_some(ends),
+            parallel_samples: parallel == "1",
+            ..RunOverrides::default()
+        };
+        let gap = Duration::from_secs_f64(gap);
+        let times: Vec<String> = (0..runs)
+            .map(|_| {
+                let busy = Instant::now();
+                while busy.elapsed() < gap {
+                    std::hint::spin_loop();
+                }
+                let start = Instant::now();
+                collect_run(scenario, &o);
+                start.elapsed().as_secs_f64().to_string()
+            })
+            .collect();
+        if writeln!(out, "{}", times.join(" "))
+            .and_then(|()| out.flush())
+            .is_err()
+        {
+            return;
+        }
+    }
+}
+
 fn main() {
     // `cargo test` runs benches with `--test`-like arguments: nothing to do then.
     if !std::env::args().any(|a| a == "--bench") {
@@ -50,6 +105,10 @@ fn main() {
     let scenario =
         Scenario::builtin("book-4.3-approximate-linearization").expect("a built-in scenario");
     let ends = [scenario.spec().time.start, scenario.spec().time.end];
+    if std::env::args().any(|a| a == "--serve") {
+        serve(&scenario, &ends);
+        return;
+    }
     println!(
         "\n| book-4.3 in Rust, samples collected | output | between runs | runs | min | median | \
          p99 | over 2 ms |"
@@ -63,11 +122,7 @@ fn main() {
                     parallel_samples: parallel,
                     ..RunOverrides::default()
                 };
-                let (min, med, p99, slow) = latency(reps, gap, || {
-                    let mut samples: Vec<ScenarioSample> = Vec::with_capacity(1001);
-                    let end = scenario.run_streaming_with(&o, |s| samples.push(*s));
-                    black_box((end.is_ok(), samples));
-                });
+                let (min, med, p99, slow) = latency(reps, gap, || collect_run(&scenario, &o));
                 println!(
                     "| {} | {output} | {between} | {reps} | {min:.0} µs | {med:.0} µs | {p99:.0} µs | {slow} |",
                     if parallel {
