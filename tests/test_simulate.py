@@ -390,12 +390,19 @@ def test_simulate_many_with_a_thread_pool_executor() -> None:
     assert isinstance(out[4], auv.SingularityError)
 
 
-def test_simulate_many_on_a_dask_local_cluster() -> None:
+def test_simulate_many_on_a_dask_local_cluster(tmp_path: Path) -> None:
     distributed = pytest.importorskip("dask.distributed")
+    import dask
+
     items = sweep(3) + [auv.Scenario.from_toml(SINGULAR)]
     with (
+        # The workers' scratch space, which would otherwise stay in /tmp/dask-scratch-space.
+        dask.config.set({"temporary-directory": str(tmp_path)}),
         distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
