@@ -121,6 +121,17 @@ fn bench(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
+    g.bench_function("auv_core::trig::sin_cos4", |b| {
+        b.iter(|| {
+            black_box(&angles)
+                .chunks_exact(4)
+                .map(|a| {
+                    let (s, c) = auv_core::trig::sin_cos4([a[0], a[1], a[2], a[3]]);
+                    (s[0] + c[0]) + (s[1] + c[1]) + (s[2] + c[2]) + (s[3] + c[3])
+                })
+                .sum::<f64>()
+        })
+    });
     g.finish();
 
     let mut g = c.benchmark_group("analysis");

@@ -24,6 +24,19 @@
 //! standard library on millions of arguments, the signs of zeros, and every special value.
 //! Results are deterministic (no FMA contraction: plain `*` and `+` in a fixed order), and
 //! identical on every platform.
+//!
+//! # Four at a time
+//! [`sin_cos4`] and [`sin_cos_slice`] evaluate several arguments at once. On x86-64 CPUs with
+//! AVX2 (detected at run time) they run the same operations on four lanes of a 256-bit
+//! register, branch free, so every lane is bit for bit [`sin_cos`] of its argument (tested on
+//! every boundary of the scalar code and on random doubles). This pays where many independent
+//! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
+//! per angle (`cargo bench --bench kinematics -- sin_cos_x64`). It does not pay inside one
+//! right-hand side: the three half angles of a state in one `sin_cos4` measured no faster than
+//! three scalar calls, which the processor already overlaps (docs/benchmarks.md).
+
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 
 /// `2/π`
 const INV_PIO2: f64 = f64::from_bits(0x3FE4_5F30_6DC9_C883);
@@ -176,6 +189,60 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// `(sin xᵢ, cos xᵢ)` of four arguments at once, each lane bit for bit [`sin_cos`] of it.
+///
+/// On x86-64 CPUs with AVX2 (detected at run time, once) the four lanes are evaluated
+/// together in 256-bit registers: about the cost of one scalar [`sin_cos`] instead of four.
+/// Elsewhere it is four scalar calls. Either way the results are identical, so callers may
+/// group independent angles (the three half Euler angles of [`crate::transforms`]) without
+/// changing any result.
+///
+/// ```
+/// let (s, c) = auv_core::trig::sin_cos4([0.1, -2.0, 3e5, f64::NAN]);
+/// assert_eq!((s[1], c[1]), auv_core::trig::sin_cos(-2.0));
+/// assert!(s[3].is_nan() && c[3].is_nan());
+/// ```
+#[inline]
+#[must_use]
+pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: `avx2::sin_cos4` needs AVX2 and nothing else; the CPU has it (checked just
+        // above). This call and the one in `sin_cos_slice` are the workspace's only `unsafe`.
+        #[allow(unsafe_code)]
+        return unsafe { avx2::sin_cos4(x[0], x[1], x[2], x[3]) };
+    }
+    sin_cos4_scalar(x)
+}
+
+/// `(sin xᵢ, cos xᵢ)` of every element of `x`, into `s` and `c`: the batch form of
+/// [`sin_cos4`], each element bit for bit [`sin_cos`] of it.
+///
+/// # Panics
+/// If `s` or `c` is shorter than `x`.
+pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    let (s, c) = (&mut s[..x.len()], &mut c[..x.len()]);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: as in `sin_cos4`.
+        #[allow(unsafe_code)]
+        return unsafe { avx2::sin_cos_slice(x, s, c) };
+    }
+    for ((&x, s), c) in x.iter().zip(s).zip(c) {
+        (*s, *c) = sin_cos(x);
+    }
+}
+
+/// [`sin_cos4`] as four calls of [`sin_cos`] (other CPUs, and the reference of the tests).
+#[inline]
+fn sin_cos4_scalar(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+    for i in 0..4 {
+        (s[i], c[i]) = sin_cos(x[i]);
+    }
+    (s, c)
+}
+
 /// `sin x` within 1 ulp ([`sin_cos`]'s first half; the cost is the same).
 #[inline]
 #[must_use]
@@ -286,6 +353,79 @@ mod tests {
         check(f64::from_bits(tiny.to_bits() - 1));
     }
 
+    /// Every lane of [`sin_cos4`] is bit for bit [`sin_cos`] of it (NaN lanes: both NaN).
+    fn check4(x: [f64; 4]) {
+        let (s, c) = sin_cos4(x);
+        let (s0, c0) = sin_cos4_scalar(x);
+        for i in 0..4 {
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            assert!(
+                same(s[i], s0[i]),
+                "sin lane {i} of {x:?}: {:e} against {:e}",
+                s[i],
+                s0[i]
+            );
+            assert!(
+                same(c[i], c0[i]),
+                "cos lane {i} of {x:?}: {:e} against {:e}",
+                c[i],
+                c0[i]
+            );
+        }
+    }
+
+    #[test]
+    fn four_lanes_equal_the_scalar_at_every_boundary() {
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+        let mut special = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1e-300,
+            f64::MAX,
+            -1e300,
+        ];
+        for high in [PIO4_HIGH, TINY_HIGH, MEDIUM_HIGH] {
+            let edge = f64::from_bits(u64::from(high) << 32);
+            for d in -3i64..=3 {
+                for base in [edge, f64::from_bits(u64::from(high) << 32 | 0xffff_ffff)] {
+                    let y = f64::from_bits((base.to_bits() as i64 + d) as u64);
+                    special.extend([y, -y]);
+                }
+            }
+        }
+        for k in -2000i32..=2000 {
+            let x = f64::from(k) * FRAC_PI_2;
+            for d in [-1i64, 0, 1] {
+                let y = f64::from_bits((x.to_bits() as i64 + d) as u64);
+                special.extend([y, y + FRAC_PI_4]);
+            }
+        }
+        for k in [1e5, 3e5, 6e5, 1e6] {
+            special.push((k / FRAC_PI_2).round() * FRAC_PI_2);
+        }
+        // Each value in each lane, beside values of the other paths.
+        let others = [0.3, 1e-10, 2.5e5, f64::NAN];
+        for &x in &special {
+            for lane in 0..4 {
+                let mut v = others;
+                v[lane] = x;
+                check4(v);
+            }
+        }
+        // Where the cancellation is worst, four multiples of π/2 at a time.
+        let mut k = 1.0f64;
+        while k < 1.0e6 {
+            check4([k, k + 1.0, -(k + 2.0), k + 3.0].map(|k| k * FRAC_PI_2));
+            k += 4.0;
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
 
@@ -305,6 +445,20 @@ mod tests {
             if x.is_finite() {
                 check(x);
             }
+        }
+
+        #[test]
+        fn four_lanes_equal_the_scalar_on_any_doubles(bits in any::<[u64; 4]>()) {
+            check4(bits.map(f64::from_bits));
+        }
+
+        #[test]
+        fn four_lanes_equal_the_scalar_on_angles(
+            x in proptest::array::uniform4(-20.0f64..20.0),
+            y in proptest::array::uniform4(-2.0e6f64..2.0e6),
+        ) {
+            check4(x);
+            check4(y);
         }
 
         #[test]
