@@ -10,7 +10,7 @@ use auv_core::transforms::chained_form::{check_domain, to_chained_generic};
 use auv_core::transforms::power_form::to_power_generic;
 use auv_core::transforms::{
     ChainedSystem, PowerSystem, body_inputs, chained_dynamics, chained_inputs, from_chained,
-    from_power, input_matrix, inverse_input_matrix, power_dynamics, to_chained, to_power,
+    from_power, input_matrix, inverse_input_matrix, power_dynamics, rows, to_chained, to_power,
 };
 use auv_core::{Error, SingularityKind};
 use common::{body_input, chained_domain_state, rel_diff, rotation_zyx};
@@ -313,4 +313,120 @@ fn chained_form_holds_along_integrated_trajectories() {
     assert!(
         (last - q0).fixed_rows::<3>(3).norm() > 0.3 && (last - q0).fixed_rows::<3>(0).norm() > 3.0
     );
+}
+
+/// A row of any kind for the batch maps: in the domain, anywhere (mostly outside it), at a
+/// singularity, or with a non-finite component.
+fn any_row() -> impl Strategy<Value = Vector6<f64>> {
+    let anywhere = proptest::array::uniform6(-1.0e3..1.0e3f64).prop_map(Vector6::from);
+    let special = (
+        0..6usize,
+        prop::sample::select(vec![
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            FRAC_PI_2,
+            -FRAC_PI_2,
+            PI,
+            1.0e300,
+            0.0,
+        ]),
+        chained_domain_state(),
+    )
+        .prop_map(|(k, v, mut q)| {
+            q[k] = v;
+            q
+        });
+    prop_oneof![4 => chained_domain_state(), 1 => anywhere, 1 => special]
+}
+
+/// Bit-for-bit equality of two results of a map (errors by their debug form, which shows every
+/// field: a NaN value would make `==` false).
+fn same<const N: usize>(
+    a: &Result<nalgebra::SVector<f64, N>, Error>,
+    b: &Result<nalgebra::SVector<f64, N>, Error>,
+) -> bool {
+    match (a, b) {
+        (Ok(a), Ok(b)) => a
+            .iter()
+            .zip(b.iter())
+            .all(|(x, y)| x.to_bits() == y.to_bits()),
+        (Err(a), Err(b)) => format!("{a:?}") == format!("{b:?}"),
+        _ => false,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The batch forms of `transforms::rows` give every row the one-state map's result, bit for
+    /// bit and errors included, across several blocks of rows; and they stop where the sink
+    /// says so.
+    #[test]
+    fn batch_maps_equal_the_one_state_maps(
+        rows in prop::collection::vec((any_row(), body_input()), 0..3 * rows::BLOCK + 5),
+        stop_at in 0..3 * rows::BLOCK + 5,
+    ) {
+        let q: Vec<f64> = rows.iter().flat_map(|(q, _)| q.iter().copied()).collect();
+        let w: Vec<f64> = rows.iter().flat_map(|(_, w)| w.iter().copied()).collect();
+        let mut got = Vec::new();
+        rows::to_chained_each(&q, |i, r| {
+            prop_assert_eq!(i, got.len());
+            got.push(r);
+            Ok(())
+        })?;
+        prop_assert_eq!(got.len(), rows.len());
+        for ((q, _), r) in rows.iter().zip(&got) {
+            prop_assert!(same(r, &to_chained(q)), "to_chained({q:?}): {r:?}");
+        }
+        let (mut u, mut v) = (Vec::new(), Vec::new());
+        rows::chained_inputs_each(&q, &w, |_, r| {
+            u.push(r);
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        rows::body_inputs_each(&q, &w, |_, r| {
+            v.push(r);
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        prop_assert_eq!((u.len(), v.len()), (rows.len(), rows.len()));
+        for (((q, w), u), v) in rows.iter().zip(&u).zip(&v) {
+            prop_assert!(same(u, &chained_inputs(q, w)), "chained_inputs({q:?}, {w:?})");
+            prop_assert!(same(v, &body_inputs(q, w)), "body_inputs({q:?}, {w:?})");
+        }
+        // The sink's first error ends the batch and is returned.
+        let mut calls = 0;
+        let result = rows::to_chained_each(&q, |i, _| {
+            calls += 1;
+            if i == stop_at { Err(i) } else { Ok(()) }
+        });
+        if stop_at < rows.len() {
+            prop_assert_eq!((result, calls), (Err(stop_at), stop_at + 1));
+        } else {
+            prop_assert_eq!((result, calls), (Ok(()), rows.len()));
+        }
+    }
+}
+
+/// Rows beyond the shorter argument of a pair map are ignored, and a trailing partial row
+/// is not a row.
+#[test]
+fn batch_pair_maps_take_the_rows_both_arguments_have() {
+    let q = [0.0, 0.0, 0.0, 0.1, 0.2, 0.3].repeat(3);
+    let w = [1.0, 0.1, 0.2, 0.3].repeat(2);
+    let mut n = 0;
+    rows::chained_inputs_each(&q, &w, |_, r| {
+        n += 1;
+        r.map(|_| ())
+    })
+    .unwrap();
+    assert_eq!(n, 2);
+    let mut n = 0;
+    rows::to_chained_each(&q[..15], |_, r| {
+        n += 1;
+        r.map(|_| ())
+    })
+    .unwrap();
+    assert_eq!(n, 2);
 }

@@ -170,21 +170,113 @@ fn output<'py>(
     PyArrayDyn::zeros(py, IxDyn(dims), false)
 }
 
-/// [`map_rows`] on a contiguous argument, written straight into a new numpy array: no
-/// intermediate vectors, the map monomorphized into the row loop (no indirect call), the GIL released from [`DETACH_ROWS`] rows, and the rows split over
-/// the cores from [`PARALLEL_ROWS`]. The error is the first failing row's, as in [`map_rows`].
-///
-/// # Errors
-/// The first failing row, as a Python exception.
-pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F>(
-    py: Python<'py>,
-    map: &'static str,
-    input: &Contiguous<'py>,
-    f: F,
-) -> PyResult<Bound<'py, PyAny>>
+/// A core map over the rows of a row-major buffer, `N` values a row in and `M` out:
+/// `each(x, sink)` calls `sink(i, result of row i)` in row order and stops at the first error
+/// of `sink`.
+pub(crate) trait RowMap<const N: usize, const M: usize>: Send + Sync {
+    fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, M>>) -> Result<(), BatchError>;
+}
+
+/// [`RowMap`] of two row-major buffers read in step (`N` and `M` values a row, `K` out).
+pub(crate) trait RowPairMap<const N: usize, const M: usize, const K: usize>:
+    Send + Sync
+{
+    fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, K>>) -> Result<(), BatchError>;
+}
+
+/// A one-state map of the core applied row by row.
+pub(crate) struct EachRow<F>(pub(crate) F);
+
+impl<const N: usize, const M: usize, F> RowMap<N, M> for EachRow<F>
 where
     F: Fn(&SVector<f64, N>) -> auv_core::Result<SVector<f64, M>> + Send + Sync,
 {
+    #[inline]
+    fn each<S>(&self, x: &[f64], mut sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, M>>) -> Result<(), BatchError>,
+    {
+        for (i, r) in x.chunks_exact(N).enumerate() {
+            sink(i, (self.0)(&SVector::from_column_slice(r)))?;
+        }
+        Ok(())
+    }
+}
+
+impl<const N: usize, const M: usize, const K: usize, F> RowPairMap<N, M, K> for EachRow<F>
+where
+    F: Fn(&SVector<f64, N>, &SVector<f64, M>) -> auv_core::Result<SVector<f64, K>> + Send + Sync,
+{
+    #[inline]
+    fn each<S>(&self, a: &[f64], b: &[f64], mut sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, K>>) -> Result<(), BatchError>,
+    {
+        for (i, (p, q)) in a.chunks_exact(N).zip(b.chunks_exact(M)).enumerate() {
+            let (p, q) = (SVector::from_column_slice(p), SVector::from_column_slice(q));
+            sink(i, (self.0)(&p, &q))?;
+        }
+        Ok(())
+    }
+}
+
+/// `to_chained` over rows, the trigonometry of a block of rows evaluated together
+/// ([`auv_core::transforms::rows`]).
+pub(crate) struct ToChainedRows;
+
+impl RowMap<6, 6> for ToChainedRows {
+    #[inline]
+    fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, 6>>) -> Result<(), BatchError>,
+    {
+        auv_core::transforms::rows::to_chained_each(x, sink)
+    }
+}
+
+/// `chained_inputs` over rows ([`auv_core::transforms::rows`]).
+pub(crate) struct ChainedInputsRows;
+
+impl RowPairMap<6, 4, 4> for ChainedInputsRows {
+    #[inline]
+    fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, 4>>) -> Result<(), BatchError>,
+    {
+        auv_core::transforms::rows::chained_inputs_each(a, b, sink)
+    }
+}
+
+/// `body_inputs` over rows ([`auv_core::transforms::rows`]).
+pub(crate) struct BodyInputsRows;
+
+impl RowPairMap<6, 4, 4> for BodyInputsRows {
+    #[inline]
+    fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, 4>>) -> Result<(), BatchError>,
+    {
+        auv_core::transforms::rows::body_inputs_each(a, b, sink)
+    }
+}
+
+/// [`map_rows`] on a contiguous argument, written straight into a new numpy array: no
+/// intermediate vectors, the map monomorphized into the row loop (no indirect call), the GIL
+/// released from [`DETACH_ROWS`] rows, and the rows split over the cores from
+/// [`PARALLEL_ROWS`]. The error is the first failing row's, as in [`map_rows`].
+///
+/// # Errors
+/// The first failing row, as a Python exception.
+pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
+    py: Python<'py>,
+    map: &'static str,
+    input: &Contiguous<'py>,
+    f: impl RowMap<N, M>,
+) -> PyResult<Bound<'py, PyAny>> {
     let x = input_slice::<N>(input)?;
     let out = output(py, input.rows, M, input.batched);
     {
@@ -195,12 +287,14 @@ where
         let (rows, batched) = (input.rows, input.batched);
         run(py, rows, move || {
             split(rows, x, y, N, M, |x, y, first| {
-                for (i, (x, y)) in x.chunks_exact(N).zip(y.chunks_exact_mut(M)).enumerate() {
-                    let r = checked(map, f(&SVector::from_column_slice(x)))
-                        .map_err(|error| at(first + i, batched, error))?;
-                    y.copy_from_slice(r.as_slice());
-                }
-                Ok(())
+                let mut out = y.chunks_exact_mut(M);
+                f.each(x, |i, r| {
+                    let r = checked(map, r).map_err(|error| at(first + i, batched, error))?;
+                    if let Some(y) = out.next() {
+                        y.copy_from_slice(r.as_slice());
+                    }
+                    Ok(())
+                })
             })
         })
         .map_err(PyAuvErr::from)?;
@@ -214,16 +308,13 @@ where
 ///
 /// # Errors
 /// The first failing row, as a Python exception.
-pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K: usize, F>(
+pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K: usize>(
     py: Python<'py>,
     map: &'static str,
     a: &Contiguous<'py>,
     b: &Contiguous<'py>,
-    f: F,
-) -> PyResult<Option<Bound<'py, PyAny>>>
-where
-    F: Fn(&SVector<f64, N>, &SVector<f64, M>) -> auv_core::Result<SVector<f64, K>> + Send + Sync,
-{
+    f: impl RowPairMap<N, M, K>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
     if a.batched != b.batched || a.rows != b.rows {
         return Ok(None);
     }
@@ -238,14 +329,14 @@ where
         run(py, rows, move || {
             split(rows, xa, y, N, K, |xa, y, first| {
                 let xb = xb.get(first * M..).unwrap_or_default();
-                let rows = xa.chunks_exact(N).zip(xb.chunks_exact(M));
-                for (i, ((p, q), y)) in rows.zip(y.chunks_exact_mut(K)).enumerate() {
-                    let (p, q) = (SVector::from_column_slice(p), SVector::from_column_slice(q));
-                    let r =
-                        checked(map, f(&p, &q)).map_err(|error| at(first + i, batched, error))?;
-                    y.copy_from_slice(r.as_slice());
-                }
-                Ok(())
+                let mut out = y.chunks_exact_mut(K);
+                f.each(xa, xb, |i, r| {
+                    let r = checked(map, r).map_err(|error| at(first + i, batched, error))?;
+                    if let Some(y) = out.next() {
+                        y.copy_from_slice(r.as_slice());
+                    }
+                    Ok(())
+                })
             })
         })
         .map_err(PyAuvErr::from)?;

@@ -3,13 +3,17 @@
 //! [`convert`](crate::convert) for the argument checks and [`batch`](crate::batch) for the loop.
 //!
 //! A C-contiguous float64 argument (the usual numpy array) is read in place and the result
-//! written straight into the new array ([`batch::map_contiguous`]); any other layout goes
+//! written straight into the new array ([`batch::map_contiguous`]; the chained form and its
+//! input maps through [`auv_core::transforms::rows`], which evaluates the trigonometry of a
+//! block of rows together); any other layout goes
 //! through the general conversion of [`convert::rows`](crate::convert::rows).
 
 use auv_core::transforms;
 use pyo3::prelude::*;
 
-use crate::batch::{self, map_row_pairs, map_rows};
+use crate::batch::{
+    self, BodyInputsRows, ChainedInputsRows, EachRow, ToChainedRows, map_row_pairs, map_rows,
+};
 use crate::convert::{row_pairs, rows, to_numpy};
 use crate::errors::PyAuvErr;
 
@@ -19,7 +23,7 @@ use crate::errors::PyAuvErr;
 #[pyfunction]
 pub fn to_chained<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(q, "q")? {
-        return batch::map_contiguous(py, "to_chained", &c, transforms::to_chained);
+        return batch::map_contiguous(py, "to_chained", &c, ToChainedRows);
     }
     let q = rows::<6>(q, "q")?;
     let x = map_rows(py, "to_chained", &q.rows, q.batched, transforms::to_chained)
@@ -33,7 +37,7 @@ pub fn to_chained<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound
 #[pyfunction]
 pub fn from_chained<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(x, "x")? {
-        return batch::map_contiguous(py, "from_chained", &c, transforms::from_chained);
+        return batch::map_contiguous(py, "from_chained", &c, EachRow(transforms::from_chained));
     }
     let x = rows::<6>(x, "x")?;
     let q = map_rows(
@@ -60,7 +64,7 @@ pub fn chained_inputs<'py>(
     if let Some(ca) = batch::contiguous::<6>(q, "q")?
         && let Some(cb) = batch::contiguous::<4>(v, "v")?
         && let Some(out) =
-            batch::map_contiguous_pairs(py, "chained_inputs", &ca, &cb, transforms::chained_inputs)?
+            batch::map_contiguous_pairs(py, "chained_inputs", &ca, &cb, ChainedInputsRows)?
     {
         return Ok(out);
     }
@@ -89,8 +93,7 @@ pub fn body_inputs<'py>(
     // In the order of `row_pairs`: q is read (and may fail) before u.
     if let Some(ca) = batch::contiguous::<6>(q, "q")?
         && let Some(cb) = batch::contiguous::<4>(u, "u")?
-        && let Some(out) =
-            batch::map_contiguous_pairs(py, "body_inputs", &ca, &cb, transforms::body_inputs)?
+        && let Some(out) = batch::map_contiguous_pairs(py, "body_inputs", &ca, &cb, BodyInputsRows)?
     {
         return Ok(out);
     }
@@ -113,7 +116,7 @@ pub fn body_inputs<'py>(
 #[pyfunction]
 pub fn to_power<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(x, "x")? {
-        return batch::map_contiguous(py, "to_power", &c, transforms::to_power);
+        return batch::map_contiguous(py, "to_power", &c, EachRow(transforms::to_power));
     }
     let x = rows::<6>(x, "x")?;
     let p = map_rows(py, "to_power", &x.rows, x.batched, transforms::to_power)
@@ -127,7 +130,7 @@ pub fn to_power<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'
 #[pyfunction]
 pub fn from_power<'py>(py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(p, "p")? {
-        return batch::map_contiguous(py, "from_power", &c, transforms::from_power);
+        return batch::map_contiguous(py, "from_power", &c, EachRow(transforms::from_power));
     }
     let p = rows::<6>(p, "p")?;
     let x = map_rows(py, "from_power", &p.rows, p.batched, transforms::from_power)

@@ -67,6 +67,7 @@ pub trait Pfaffian<const N: usize, const K: usize> {
 }
 
 /// Rejects NaN and infinite entries, naming the argument.
+#[inline]
 pub(crate) fn check_finite(name: &'static str, values: &[f64]) -> Result<()> {
     match values.iter().find(|x| !x.is_finite()) {
         Some(&value) => Err(crate::Error::InvalidParameter {

@@ -54,13 +54,22 @@ pub fn check_domain(q: &Vector6<f64>) -> Result<()> {
 /// evaluates its three `sin_cos` once).
 #[inline]
 pub(crate) fn checked_half_angles(q: &Vector6<f64>) -> Result<HalfAngles> {
+    checked(q, HalfAngles::new(q))
+}
+
+/// [`check_domain`] of `q` given its half angles `h` (computed before `q` is known to be
+/// finite: a non-finite angle only gives NaN there); returns `h`.
+// Always inlined: called once per row in the batch forms, where an out-of-line call returning
+// the half angles through memory made each row wait for the last (twice the cost per row).
+#[inline(always)]
+pub(crate) fn checked(q: &Vector6<f64>, h: HalfAngles) -> Result<HalfAngles> {
     check_finite("q", q.as_slice())?;
-    let h = HalfAngles::new(q);
     check_domain_with(q, &h)?;
     Ok(h)
 }
 
 /// [`check_domain`] for a finite `q` whose half angles are already known.
+#[inline(always)]
 fn check_domain_with(q: &Vector6<f64>, h: &HalfAngles) -> Result<()> {
     let (_, cth) = h.theta();
     let (_, cpsi) = h.psi();
@@ -93,6 +102,7 @@ fn check_domain_with(q: &Vector6<f64>, h: &HalfAngles) -> Result<()> {
     Ok(())
 }
 
+#[cold]
 fn singular(
     kind: SingularityKind,
     quantity: &'static str,
@@ -102,6 +112,7 @@ fn singular(
     SingularityError::new(kind, quantity, value, q.as_slice()).into()
 }
 
+#[cold]
 fn outside(condition: &'static str, quantity: &'static str, value: f64) -> crate::Error {
     DomainError {
         map: MAP,
@@ -155,7 +166,16 @@ pub fn to_chained(q: &Vector6<f64>) -> Result<Vector6<f64>> {
 /// [`to_chained`], also returning the half angles of `q` (for the input map at the same state).
 #[inline]
 pub(crate) fn to_chained_with_half_angles(q: &Vector6<f64>) -> Result<(Vector6<f64>, HalfAngles)> {
-    let h = checked_half_angles(q)?;
+    to_chained_given(q, HalfAngles::new(q))
+}
+
+/// [`to_chained_with_half_angles`] given the half angles of `q` (see [`checked`]).
+#[inline(always)] // see `checked`
+pub(crate) fn to_chained_given(
+    q: &Vector6<f64>,
+    h: HalfAngles,
+) -> Result<(Vector6<f64>, HalfAngles)> {
+    let h = checked(q, h)?;
     Ok((check_result("q", h.chained(q))?, h))
 }
 
@@ -189,6 +209,16 @@ pub(crate) struct HalfAngles {
 }
 
 impl HalfAngles {
+    /// From the sines `s` and cosines `c` of `[φ/2, θ/2, ψ/2]`.
+    #[inline]
+    pub(crate) fn from_sin_cos(s: &[f64], c: &[f64]) -> Self {
+        Self {
+            phi: (s[0], c[0]),
+            th: (s[1], c[1]),
+            psi: (s[2], c[2]),
+        }
+    }
+
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
         Self {

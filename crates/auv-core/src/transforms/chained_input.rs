@@ -26,7 +26,7 @@
 
 use nalgebra::{Matrix4, Vector4, Vector6};
 
-use super::chained_form::{HalfAngles, checked_half_angles};
+use super::chained_form::{HalfAngles, checked, checked_half_angles};
 use crate::Result;
 use crate::models::{check_finite, check_result};
 
@@ -98,6 +98,7 @@ pub fn input_matrix_unchecked(q: &Vector6<f64>) -> Matrix4<f64> {
 }
 
 /// `F(q)` from the half angles of `q`.
+#[inline(always)] // see `chained_form::checked`
 fn input_matrix_with(h: &HalfAngles) -> Matrix4<f64> {
     let t = Trig::new(h);
     let c2psi = t.cpsi * t.cpsi;
@@ -125,8 +126,18 @@ fn input_matrix_with(h: &HalfAngles) -> Matrix4<f64> {
 /// Outside the domain of the chained form, or a non-finite `v`.
 #[inline]
 pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>> {
+    chained_inputs_given(q, v, HalfAngles::new(q))
+}
+
+/// [`chained_inputs`] given the half angles of `q` (see [`checked`]).
+#[inline(always)] // see `checked`
+pub(crate) fn chained_inputs_given(
+    q: &Vector6<f64>,
+    v: &Vector4<f64>,
+    h: HalfAngles,
+) -> Result<Vector4<f64>> {
     check_finite("v", v.as_slice())?;
-    let h = checked_half_angles(q)?;
+    let h = checked(q, h)?;
     let f = check_result("q", input_matrix_with(&h))?;
     check_result("v", f * v)
 }
@@ -148,7 +159,17 @@ pub fn chained_inputs(q: &Vector6<f64>, v: &Vector4<f64>) -> Result<Vector4<f64>
 /// ```
 #[inline]
 pub fn body_inputs(q: &Vector6<f64>, u: &Vector4<f64>) -> Result<Vector4<f64>> {
-    let h = checked_half_angles(q)?;
+    body_inputs_given(q, u, HalfAngles::new(q))
+}
+
+/// [`body_inputs`] given the half angles of `q` (see [`checked`]).
+#[inline(always)] // see `checked`
+pub(crate) fn body_inputs_given(
+    q: &Vector6<f64>,
+    u: &Vector4<f64>,
+    h: HalfAngles,
+) -> Result<Vector4<f64>> {
+    let h = checked(q, h)?;
     check_finite("u", u.as_slice())?;
     check_result("u", body_inputs_with(&h, u))
 }
