@@ -121,15 +121,33 @@ fn bench(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
-    g.bench_function("auv_core::trig::sin_cos4", |b| {
+    let (mut sin, mut cos) = (vec![0.0; angles.len()], vec![0.0; angles.len()]);
+    g.bench_function("auv_core::trig::sin_cos_slice", |b| {
+        b.iter(|| {
+            auv_core::trig::sin_cos_slice(black_box(&angles), &mut sin, &mut cos);
+            sin.iter().zip(&cos).map(|(s, c)| s + c).sum::<f64>()
+        })
+    });
+    g.finish();
+
+    // atan of the same 64 arguments: the crate's, the platform's, and the batch form.
+    let mut g = c.benchmark_group("atan_x64");
+    g.bench_function("auv_core::trig", |b| {
         b.iter(|| {
             black_box(&angles)
-                .chunks_exact(4)
-                .map(|a| {
-                    let (s, c) = auv_core::trig::sin_cos4([a[0], a[1], a[2], a[3]]);
-                    (s[0] + c[0]) + (s[1] + c[1]) + (s[2] + c[2]) + (s[3] + c[3])
-                })
+                .iter()
+                .map(|&a| auv_core::trig::atan(a))
                 .sum::<f64>()
+        })
+    });
+    g.bench_function("std", |b| {
+        b.iter(|| black_box(&angles).iter().map(|&a| a.atan()).sum::<f64>())
+    });
+    let mut out = vec![0.0; angles.len()];
+    g.bench_function("auv_core::trig::atan_slice", |b| {
+        b.iter(|| {
+            auv_core::trig::atan_slice(black_box(&angles), &mut out);
+            out.iter().sum::<f64>()
         })
     });
     g.finish();

@@ -26,7 +26,7 @@
 //! | §5.2, §6.1–6.2, eqs. 5.23–5.39, 6.5–6.64 | backstepping, Lyapunov redesign, robust backstepping | [`controllers`] |
 //! | ch. 6 | Monte Carlo studies (parallel, deterministic per seed) | [`monte_carlo`] |
 //! | — | scenario files (TOML) and the book's scenarios | [`scenario`] |
-//! | — | sine and cosine within 1 ulp, fast (the hot paths' trigonometry) | [`trig`] |
+//! | — | sine, cosine and arctangent within 1 ulp, fast, one or many at a time (the hot paths' trigonometry) | [`trig`] |
 //!
 //! ## Conventions
 //!

@@ -1,5 +1,5 @@
 //! Sine and cosine of an `f64` together, to within 1 ulp, several times faster than the
-//! platform's `sin_cos`.
+//! platform's `sin_cos`; the arctangent to within 1 ulp; and both over many arguments at once.
 //!
 //! The hot paths of the closed loop — the chained form's half angles (eq. 3.23), the input
 //! map (3.25), the reference trajectories (4.7) and the terminal events — spend most of their
@@ -25,14 +25,17 @@
 //! Results are deterministic (no FMA contraction: plain `*` and `+` in a fixed order), and
 //! identical on every platform.
 //!
+//! [`atan`] is fdlibm's as well (the same licence), about as fast as glibc's: it is here so
+//! that [`atan_slice`] can equal it bit for bit (the inverse chained map takes four).
+//!
 //! # Four at a time
-//! [`sin_cos4`] and [`sin_cos_slice`] evaluate several arguments at once. On x86-64 CPUs with
-//! AVX2 (detected at run time) they run the same operations on four lanes of a 256-bit
-//! register, branch free, so every lane is bit for bit [`sin_cos`] of its argument (tested on
+//! [`sin_cos_slice`] and [`atan_slice`] evaluate many arguments at once. On
+//! x86-64 CPUs with AVX2 (detected at run time) they run the same operations on four lanes of
+//! a 256-bit register, branch free, so every lane is bit for bit the scalar result (tested on
 //! every boundary of the scalar code and on random doubles). This pays where many independent
 //! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
 //! per angle (`cargo bench --bench kinematics -- sin_cos_x64`). It does not pay inside one
-//! right-hand side: the three half angles of a state in one `sin_cos4` measured no faster than
+//! right-hand side: the three half angles of a state in one four-lane call measured no faster than
 //! three scalar calls, which the processor already overlaps (docs/benchmarks.md).
 
 #[cfg(target_arch = "x86_64")]
@@ -189,34 +192,20 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
-/// `(sin xᵢ, cos xᵢ)` of four arguments at once, each lane bit for bit [`sin_cos`] of it.
+/// `(sin xᵢ, cos xᵢ)` of every element of `x`, into `s` and `c`, each bit for bit
+/// [`sin_cos`] of it.
 ///
-/// On x86-64 CPUs with AVX2 (detected at run time, once) the four lanes are evaluated
-/// together in 256-bit registers: about the cost of one scalar [`sin_cos`] instead of four.
-/// Elsewhere it is four scalar calls. Either way the results are identical, so callers may
-/// group independent angles (the three half Euler angles of [`crate::transforms`]) without
-/// changing any result.
+/// On x86-64 CPUs with AVX2 (detected at run time) four elements at a time are evaluated
+/// together in 256-bit registers, at about half the cost per element of the scalar loop;
+/// elsewhere it is that loop. Either way the results are the same.
 ///
 /// ```
-/// let (s, c) = auv_core::trig::sin_cos4([0.1, -2.0, 3e5, f64::NAN]);
+/// let x = [0.1, -2.0, 3e5, f64::NAN, 7.0];
+/// let (mut s, mut c) = ([0.0; 5], [0.0; 5]);
+/// auv_core::trig::sin_cos_slice(&x, &mut s, &mut c);
 /// assert_eq!((s[1], c[1]), auv_core::trig::sin_cos(-2.0));
 /// assert!(s[3].is_nan() && c[3].is_nan());
 /// ```
-#[inline]
-#[must_use]
-pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: `avx2::sin_cos4` needs AVX2 and nothing else; the CPU has it (checked just
-        // above). This call and the one in `sin_cos_slice` are the workspace's only `unsafe`.
-        #[allow(unsafe_code)]
-        return unsafe { avx2::sin_cos4(x[0], x[1], x[2], x[3]) };
-    }
-    sin_cos4_scalar(x)
-}
-
-/// `(sin xᵢ, cos xᵢ)` of every element of `x`, into `s` and `c`: the batch form of
-/// [`sin_cos4`], each element bit for bit [`sin_cos`] of it.
 ///
 /// # Panics
 /// If `s` or `c` is shorter than `x`.
@@ -224,23 +213,14 @@ pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     let (s, c) = (&mut s[..x.len()], &mut c[..x.len()]);
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: as in `sin_cos4`.
+        // SAFETY: `avx2::sin_cos_slice` needs AVX2 and nothing else; the CPU has it (checked
+        // just above). This call and the one in `atan_slice` are the workspace's only `unsafe`.
         #[allow(unsafe_code)]
         return unsafe { avx2::sin_cos_slice(x, s, c) };
     }
     for ((&x, s), c) in x.iter().zip(s).zip(c) {
         (*s, *c) = sin_cos(x);
     }
-}
-
-/// [`sin_cos4`] as four calls of [`sin_cos`] (other CPUs, and the reference of the tests).
-#[inline]
-fn sin_cos4_scalar(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-    for i in 0..4 {
-        (s[i], c[i]) = sin_cos(x[i]);
-    }
-    (s, c)
 }
 
 /// `sin x` within 1 ulp ([`sin_cos`]'s first half; the cost is the same).
@@ -255,6 +235,120 @@ pub fn sin(x: f64) -> f64 {
 #[must_use]
 pub fn cos(x: f64) -> f64 {
     sin_cos(x).1
+}
+
+/// fdlibm `atan(0.5)`, `atan(1)`, `atan(1.5)`, `atan(∞)`: high parts.
+const ATAN_HI: [f64; 4] = [
+    f64::from_bits(0x3FDD_AC67_0561_BB4F),
+    f64::from_bits(0x3FE9_21FB_5444_2D18),
+    f64::from_bits(0x3FEF_730B_D281_F69B),
+    f64::from_bits(0x3FF9_21FB_5444_2D18),
+];
+/// The low parts of [`ATAN_HI`].
+const ATAN_LO: [f64; 4] = [
+    f64::from_bits(0x3C7A_2B7F_222F_65E2),
+    f64::from_bits(0x3C81_A626_3314_5C07),
+    f64::from_bits(0x3C70_0788_7AF0_CBBD),
+    f64::from_bits(0x3C91_A626_3314_5C07),
+];
+/// fdlibm's coefficients of atan on the reduced interval.
+const AT: [f64; 11] = [
+    f64::from_bits(0x3FD5_5555_5555_550D),
+    f64::from_bits(0xBFC9_9999_9998_EBC4),
+    f64::from_bits(0x3FC2_4924_9200_83FF),
+    f64::from_bits(0xBFBC_71C6_FE23_1671),
+    f64::from_bits(0x3FB7_45CD_C54C_206E),
+    f64::from_bits(0xBFB3_B0F2_AF74_9A6D),
+    f64::from_bits(0x3FB1_0D66_A0D0_3D51),
+    f64::from_bits(0xBFAD_DE2D_52DE_FD9A),
+    f64::from_bits(0x3FA9_7B4B_2476_0DEB),
+    f64::from_bits(0xBFA2_B444_2C6A_6C2F),
+    f64::from_bits(0x3F90_AD3A_E322_DA11),
+];
+/// High words of the bounds of atan's reduction intervals: 2⁶⁶, 0.4375, 2⁻²⁷, 0.6875, 1.1875,
+/// 2.4375.
+const ATAN_HUGE: u32 = 0x4410_0000;
+const ATAN_BOUND_0: u32 = 0x3FDC_0000;
+const ATAN_TINY: u32 = 0x3E40_0000;
+const ATAN_BOUND_1: u32 = 0x3FE6_0000;
+const ATAN_BOUND_2: u32 = 0x3FF3_0000;
+const ATAN_BOUND_3: u32 = 0x4003_8000;
+
+/// The odd and even parts `(s₁, s₂)` of fdlibm's atan polynomial at the reduced `x`.
+#[inline(always)]
+fn atan_poly(x: f64) -> (f64, f64) {
+    let z = x * x;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    (s1, s2)
+}
+
+/// `atan x` within 1 ulp (fdlibm's `atan` as written in musl; see the
+/// [module documentation](self) for the licence).
+///
+/// `atan(±0) = ±0`, `atan(±∞) = ±π/2`, `atan(NaN)` is NaN. [`atan_slice`] evaluates many at
+/// once, bit for bit equal to this.
+///
+/// ```
+/// let a = auv_core::trig::atan(0.5);
+/// assert!((a - 0.5f64.atan()).abs() <= f64::EPSILON * a);
+/// ```
+#[inline]
+#[must_use]
+pub fn atan(x: f64) -> f64 {
+    #[allow(clippy::cast_possible_truncation)]
+    let high = (x.to_bits() >> 32) as u32;
+    let negative = high >> 31 != 0;
+    let ix = high & 0x7fff_ffff;
+    if ix >= ATAN_HUGE {
+        if x.is_nan() {
+            return x;
+        }
+        return if negative { -ATAN_HI[3] } else { ATAN_HI[3] };
+    }
+    let (id, r) = if ix < ATAN_BOUND_0 {
+        if ix < ATAN_TINY {
+            return x;
+        }
+        let (s1, s2) = atan_poly(x);
+        return x - x * (s1 + s2);
+    } else {
+        let a = x.abs();
+        if ix < ATAN_BOUND_2 {
+            if ix < ATAN_BOUND_1 {
+                (0, (2.0 * a - 1.0) / (2.0 + a))
+            } else {
+                (1, (a - 1.0) / (a + 1.0))
+            }
+        } else if ix < ATAN_BOUND_3 {
+            (2, (a - 1.5) / (1.0 + 1.5 * a))
+        } else {
+            (3, -1.0 / a)
+        }
+    };
+    let (s1, s2) = atan_poly(r);
+    let z = ATAN_HI[id] - ((r * (s1 + s2) - ATAN_LO[id]) - r);
+    if negative { -z } else { z }
+}
+
+/// `atan xᵢ` of every element of `x`, into `out`: the batch form of [`atan`], each element
+/// bit for bit equal to it (four lanes of AVX2 at a time where the CPU has it, as
+/// [`sin_cos_slice`]).
+///
+/// # Panics
+/// If `out` is shorter than `x`.
+pub fn atan_slice(x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: as in `sin_cos_slice`.
+        #[allow(unsafe_code)]
+        return unsafe { avx2::atan_slice(x, out) };
+    }
+    for (&x, y) in x.iter().zip(out) {
+        *y = atan(x);
+    }
 }
 
 #[cfg(test)]
@@ -353,23 +447,22 @@ mod tests {
         check(f64::from_bits(tiny.to_bits() - 1));
     }
 
-    /// Every lane of [`sin_cos4`] is bit for bit [`sin_cos`] of it (NaN lanes: both NaN).
+    /// Every element of [`sin_cos_slice`] is bit for bit [`sin_cos`] of it (NaN: both NaN).
     fn check4(x: [f64; 4]) {
-        let (s, c) = sin_cos4(x);
-        let (s0, c0) = sin_cos4_scalar(x);
+        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+        sin_cos_slice(&x, &mut s, &mut c);
         for i in 0..4 {
+            let (s0, c0) = sin_cos(x[i]);
             let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
             assert!(
-                same(s[i], s0[i]),
-                "sin lane {i} of {x:?}: {:e} against {:e}",
-                s[i],
-                s0[i]
+                same(s[i], s0),
+                "sin lane {i} of {x:?}: {:e} against {s0:e}",
+                s[i]
             );
             assert!(
-                same(c[i], c0[i]),
-                "cos lane {i} of {x:?}: {:e} against {:e}",
-                c[i],
-                c0[i]
+                same(c[i], c0),
+                "cos lane {i} of {x:?}: {:e} against {c0:e}",
+                c[i]
             );
         }
     }
@@ -426,6 +519,80 @@ mod tests {
         }
     }
 
+    /// `atan` within 2 ulp of the standard library's (glibc's is correctly rounded in
+    /// practice, fdlibm's within 1 ulp of the truth); NaN for NaN.
+    fn check_atan(x: f64) {
+        let (a, a0) = (atan(x), x.atan());
+        if x.is_nan() {
+            assert!(a.is_nan(), "atan(NaN) = {a}");
+        } else {
+            assert!(ulps(a, a0) <= 2, "atan({x:e}) = {a:e}, std {a0:e}");
+        }
+    }
+
+    /// Every element of [`atan_slice`] is bit for bit [`atan`] of it (NaN: both NaN).
+    fn check_atan_slice(x: &[f64]) {
+        let mut y = vec![0.0; x.len()];
+        atan_slice(x, &mut y);
+        for (&x, &y) in x.iter().zip(&y) {
+            let a = atan(x);
+            assert!(
+                a.to_bits() == y.to_bits() || (a.is_nan() && y.is_nan()),
+                "atan_slice at {x:e}: {y:e} against {a:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn atan_at_every_interval_boundary_and_special_value() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            f64::MAX,
+            -f64::MAX,
+            1.0,
+            -1.0,
+            0.5,
+            1.5,
+        ];
+        for high in [
+            ATAN_HUGE,
+            ATAN_BOUND_0,
+            ATAN_TINY,
+            ATAN_BOUND_1,
+            ATAN_BOUND_2,
+            ATAN_BOUND_3,
+        ] {
+            let edge = f64::from_bits(u64::from(high) << 32);
+            for d in -3i64..=3 {
+                let y = f64::from_bits((edge.to_bits() as i64 + d) as u64);
+                xs.extend([y, -y]);
+            }
+        }
+        for &x in &xs {
+            check_atan(x);
+        }
+        // Each value in each lane of a group of four, and a tail of one to three.
+        let others = [0.3, 1e-10, 2.0, f64::NAN];
+        for &x in &xs {
+            for lane in 0..4 {
+                let mut v = others;
+                v[lane] = x;
+                check_atan_slice(&v);
+            }
+        }
+        check_atan_slice(&xs);
+        for n in 0..4 {
+            check_atan_slice(&xs[..n]);
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
 
@@ -459,6 +626,21 @@ mod tests {
         ) {
             check4(x);
             check4(y);
+        }
+
+        #[test]
+        fn atan_within_two_ulp_of_std(x in -40.0f64..40.0, bits in any::<u64>()) {
+            check_atan(x);
+            check_atan(f64::from_bits(bits));
+        }
+
+        #[test]
+        fn atan_slice_equals_atan(
+            bits in proptest::collection::vec(any::<u64>(), 0..11),
+            x in proptest::collection::vec(-40.0f64..40.0, 0..11),
+        ) {
+            check_atan_slice(&bits.into_iter().map(f64::from_bits).collect::<Vec<_>>());
+            check_atan_slice(&x);
         }
 
         #[test]

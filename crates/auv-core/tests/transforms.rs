@@ -329,6 +329,8 @@ fn any_row() -> impl Strategy<Value = Vector6<f64>> {
             -FRAC_PI_2,
             PI,
             1.0e300,
+            -1.0e150,
+            1.0e99,
             0.0,
         ]),
         chained_domain_state(),
@@ -369,6 +371,17 @@ proptest! {
     ) {
         let q: Vec<f64> = rows.iter().flat_map(|(q, _)| q.iter().copied()).collect();
         let w: Vec<f64> = rows.iter().flat_map(|(_, w)| w.iter().copied()).collect();
+        // Any six numbers are chained coordinates: the rows of q serve as x too.
+        let mut inverse = Vec::new();
+        rows::from_chained_each(&q, |i, r| {
+            prop_assert_eq!(i, inverse.len());
+            inverse.push(r);
+            Ok(())
+        })?;
+        prop_assert_eq!(inverse.len(), rows.len());
+        for ((x, _), r) in rows.iter().zip(&inverse) {
+            prop_assert!(same(r, &from_chained(x)), "from_chained({x:?}): {r:?}");
+        }
         let mut got = Vec::new();
         rows::to_chained_each(&q, |i, r| {
             prop_assert_eq!(i, got.len());

@@ -238,6 +238,20 @@ impl RowMap<6, 6> for ToChainedRows {
     }
 }
 
+/// `from_chained` over rows, the arctangents of a block of rows evaluated together
+/// ([`auv_core::transforms::rows`]).
+pub(crate) struct FromChainedRows;
+
+impl RowMap<6, 6> for FromChainedRows {
+    #[inline]
+    fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
+    where
+        S: FnMut(usize, auv_core::Result<SVector<f64, 6>>) -> Result<(), BatchError>,
+    {
+        auv_core::transforms::rows::from_chained_each(x, sink)
+    }
+}
+
 /// `chained_inputs` over rows ([`auv_core::transforms::rows`]).
 pub(crate) struct ChainedInputsRows;
 

@@ -3,16 +3,17 @@
 //! [`convert`](crate::convert) for the argument checks and [`batch`](crate::batch) for the loop.
 //!
 //! A C-contiguous float64 argument (the usual numpy array) is read in place and the result
-//! written straight into the new array ([`batch::map_contiguous`]; the chained form and its
-//! input maps through [`auv_core::transforms::rows`], which evaluates the trigonometry of a
-//! block of rows together); any other layout goes
+//! written straight into the new array ([`batch::map_contiguous`]; the chained form, its
+//! inverse and its input maps through [`auv_core::transforms::rows`], which evaluates the
+//! trigonometry of a block of rows together); any other layout goes
 //! through the general conversion of [`convert::rows`](crate::convert::rows).
 
 use auv_core::transforms;
 use pyo3::prelude::*;
 
 use crate::batch::{
-    self, BodyInputsRows, ChainedInputsRows, EachRow, ToChainedRows, map_row_pairs, map_rows,
+    self, BodyInputsRows, ChainedInputsRows, EachRow, FromChainedRows, ToChainedRows,
+    map_row_pairs, map_rows,
 };
 use crate::convert::{row_pairs, rows, to_numpy};
 use crate::errors::PyAuvErr;
@@ -37,7 +38,7 @@ pub fn to_chained<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound
 #[pyfunction]
 pub fn from_chained<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(x, "x")? {
-        return batch::map_contiguous(py, "from_chained", &c, EachRow(transforms::from_chained));
+        return batch::map_contiguous(py, "from_chained", &c, FromChainedRows);
     }
     let x = rows::<6>(x, "x")?;
     let q = map_rows(

@@ -34,7 +34,7 @@ use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKi
 use crate::geometry::so2::wrap_angle;
 use crate::models::{DriftlessSystem, check_finite, check_result};
 use crate::scalar::{Real, cst};
-use crate::trig::sin_cos;
+use crate::trig::{atan, sin_cos};
 
 const MAP: &str = "chained form (3.23)";
 
@@ -298,27 +298,42 @@ pub fn from_chained(x: &Vector6<f64>) -> Result<Vector6<f64>> {
 /// [`from_chained`] without the finiteness check.
 #[must_use]
 pub fn from_chained_unchecked(x: &Vector6<f64>) -> Vector6<f64> {
-    /// Below this size the squares and products of the algebraic form cannot overflow.
-    const MODERATE: f64 = 1e100;
-    let psi = x[1].atan();
-    if !(x[1].abs() < MODERATE && x[3].abs() < MODERATE && x[5].abs() < MODERATE) {
-        // The angle form, for extreme (or non-finite) coordinates.
-        let th = (-x[3] * psi.cos()).atan();
-        let minus_beta = ((0.5 * psi).tan() * (0.5 * th).tan()).atan();
-        let phi = wrap_angle(2.0 * (x[5].atan() + minus_beta));
-        return Vector6::new(x[0], x[2], x[4], phi, th, psi);
+    if let Some(t) = moderate_tangents(x) {
+        return from_atans(x, t.map(atan));
     }
-    // The same map without cos and tan: for ψ = atan x₂ ∈ (−π/2, π/2),
-    // r = √(1 + x₂²) = 1/cos ψ and tan(ψ/2) = x₂/(1 + r); then tan θ = m = −x₄/r and
-    // tan(θ/2) = m/(1 + √(1 + m²)); and φ/2 = atan x₆ + atan p with p = tan(ψ/2)·tan(θ/2),
-    // where atan a + atan b = atan2(a + b, 1 − ab) exactly (both sides lie in (−π, π) and
-    // have the sine and cosine of cos α cos β·(a + b, 1 − ab)).
+    // The angle form, for extreme (or non-finite) coordinates.
+    let psi = atan(x[1]);
+    let th = atan(-x[3] * psi.cos());
+    let minus_beta = atan((0.5 * psi).tan() * (0.5 * th).tan());
+    let phi = wrap_angle(2.0 * (atan(x[5]) + minus_beta));
+    Vector6::new(x[0], x[2], x[4], phi, th, psi)
+}
+
+/// Below this size the squares and products of [`moderate_tangents`] cannot overflow.
+const MODERATE: f64 = 1e100;
+
+/// The inverse chained map without cos and tan: for ψ = atan x₂ ∈ (−π/2, π/2),
+/// r = √(1 + x₂²) = 1/cos ψ and tan(ψ/2) = x₂/(1 + r); then tan θ = m = −x₄/r and
+/// tan(θ/2) = m/(1 + √(1 + m²)); and φ/2 = atan x₆ + atan p with p = tan(ψ/2)·tan(θ/2).
+/// Returns the four tangents `[x₂, m, x₆, p]` whose arctangents give ψ, θ and φ/2 (see
+/// [`from_atans`]), or `None` when a coordinate is too large for the algebra (or not finite).
+#[inline(always)]
+pub(crate) fn moderate_tangents(x: &Vector6<f64>) -> Option<[f64; 4]> {
+    if !(x[1].abs() < MODERATE && x[3].abs() < MODERATE && x[5].abs() < MODERATE) {
+        return None;
+    }
     let r = (1.0 + x[1] * x[1]).sqrt();
     let m = -x[3] / r;
-    let th = m.atan();
     let p = (x[1] / (1.0 + r)) * (m / (1.0 + (1.0 + m * m).sqrt()));
-    let phi = wrap_angle(2.0 * (x[5] + p).atan2(1.0 - x[5] * p));
-    Vector6::new(x[0], x[2], x[4], phi, th, psi)
+    Some([x[1], m, x[5], p])
+}
+
+/// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: ψ = a₀, θ = a₁,
+/// φ = 2(a₂ + a₃) wrapped to (−π, π].
+#[inline(always)]
+pub(crate) fn from_atans(x: &Vector6<f64>, a: [f64; 4]) -> Vector6<f64> {
+    let phi = wrap_angle(2.0 * (a[2] + a[3]));
+    Vector6::new(x[0], x[2], x[4], phi, a[1], a[0])
 }
 
 /// The chained system (3.24) with one generator and three chains:

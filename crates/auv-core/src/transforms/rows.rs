@@ -4,15 +4,19 @@
 //! Each function hands `f(i, result)` the result of the one-state map for row `i`, in row
 //! order, and stops at the first error `f` returns; every result is bit for bit the one-state
 //! map's, errors included. What the batch form saves is the trigonometry: the half angles of
-//! a block of [`BLOCK`] rows are evaluated together by [`sin_cos_slice`] (four lanes at a time
-//! on CPUs with AVX2), which halves the cost of a row of [`to_chained`](super::to_chained).
+//! a block of [`BLOCK`] rows are evaluated together by [`sin_cos_slice`], the four
+//! arctangents of the inverse by [`atan_slice`] (four lanes at a time on CPUs with AVX2),
+//! which halves the cost of a row of [`to_chained`](super::to_chained).
 
 use nalgebra::{Vector4, Vector6};
 
-use super::chained_form::{HalfAngles, to_chained_given};
+use super::from_chained;
+
+use super::chained_form::{HalfAngles, from_atans, moderate_tangents, to_chained_given};
 use super::chained_input::{body_inputs_given, chained_inputs_given};
 use crate::Result;
-use crate::trig::sin_cos_slice;
+use crate::models::{check_finite, check_result};
+use crate::trig::{atan_slice, sin_cos_slice};
 
 /// Rows whose half angles are evaluated together (small enough for the buffers to stay in L1).
 pub const BLOCK: usize = 64;
@@ -107,4 +111,44 @@ pub fn body_inputs_each<E>(
         let ui = Vector4::from_column_slice(u.next().unwrap_or(&[0.0; 4]));
         f(i, body_inputs_given(q, &ui, h))
     })
+}
+
+/// `f(i, from_chained(xᵢ))` for each row `xᵢ` of `x` (row-major, 6 values per row), in order,
+/// stopping at the first error of `f`.
+///
+/// # Errors
+/// The first error `f` returns.
+pub fn from_chained_each<E>(
+    x: &[f64],
+    mut f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
+) -> core::result::Result<(), E> {
+    let mut tangents = [0.0; 4 * BLOCK];
+    let mut atans = [0.0; 4 * BLOCK];
+    let mut moderate = [false; BLOCK];
+    for (b, block) in x.chunks(6 * BLOCK).enumerate() {
+        let rows = block.chunks_exact(6);
+        let n = rows.len();
+        for ((t, m), r) in tangents
+            .chunks_exact_mut(4)
+            .zip(&mut moderate)
+            .zip(rows.clone())
+        {
+            let tan = moderate_tangents(&Vector6::from_column_slice(r));
+            *m = tan.is_some();
+            t.copy_from_slice(&tan.unwrap_or([0.0; 4]));
+        }
+        atan_slice(&tangents[..4 * n], &mut atans);
+        for (i, ((r, a), &m)) in rows.zip(atans.chunks_exact(4)).zip(&moderate).enumerate() {
+            let x = Vector6::from_column_slice(r);
+            let q = if m {
+                // `from_chained`: the finiteness check, then the map and its result check.
+                check_finite("x", x.as_slice())
+                    .and_then(|()| check_result("x", from_atans(&x, [a[0], a[1], a[2], a[3]])))
+            } else {
+                from_chained(&x)
+            };
+            f(b * BLOCK + i, q)?;
+        }
+    }
+    Ok(())
 }

@@ -1,5 +1,6 @@
-//! [`sin_cos4`](super::sin_cos4) on four lanes of AVX2: the scalar [`sin_cos`](super::sin_cos)
-//! operation for operation, so that every lane is bit for bit the scalar result.
+//! [`sin_cos_slice`](super::sin_cos_slice) and [`atan_slice`](super::atan_slice) on four lanes
+//! of AVX2: the scalar [`sin_cos`](super::sin_cos) and [`atan`](super::atan) operation for
+//! operation, so that every lane is bit for bit the scalar result.
 //!
 //! Branch free: every lane takes the reduction's three rounds, and the per-lane conditions of
 //! the scalar code (no reduction below π/4, `(x, 1)` below 2⁻²⁷, a second and third round
@@ -8,12 +9,13 @@
 //! `add`, in the scalar order.
 
 use core::arch::x86_64::{
-    __m256d, __m256i, _CMP_LE_OQ, _CMP_LT_OQ, _mm_cvtsd_f64, _mm_unpackhi_pd, _mm256_add_epi64,
-    _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_andnot_si256, _mm256_blendv_pd,
-    _mm256_castpd_si256, _mm256_castpd256_pd128, _mm256_castsi256_pd, _mm256_cmp_pd,
-    _mm256_cmpeq_epi64, _mm256_cmpgt_epi64, _mm256_extractf128_pd, _mm256_movemask_pd,
-    _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setr_pd, _mm256_slli_epi64,
-    _mm256_srli_epi64, _mm256_sub_epi64, _mm256_sub_pd, _mm256_xor_pd,
+    __m256d, __m256i, _CMP_GE_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _CMP_UNORD_Q, _mm_cvtsd_f64,
+    _mm_unpackhi_pd, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256,
+    _mm256_andnot_pd, _mm256_andnot_si256, _mm256_blendv_pd, _mm256_castpd_si256,
+    _mm256_castpd256_pd128, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64,
+    _mm256_cmpgt_epi64, _mm256_div_pd, _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd,
+    _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setr_pd, _mm256_slli_epi64, _mm256_srli_epi64,
+    _mm256_sub_epi64, _mm256_sub_pd, _mm256_xor_pd,
 };
 
 use super::{
@@ -113,15 +115,12 @@ fn next_round(f: __m256d, r: __m256d, part: f64, tail: f64) -> (__m256d, __m256d
     (r, w)
 }
 
-/// `(sin x, cos x)` of four lanes, each bit for bit [`sin_cos`](super::sin_cos) of its lane.
-///
-/// The four arguments come separately, in registers: a `[f64; 4]` written by the caller's
-/// scalar code and read back as one 256-bit load would stall on store forwarding.
+/// `(sin x, cos x)` of four lanes, each bit for bit [`sin_cos`](super::sin_cos) of its lane
+/// (inlined into the loop of [`sin_cos_slice`], its one caller).
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn sin_cos4(a: f64, b: f64, c: f64, d: f64) -> ([f64; 4], [f64; 4]) {
-    let x4 = [a, b, c, d];
-    let x = _mm256_setr_pd(a, b, c, d);
+fn sin_cos_lanes(x4: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    let x = _mm256_setr_pd(x4[0], x4[1], x4[2], x4[3]);
     let abs = _mm256_and_pd(x, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)));
     // The scalar code's tests on the high word `h` of |x|, as comparisons of |x|:
     // h ≤ PIO4_HIGH, h < TINY_HIGH, h < MEDIUM_HIGH.
@@ -209,9 +208,114 @@ pub(super) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     let (s4, s_rest) = s.as_chunks_mut::<4>();
     let (c4, c_rest) = c.as_chunks_mut::<4>();
     for ((x, s), c) in x4.iter().zip(s4).zip(c4) {
-        (*s, *c) = sin_cos4(x[0], x[1], x[2], x[3]);
+        (*s, *c) = sin_cos_lanes(*x);
     }
     for ((&x, s), c) in rest.iter().zip(s_rest).zip(c_rest) {
         (*s, *c) = super::sin_cos(x);
+    }
+}
+
+/// [`atan`](super::atan) of four lanes, each bit for bit the scalar result.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn atan4(x: __m256d) -> __m256d {
+    use super::{
+        AT, ATAN_BOUND_0, ATAN_BOUND_1, ATAN_BOUND_2, ATAN_BOUND_3, ATAN_HI, ATAN_HUGE, ATAN_LO,
+        ATAN_TINY,
+    };
+    let bound = |high: u32| splat(f64::from_bits(u64::from(high) << 32));
+    let sign = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MIN));
+    let a = _mm256_andnot_pd(sign, x);
+    let negative = _mm256_and_pd(sign, x);
+    // The scalar code's tests `ix < H` on the high word, as `|x| < H·2³²`.
+    let lt = |high: u32| _mm256_cmp_pd::<_CMP_LT_OQ>(a, bound(high));
+    let (small, tiny) = (lt(ATAN_BOUND_0), lt(ATAN_TINY));
+    let (lt1, lt2, lt3) = (lt(ATAN_BOUND_1), lt(ATAN_BOUND_2), lt(ATAN_BOUND_3));
+    let huge = _mm256_cmp_pd::<_CMP_GE_OQ>(a, bound(ATAN_HUGE));
+    let nan = _mm256_cmp_pd::<_CMP_UNORD_Q>(x, x);
+    // Reduction: the numerator and denominator of each interval, one division.
+    let one = splat(1.0);
+    let num = _mm256_blendv_pd(
+        _mm256_blendv_pd(splat(-1.0), sub(a, splat(1.5)), lt3),
+        _mm256_blendv_pd(sub(a, one), sub(mul(splat(2.0), a), one), lt1),
+        lt2,
+    );
+    let den = _mm256_blendv_pd(
+        _mm256_blendv_pd(a, add(one, mul(splat(1.5), a)), lt3),
+        _mm256_blendv_pd(add(a, one), add(splat(2.0), a), lt1),
+        lt2,
+    );
+    let pick = |v: [f64; 4]| {
+        _mm256_blendv_pd(
+            _mm256_blendv_pd(splat(v[3]), splat(v[2]), lt3),
+            _mm256_blendv_pd(splat(v[1]), splat(v[0]), lt1),
+            lt2,
+        )
+    };
+    let r = _mm256_blendv_pd(_mm256_div_pd(num, den), x, small);
+    let z = mul(r, r);
+    let w = mul(z, z);
+    let s1 = mul(
+        z,
+        add(
+            splat(AT[0]),
+            mul(
+                w,
+                add(
+                    splat(AT[2]),
+                    mul(
+                        w,
+                        add(
+                            splat(AT[4]),
+                            mul(
+                                w,
+                                add(
+                                    splat(AT[6]),
+                                    mul(w, add(splat(AT[8]), mul(w, splat(AT[10])))),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let s2 = mul(
+        w,
+        add(
+            splat(AT[1]),
+            mul(
+                w,
+                add(
+                    splat(AT[3]),
+                    mul(
+                        w,
+                        add(
+                            splat(AT[5]),
+                            mul(w, add(splat(AT[7]), mul(w, splat(AT[9])))),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let rs = mul(r, add(s1, s2));
+    let reduced = _mm256_xor_pd(sub(pick(ATAN_HI), sub(sub(rs, pick(ATAN_LO)), r)), negative);
+    let result = _mm256_blendv_pd(reduced, sub(r, rs), small);
+    let result = _mm256_blendv_pd(result, x, tiny);
+    let result = _mm256_blendv_pd(result, _mm256_xor_pd(splat(ATAN_HI[3]), negative), huge);
+    _mm256_blendv_pd(result, x, nan)
+}
+
+/// [`atan_slice`](super::atan_slice): four lanes at a time, the rest one by one.
+#[target_feature(enable = "avx2")]
+pub(super) fn atan_slice(x: &[f64], out: &mut [f64]) {
+    let (x4, rest) = x.as_chunks::<4>();
+    let (y4, y_rest) = out.as_chunks_mut::<4>();
+    for (x, y) in x4.iter().zip(y4) {
+        *y = lanes(atan4(_mm256_setr_pd(x[0], x[1], x[2], x[3])));
+    }
+    for (&x, y) in rest.iter().zip(y_rest) {
+        *y = super::atan(x);
     }
 }
