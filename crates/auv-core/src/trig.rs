@@ -447,6 +447,22 @@ mod tests {
         check(f64::from_bits(tiny.to_bits() - 1));
     }
 
+    /// Zeros, non-finite values, the ends of the doubles and the subnormals.
+    const SPECIAL: [f64; 12] = [
+        0.0,
+        -0.0,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE,
+        5e-324,
+        -5e-324,
+        1e-300,
+        -1e300,
+        f64::MAX,
+        -f64::MAX,
+    ];
+
     /// Every element of [`sin_cos_slice`] is bit for bit [`sin_cos`] of it (NaN: both NaN).
     fn check4(x: [f64; 4]) {
         let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
@@ -470,19 +486,7 @@ mod tests {
     #[test]
     fn four_lanes_equal_the_scalar_at_every_boundary() {
         use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-        let mut special = vec![
-            0.0,
-            -0.0,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::MIN_POSITIVE,
-            5e-324,
-            -5e-324,
-            1e-300,
-            f64::MAX,
-            -1e300,
-        ];
+        let mut special = SPECIAL.to_vec();
         for high in [PIO4_HIGH, TINY_HIGH, MEDIUM_HIGH] {
             let edge = f64::from_bits(u64::from(high) << 32);
             for d in -3i64..=3 {
@@ -545,22 +549,8 @@ mod tests {
 
     #[test]
     fn atan_at_every_interval_boundary_and_special_value() {
-        let mut xs = vec![
-            0.0,
-            -0.0,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::MIN_POSITIVE,
-            5e-324,
-            -5e-324,
-            f64::MAX,
-            -f64::MAX,
-            1.0,
-            -1.0,
-            0.5,
-            1.5,
-        ];
+        let mut xs = SPECIAL.to_vec();
+        xs.extend([1.0, -1.0, 0.5, 1.5]);
         for high in [
             ATAN_HUGE,
             ATAN_BOUND_0,

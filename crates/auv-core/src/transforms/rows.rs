@@ -84,14 +84,9 @@ pub fn to_chained_each<E>(
 pub fn chained_inputs_each<E>(
     q: &[f64],
     v: &[f64],
-    mut f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
+    f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
-    let rows = (q.len() / 6).min(v.len() / 4);
-    let mut v = v.chunks_exact(4);
-    each_with_half_angles(&q[..6 * rows], |i, q, h| {
-        let vi = Vector4::from_column_slice(v.next().unwrap_or(&[0.0; 4]));
-        f(i, chained_inputs_given(q, &vi, h))
-    })
+    each_pair_with_half_angles(q, v, chained_inputs_given, f)
 }
 
 /// `f(i, body_inputs(qᵢ, uᵢ))` for each pair of rows of `q` (6 values per row) and `u` (4 per
@@ -103,13 +98,24 @@ pub fn chained_inputs_each<E>(
 pub fn body_inputs_each<E>(
     q: &[f64],
     u: &[f64],
+    f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
+) -> core::result::Result<(), E> {
+    each_pair_with_half_angles(q, u, body_inputs_given, f)
+}
+
+/// `f(i, map(qᵢ, wᵢ, half angles of qᵢ))` for the pairs of rows of `q` (6 values per row) and
+/// `w` (4 per row), in order, rows beyond the shorter of the two ignored.
+fn each_pair_with_half_angles<E>(
+    q: &[f64],
+    w: &[f64],
+    map: impl Fn(&Vector6<f64>, &Vector4<f64>, HalfAngles) -> Result<Vector4<f64>>,
     mut f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
-    let rows = (q.len() / 6).min(u.len() / 4);
-    let mut u = u.chunks_exact(4);
+    let rows = (q.len() / 6).min(w.len() / 4);
+    let mut w = w.chunks_exact(4);
     each_with_half_angles(&q[..6 * rows], |i, q, h| {
-        let ui = Vector4::from_column_slice(u.next().unwrap_or(&[0.0; 4]));
-        f(i, body_inputs_given(q, &ui, h))
+        let wi = Vector4::from_column_slice(w.next().unwrap_or(&[0.0; 4]));
+        f(i, map(q, &wi, h))
     })
 }
 

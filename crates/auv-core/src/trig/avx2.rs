@@ -215,6 +215,17 @@ pub(super) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     }
 }
 
+/// `c₀ + w(c₁ + w(c₂ + … + w c₋₁))`, evaluated from the inside out exactly as the nested
+/// scalar expression is.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn horner(w: __m256d, c: &[f64]) -> __m256d {
+    let (&last, rest) = c.split_last().unwrap_or((&0.0, &[]));
+    rest.iter()
+        .rev()
+        .fold(splat(last), |acc, &ci| add(splat(ci), mul(w, acc)))
+}
+
 /// [`atan`](super::atan) of four lanes, each bit for bit the scalar result.
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -255,50 +266,9 @@ fn atan4(x: __m256d) -> __m256d {
     let r = _mm256_blendv_pd(_mm256_div_pd(num, den), x, small);
     let z = mul(r, r);
     let w = mul(z, z);
-    let s1 = mul(
-        z,
-        add(
-            splat(AT[0]),
-            mul(
-                w,
-                add(
-                    splat(AT[2]),
-                    mul(
-                        w,
-                        add(
-                            splat(AT[4]),
-                            mul(
-                                w,
-                                add(
-                                    splat(AT[6]),
-                                    mul(w, add(splat(AT[8]), mul(w, splat(AT[10])))),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ),
-    );
-    let s2 = mul(
-        w,
-        add(
-            splat(AT[1]),
-            mul(
-                w,
-                add(
-                    splat(AT[3]),
-                    mul(
-                        w,
-                        add(
-                            splat(AT[5]),
-                            mul(w, add(splat(AT[7]), mul(w, splat(AT[9])))),
-                        ),
-                    ),
-                ),
-            ),
-        ),
-    );
+    // s₁ = z·(a₀ + w(a₂ + w(… + w a₁₀))), s₂ = w·(a₁ + w(a₃ + … + w a₉)), as the scalar code.
+    let s1 = mul(z, horner(w, &[AT[0], AT[2], AT[4], AT[6], AT[8], AT[10]]));
+    let s2 = mul(w, horner(w, &[AT[1], AT[3], AT[5], AT[7], AT[9]]));
     let rs = mul(r, add(s1, s2));
     let reduced = _mm256_xor_pd(sub(pick(ATAN_HI), sub(sub(rs, pick(ATAN_LO)), r)), negative);
     let result = _mm256_blendv_pd(reduced, sub(r, rs), small);
