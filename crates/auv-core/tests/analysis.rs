@@ -32,6 +32,24 @@ fn fd_jacobian<const N: usize, F: VectorField<N>>(
     j
 }
 
+/// The state at which the bracket check failed in CI (2026-12-17) with an absolute tolerance of
+/// 1e-13: θ = −1.505, cos θ = 0.066, where the two products of the formula cancel (1.1e-13
+/// between the sides, products of norm > 100, a bracket of norm 1).
+#[test]
+fn bracket_formula_holds_near_the_pitch_limit() {
+    let q = Vector6::new(0.0, 0.0, 0.0, 0.2533619355543138, -1.505028810167545, 0.0);
+    let (gi, gj) = (
+        InputField::new(&AuvKinematic, 3),
+        InputField::new(&AuvKinematic, 2),
+    );
+    let b = Bracket(gi, gj).at(&q);
+    let (pj, pi) = (jacobian(&gj, &q) * gi.at(&q), jacobian(&gi, &q) * gj.at(&q));
+    let d = (b - (pj - pi)).norm();
+    let scale = 1.0 + pj.norm() + pi.norm();
+    assert!(scale > 100.0, "the products cancel here: {scale}");
+    assert!(d < 1e-14 * scale, "{d} against {scale}");
+}
+
 proptest! {
     #[test]
     fn exact_jacobian_matches_central_differences(q in regular_state(), v in body_input()) {
@@ -65,8 +83,15 @@ proptest! {
         let b = Bracket(gi, gj).at(&q);
         let b_rev = Bracket(gj, gi).at(&q);
         prop_assert!((b + b_rev).norm() < 1e-14);
-        let formula = jacobian(&gj, &q) * gi.at(&q) - jacobian(&gi, &q) * gj.at(&q);
-        prop_assert!((b - formula).norm() < 1e-13);
+        let (pj, pi) = (jacobian(&gj, &q) * gi.at(&q), jacobian(&gi, &q) * gj.at(&q));
+        // Relative to the two products, not to their difference: near |θ| = π/2 − 0.05 they
+        // reach 1/cos²θ ≈ 400 and cancel to a bracket of order 1, so the two sides (nested
+        // duals, a product of Jacobians) differ by a few ulps of the products.
+        let scale = 1.0 + pj.norm() + pi.norm();
+        prop_assert!(
+            (b - (pj - pi)).norm() < 1e-14 * scale,
+            "{} against {scale}", (b - (pj - pi)).norm()
+        );
         // A length-3 bracket against central differences of the exact length-2 bracket.
         let inner = Bracket(gi, gj);
         let outer = Bracket(InputField::new(&AuvKinematic, 0), inner).at(&q);
