@@ -50,6 +50,7 @@ pub mod record;
 pub mod reference;
 pub mod scalar;
 pub mod scenario;
+mod simd;
 pub mod simulate;
 pub mod simulate_dynamic;
 pub mod transforms;

@@ -214,7 +214,8 @@ pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: `avx2::sin_cos_slice` needs AVX2 and nothing else; the CPU has it (checked
-        // just above). This call and the one in `atan_slice` are the workspace's only `unsafe`.
+        // just above). One of the workspace's three `unsafe` blocks (see `unsafe_code` in the
+        // workspace's Cargo.toml).
         #[allow(unsafe_code)]
         return unsafe { avx2::sin_cos_slice(x, s, c) };
     }

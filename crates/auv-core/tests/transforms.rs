@@ -339,7 +339,26 @@ fn any_row() -> impl Strategy<Value = Vector6<f64>> {
             q[k] = v;
             q
         });
-    prop_oneof![4 => chained_domain_state(), 1 => anywhere, 1 => special]
+    // On the rotation-by-π set φ = π − 2β (x₆ undefined), which random angles never hit.
+    let rotation_by_pi = chained_domain_state().prop_map(|mut q| {
+        q[3] = PI + 2.0 * ((0.5 * q[5]).tan() * (0.5 * q[4]).tan()).atan();
+        q
+    });
+    prop_oneof![4 => chained_domain_state(), 1 => anywhere, 1 => special, 1 => rotation_by_pi]
+}
+
+/// An input row for the batch input maps: mostly moderate, sometimes huge or not finite.
+fn any_input() -> impl Strategy<Value = Vector4<f64>> {
+    let special = (
+        0..4usize,
+        prop::sample::select(vec![f64::NAN, f64::INFINITY, -1.0e300, 1.0e200, -0.0]),
+        body_input(),
+    )
+        .prop_map(|(k, v, mut w)| {
+            w[k] = v;
+            w
+        });
+    prop_oneof![6 => body_input(), 1 => special]
 }
 
 /// Bit-for-bit equality of two results of a map (errors by their debug form, which shows every
@@ -366,7 +385,7 @@ proptest! {
     /// says so.
     #[test]
     fn batch_maps_equal_the_one_state_maps(
-        rows in prop::collection::vec((any_row(), body_input()), 0..3 * rows::BLOCK + 5),
+        rows in prop::collection::vec((any_row(), any_input()), 0..3 * rows::BLOCK + 5),
         stop_at in 0..3 * rows::BLOCK + 5,
     ) {
         let q: Vec<f64> = rows.iter().flat_map(|(q, _)| q.iter().copied()).collect();

@@ -209,16 +209,6 @@ pub(crate) struct HalfAngles {
 }
 
 impl HalfAngles {
-    /// From the sines `s` and cosines `c` of `[φ/2, θ/2, ψ/2]`.
-    #[inline]
-    pub(crate) fn from_sin_cos(s: &[f64], c: &[f64]) -> Self {
-        Self {
-            phi: (s[0], c[0]),
-            th: (s[1], c[1]),
-            psi: (s[2], c[2]),
-        }
-    }
-
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
         Self {
@@ -228,26 +218,31 @@ impl HalfAngles {
         }
     }
 
+    #[inline(always)]
     fn double((s, c): (f64, f64)) -> (f64, f64) {
         (2.0 * s * c, (c - s) * (c + s))
     }
 
     /// `(sin φ, cos φ)`
+    #[inline(always)]
     pub(crate) fn phi(&self) -> (f64, f64) {
         Self::double(self.phi)
     }
 
     /// `(sin θ, cos θ)`
+    #[inline(always)]
     pub(crate) fn theta(&self) -> (f64, f64) {
         Self::double(self.th)
     }
 
     /// `(sin ψ, cos ψ)`
+    #[inline(always)]
     pub(crate) fn psi(&self) -> (f64, f64) {
         Self::double(self.psi)
     }
 
     /// `(q₀, q₁)` of the unit quaternion `qz(ψ)⊗qy(θ)⊗qx(φ)` of R.
+    #[inline(always)]
     fn quaternion_w_x(&self) -> (f64, f64) {
         let (sf, cf) = self.phi;
         let a0 = self.psi.1 * self.th.1;
@@ -256,11 +251,13 @@ impl HalfAngles {
     }
 
     /// `q₀ = cos(α/2)` of R; `1 + tr R = 4q₀²`.
+    #[inline(always)]
     pub(crate) fn quaternion_w(&self) -> f64 {
         self.quaternion_w_x().0
     }
 
     /// `x₆ = q₁/q₀`.
+    #[inline(always)]
     pub(crate) fn x6(&self) -> f64 {
         let (w, x) = self.quaternion_w_x();
         x / w
@@ -269,16 +266,32 @@ impl HalfAngles {
     /// The chained coordinates of `q` (whose half angles these are).
     #[inline]
     pub(crate) fn chained(&self, q: &Vector6<f64>) -> Vector6<f64> {
+        let [x2, x4, x6] = self.chained_tangents();
+        Vector6::new(q[0], x2, q[1], x4, q[2], x6)
+    }
+
+    /// The three angular chained coordinates `[x₂, x₄, x₆]` (the others are positions).
+    #[inline(always)]
+    pub(crate) fn chained_tangents(&self) -> [f64; 3] {
         let (spsi, cpsi) = self.psi();
         let (sth, cth) = self.theta();
-        Vector6::new(
-            q[0],
+        [
             spsi / cpsi,
-            q[1],
             0.0 - sth / (cth * cpsi), // 0 − …: +0.0 rather than −0.0 at θ = 0
-            q[2],
             self.x6(),
-        )
+        ]
+    }
+
+    /// Whether the attitude of these half angles passes every check of [`check_domain`]
+    /// (false for NaN): `cos θ ≥ tol`, `cos ψ cos θ ≥ tol`, `q₀² ≥ tol`, which for finite
+    /// values is exactly the conjunction of its conditions. Branch free, for loops over many
+    /// rows; the errors themselves come from [`checked`].
+    #[inline(always)]
+    pub(crate) fn regular(&self) -> bool {
+        let (_, cth) = self.theta();
+        let (_, cpsi) = self.psi();
+        let q0 = self.quaternion_w();
+        (cth >= SINGULARITY_TOL) & (cpsi * cth >= SINGULARITY_TOL) & (q0 * q0 >= SINGULARITY_TOL)
     }
 }
 
@@ -319,13 +332,22 @@ const MODERATE: f64 = 1e100;
 /// [`from_atans`]), or `None` when a coordinate is too large for the algebra (or not finite).
 #[inline(always)]
 pub(crate) fn moderate_tangents(x: &Vector6<f64>) -> Option<[f64; 4]> {
-    if !(x[1].abs() < MODERATE && x[3].abs() < MODERATE && x[5].abs() < MODERATE) {
-        return None;
-    }
-    let r = (1.0 + x[1] * x[1]).sqrt();
-    let m = -x[3] / r;
-    let p = (x[1] / (1.0 + r)) * (m / (1.0 + (1.0 + m * m).sqrt()));
-    Some([x[1], m, x[5], p])
+    is_moderate(x[1], x[3], x[5]).then(|| tangents(x[1], x[3], x[5]))
+}
+
+/// Whether the coordinates `x₂, x₄, x₆` are small enough for [`tangents`] (false for NaN).
+#[inline(always)]
+pub(crate) fn is_moderate(x2: f64, x4: f64, x6: f64) -> bool {
+    (x2.abs() < MODERATE) & (x4.abs() < MODERATE) & (x6.abs() < MODERATE)
+}
+
+/// The four tangents of [`moderate_tangents`] from `x₂, x₄, x₆`, without the size check.
+#[inline(always)]
+pub(crate) fn tangents(x2: f64, x4: f64, x6: f64) -> [f64; 4] {
+    let r = (1.0 + x2 * x2).sqrt();
+    let m = -x4 / r;
+    let p = (x2 / (1.0 + r)) * (m / (1.0 + (1.0 + m * m).sqrt()));
+    [x2, m, x6, p]
 }
 
 /// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: ψ = a₀, θ = a₁,

@@ -56,7 +56,7 @@ struct Trig {
 }
 
 impl Trig {
-    #[inline]
+    #[inline(always)]
     fn new(h: &HalfAngles) -> Self {
         let (sphi, cphi) = h.phi();
         let (sth, cth) = h.theta();
@@ -99,7 +99,7 @@ pub fn input_matrix_unchecked(q: &Vector6<f64>) -> Matrix4<f64> {
 
 /// `F(q)` from the half angles of `q`.
 #[inline(always)] // see `chained_form::checked`
-fn input_matrix_with(h: &HalfAngles) -> Matrix4<f64> {
+pub(crate) fn input_matrix_with(h: &HalfAngles) -> Matrix4<f64> {
     let t = Trig::new(h);
     let c2psi = t.cpsi * t.cpsi;
     let c2th = t.cth * t.cth;
@@ -181,7 +181,7 @@ pub fn body_inputs_unchecked(q: &Vector6<f64>, u: &Vector4<f64>) -> Vector4<f64>
 }
 
 /// `F(q)⁻¹u` from the half angles of `q` (shared with the chained form at the same state).
-#[inline]
+#[inline(always)]
 pub(crate) fn body_inputs_with(h: &HalfAngles, u: &Vector4<f64>) -> Vector4<f64> {
     let t = Trig::new(h);
     let vx = u[0] / (t.cpsi * t.cth);

@@ -3,53 +3,80 @@
 //!
 //! Each function hands `f(i, result)` the result of the one-state map for row `i`, in row
 //! order, and stops at the first error `f` returns; every result is bit for bit the one-state
-//! map's, errors included. What the batch form saves is the trigonometry: the half angles of
-//! a block of [`BLOCK`] rows are evaluated together by [`sin_cos_slice`], the four
-//! arctangents of the inverse by [`atan_slice`] (four lanes at a time on CPUs with AVX2),
-//! which halves the cost of a row of [`to_chained`](super::to_chained).
+//! map's, errors included.
+//!
+//! A block of [`BLOCK`] rows is taken in three passes over arrays of one quantity each
+//! (structure of arrays):
+//!
+//! 1. the trigonometry: the half angles of all its rows by [`sin_cos_slice`], or the four
+//!    arctangents of the inverse by [`atan_slice`] (four lanes at a time on CPUs with AVX2);
+//! 2. the rest of the map for every row, in a loop without branches that the compiler
+//!    vectorizes (compiled for AVX2 where the CPU has it, by the crate's `simd` module): the
+//!    same inlined code as the one-state map, so the same operations in the same order, and a
+//!    flag for each row saying whether the one-state map's checks would all pass;
+//! 3. the results in row order: a flagged row's value as computed, any other row (outside the
+//!    domain, at a singularity, not finite) through the one-state map, which gives its error.
+//!
+//! Against the one-state map row by row this is 1.5–2× faster per row on one core
+//! (docs/benchmarks.md).
 
-use nalgebra::{Vector4, Vector6};
+use nalgebra::{SMatrix, Vector4, Vector6};
 
 use super::from_chained;
 
-use super::chained_form::{HalfAngles, from_atans, moderate_tangents, to_chained_given};
-use super::chained_input::{body_inputs_given, chained_inputs_given};
+use super::chained_form::{HalfAngles, from_atans, is_moderate, tangents, to_chained_given};
+use super::chained_input::{
+    body_inputs_given, body_inputs_with, chained_inputs_given, input_matrix_with,
+};
 use crate::Result;
 use crate::models::{check_finite, check_result};
+use crate::simd::with_avx2;
 use crate::trig::{atan_slice, sin_cos_slice};
 
 /// Rows whose half angles are evaluated together (small enough for the buffers to stay in L1).
 pub const BLOCK: usize = 64;
 
-/// Calls `f(i, qᵢ, half angles of qᵢ)` for the rows of `q` (6 values each, a trailing partial
-/// row ignored), in order, stopping at the first error of `f`.
-fn each_with_half_angles<E>(
-    q: &[f64],
-    mut f: impl FnMut(usize, &Vector6<f64>, HalfAngles) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
-    let mut angles = [0.0; 3 * BLOCK];
-    let mut sin = [0.0; 3 * BLOCK];
-    let mut cos = [0.0; 3 * BLOCK];
-    for (b, block) in q.chunks(6 * BLOCK).enumerate() {
-        let rows = block.chunks_exact(6);
-        let n = rows.len();
-        for (a, r) in angles.chunks_exact_mut(3).zip(rows.clone()) {
-            a.copy_from_slice(&[0.5 * r[3], 0.5 * r[4], 0.5 * r[5]]);
-        }
-        sin_cos_slice(&angles[..3 * n], &mut sin, &mut cos);
-        for (i, ((r, s), c)) in rows
-            .zip(sin.chunks_exact(3))
-            .zip(cos.chunks_exact(3))
-            .enumerate()
-        {
-            f(
-                b * BLOCK + i,
-                &Vector6::from_column_slice(r),
-                HalfAngles::from_sin_cos(s, c),
-            )?;
+/// The half angles of a block of at most [`BLOCK`] rows, as a structure of arrays: `s[j][k]`
+/// and `c[j][k]` are the sine and cosine of half the angle `j` (φ, θ, ψ) of row `k`.
+struct HalfAngleBlock {
+    half: [[f64; BLOCK]; 3],
+    s: [[f64; BLOCK]; 3],
+    c: [[f64; BLOCK]; 3],
+}
+
+impl HalfAngleBlock {
+    fn new() -> Self {
+        Self {
+            half: [[0.0; BLOCK]; 3],
+            s: [[0.0; BLOCK]; 3],
+            c: [[0.0; BLOCK]; 3],
         }
     }
-    Ok(())
+
+    /// Evaluates the half angles of `rows` (at most [`BLOCK`] rows of 6 values: the angles are
+    /// the last three); entries beyond them keep their values.
+    #[inline(always)]
+    fn fill(&mut self, rows: &[f64]) {
+        let n = rows.len() / 6;
+        for (k, r) in rows.chunks_exact(6).enumerate() {
+            self.half[0][k] = 0.5 * r[3];
+            self.half[1][k] = 0.5 * r[4];
+            self.half[2][k] = 0.5 * r[5];
+        }
+        for ((a, s), c) in self.half.iter().zip(&mut self.s).zip(&mut self.c) {
+            sin_cos_slice(&a[..n], s, c);
+        }
+    }
+
+    /// The half angles of row `k`.
+    #[inline(always)]
+    fn row(&self, k: usize) -> HalfAngles {
+        HalfAngles {
+            phi: (self.s[0][k], self.c[0][k]),
+            th: (self.s[1][k], self.c[1][k]),
+            psi: (self.s[2][k], self.c[2][k]),
+        }
+    }
 }
 
 /// `f(i, to_chained(qᵢ))` for each row `qᵢ` of `q` (row-major, 6 values per row), in order,
@@ -70,9 +97,43 @@ fn each_with_half_angles<E>(
 /// ```
 pub fn to_chained_each<E>(
     q: &[f64],
+    f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
+) -> core::result::Result<(), E> {
+    with_avx2(
+        #[inline(always)]
+        || to_chained_blocks(q, f),
+    )
+}
+
+/// [`to_chained_each`], to be compiled in the caller's target features.
+#[inline(always)]
+fn to_chained_blocks<E>(
+    q: &[f64],
     mut f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
-    each_with_half_angles(q, |i, q, h| f(i, to_chained_given(q, h).map(|(x, _)| x)))
+    let mut h = HalfAngleBlock::new();
+    let mut x = [[0.0; BLOCK]; 3];
+    let mut regular = [false; BLOCK];
+    for (b, block) in q.chunks(6 * BLOCK).enumerate() {
+        h.fill(block);
+        // The angular coordinates of all the rows first, in a loop without branches (which the
+        // compiler vectorizes); entries beyond the block's rows are computed and ignored.
+        for k in 0..BLOCK {
+            let t = h.row(k).chained_tangents();
+            regular[k] = h.row(k).regular() & t.iter().fold(true, |ok, v| ok & v.is_finite());
+            (x[0][k], x[1][k], x[2][k]) = (t[0], t[1], t[2]);
+        }
+        for (k, r) in block.chunks_exact(6).enumerate() {
+            let x = if regular[k] & r[0].is_finite() & r[1].is_finite() & r[2].is_finite() {
+                // What `to_chained_given` returns for a row that passes its checks.
+                Ok(Vector6::new(r[0], x[0][k], r[1], x[1][k], r[2], x[2][k]))
+            } else {
+                to_chained_given(&Vector6::from_column_slice(r), h.row(k)).map(|(x, _)| x)
+            };
+            f(b * BLOCK + k, x)?;
+        }
+    }
+    Ok(())
 }
 
 /// `f(i, chained_inputs(qᵢ, vᵢ))` for each pair of rows of `q` (6 values per row) and `v` (4
@@ -86,7 +147,10 @@ pub fn chained_inputs_each<E>(
     v: &[f64],
     f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
-    each_pair_with_half_angles(q, v, chained_inputs_given, f)
+    with_avx2(
+        #[inline(always)]
+        || each_pair(q, v, chained_inputs_lanes, chained_inputs_given, f),
+    )
 }
 
 /// `f(i, body_inputs(qᵢ, uᵢ))` for each pair of rows of `q` (6 values per row) and `u` (4 per
@@ -100,23 +164,85 @@ pub fn body_inputs_each<E>(
     u: &[f64],
     f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
-    each_pair_with_half_angles(q, u, body_inputs_given, f)
+    with_avx2(
+        #[inline(always)]
+        || each_pair(q, u, body_inputs_lanes, body_inputs_given, f),
+    )
 }
 
 /// `f(i, map(qᵢ, wᵢ, half angles of qᵢ))` for the pairs of rows of `q` (6 values per row) and
 /// `w` (4 per row), in order, rows beyond the shorter of the two ignored.
-fn each_pair_with_half_angles<E>(
+///
+/// `lanes(h, w)` is the map without its checks, and whether the checked `map` returns that
+/// value (`false` also for NaN: `map` then gives the error); it is evaluated for a whole block
+/// of rows in a loop without branches. Rows where `lanes` says no, or whose position is not
+/// finite, take `map`.
+#[inline(always)]
+fn each_pair<E>(
     q: &[f64],
     w: &[f64],
+    lanes: impl Fn(&HalfAngles, &Vector4<f64>) -> (Vector4<f64>, bool),
     map: impl Fn(&Vector6<f64>, &Vector4<f64>, HalfAngles) -> Result<Vector4<f64>>,
     mut f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
     let rows = (q.len() / 6).min(w.len() / 4);
-    let mut w = w.chunks_exact(4);
-    each_with_half_angles(&q[..6 * rows], |i, q, h| {
-        let wi = Vector4::from_column_slice(w.next().unwrap_or(&[0.0; 4]));
-        f(i, map(q, &wi, h))
-    })
+    let mut h = HalfAngleBlock::new();
+    let mut wb = [[0.0; BLOCK]; 4];
+    let mut out = [[0.0; BLOCK]; 4];
+    let mut valid = [false; BLOCK];
+    for (b, (block, w)) in q[..6 * rows]
+        .chunks(6 * BLOCK)
+        .zip(w.chunks(4 * BLOCK))
+        .enumerate()
+    {
+        h.fill(block);
+        for (k, w) in w.chunks_exact(4).enumerate() {
+            (wb[0][k], wb[1][k], wb[2][k], wb[3][k]) = (w[0], w[1], w[2], w[3]);
+        }
+        // Entries beyond the block's rows are computed and ignored.
+        for k in 0..BLOCK {
+            let wk = Vector4::new(wb[0][k], wb[1][k], wb[2][k], wb[3][k]);
+            let (o, ok) = lanes(&h.row(k), &wk);
+            (out[0][k], out[1][k], out[2][k], out[3][k]) = (o[0], o[1], o[2], o[3]);
+            valid[k] = ok;
+        }
+        for (k, (r, w)) in block.chunks_exact(6).zip(w.chunks_exact(4)).enumerate() {
+            let y = if valid[k] & r[0].is_finite() & r[1].is_finite() & r[2].is_finite() {
+                Ok(Vector4::new(out[0][k], out[1][k], out[2][k], out[3][k]))
+            } else {
+                let (r, w) = (Vector6::from_column_slice(r), Vector4::from_column_slice(w));
+                map(&r, &w, h.row(k))
+            };
+            f(b * BLOCK + k, y)?;
+        }
+    }
+    Ok(())
+}
+
+/// `chained_inputs` at half angles `h` without its checks, and whether `chained_inputs_given`
+/// returns that value: F·v where v, F and F·v are finite and the attitude in the domain.
+#[inline(always)]
+fn chained_inputs_lanes(h: &HalfAngles, v: &Vector4<f64>) -> (Vector4<f64>, bool) {
+    let m = input_matrix_with(h);
+    let u = m * v;
+    (
+        u,
+        h.regular() & all_finite(v) & all_finite(&m) & all_finite(&u),
+    )
+}
+
+/// `body_inputs` at half angles `h` without its checks, and whether `body_inputs_given`
+/// returns that value: F⁻¹u where u and F⁻¹u are finite and the attitude in the domain.
+#[inline(always)]
+fn body_inputs_lanes(h: &HalfAngles, u: &Vector4<f64>) -> (Vector4<f64>, bool) {
+    let v = body_inputs_with(h, u);
+    (v, h.regular() & all_finite(u) & all_finite(&v))
+}
+
+/// Whether every entry of `m` is finite (without branches).
+#[inline(always)]
+fn all_finite<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> bool {
+    m.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 /// `f(i, from_chained(xᵢ))` for each row `xᵢ` of `x` (row-major, 6 values per row), in order,
@@ -126,34 +252,50 @@ fn each_pair_with_half_angles<E>(
 /// The first error `f` returns.
 pub fn from_chained_each<E>(
     x: &[f64],
+    f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
+) -> core::result::Result<(), E> {
+    with_avx2(
+        #[inline(always)]
+        || from_chained_blocks(x, f),
+    )
+}
+
+/// [`from_chained_each`], to be compiled in the caller's target features.
+#[inline(always)]
+fn from_chained_blocks<E>(
+    x: &[f64],
     mut f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
-    let mut tangents = [0.0; 4 * BLOCK];
-    let mut atans = [0.0; 4 * BLOCK];
+    let mut angular = [[0.0; BLOCK]; 3];
+    let mut tangent = [[0.0; BLOCK]; 4];
+    let mut atans = [[0.0; BLOCK]; 4];
     let mut moderate = [false; BLOCK];
     for (b, block) in x.chunks(6 * BLOCK).enumerate() {
-        let rows = block.chunks_exact(6);
-        let n = rows.len();
-        for ((t, m), r) in tangents
-            .chunks_exact_mut(4)
-            .zip(&mut moderate)
-            .zip(rows.clone())
-        {
-            let tan = moderate_tangents(&Vector6::from_column_slice(r));
-            *m = tan.is_some();
-            t.copy_from_slice(&tan.unwrap_or([0.0; 4]));
+        let n = block.len() / 6;
+        for (k, r) in block.chunks_exact(6).enumerate() {
+            (angular[0][k], angular[1][k], angular[2][k]) = (r[1], r[3], r[5]);
         }
-        atan_slice(&tangents[..4 * n], &mut atans);
-        for (i, ((r, a), &m)) in rows.zip(atans.chunks_exact(4)).zip(&moderate).enumerate() {
+        // Without branches (vectorized); entries beyond the block's rows are computed and
+        // ignored, and so are the tangents of rows that are not moderate.
+        for k in 0..BLOCK {
+            let (x2, x4, x6) = (angular[0][k], angular[1][k], angular[2][k]);
+            moderate[k] = is_moderate(x2, x4, x6);
+            let t = tangents(x2, x4, x6);
+            (tangent[0][k], tangent[1][k], tangent[2][k], tangent[3][k]) = (t[0], t[1], t[2], t[3]);
+        }
+        for (t, a) in tangent.iter().zip(&mut atans) {
+            atan_slice(&t[..n], a);
+        }
+        for (k, r) in block.chunks_exact(6).enumerate() {
             let x = Vector6::from_column_slice(r);
-            let q = if m {
+            let q = if moderate[k] {
                 // `from_chained`: the finiteness check, then the map and its result check.
-                check_finite("x", x.as_slice())
-                    .and_then(|()| check_result("x", from_atans(&x, [a[0], a[1], a[2], a[3]])))
+                let a = [atans[0][k], atans[1][k], atans[2][k], atans[3][k]];
+                check_finite("x", x.as_slice()).and_then(|()| check_result("x", from_atans(&x, a)))
             } else {
                 from_chained(&x)
             };
-            f(b * BLOCK + i, q)?;
+            f(b * BLOCK + k, q)?;
         }
     }
     Ok(())
