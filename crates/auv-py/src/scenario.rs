@@ -6,6 +6,8 @@
 
 use std::path::PathBuf;
 
+use std::sync::Arc;
+
 use auv_core::scenario::{BUILTIN, Scenario as CoreScenario};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -17,7 +19,9 @@ use crate::errors::to_pyerr;
 #[pyclass(module = "auv", frozen, name = "Scenario")]
 #[derive(Clone)]
 pub struct Scenario {
-    pub(crate) inner: CoreScenario,
+    /// Shared, not copied: a `Result` keeps its run's scenario (to record it), and
+    /// `simulate_many` hands every worker thread its own handle.
+    pub(crate) inner: Arc<CoreScenario>,
 }
 
 fn scenario_err(py: Python<'_>, e: auv_core::scenario::ScenarioError) -> PyErr {
@@ -32,14 +36,18 @@ impl Scenario {
         let inner = py
             .detach(|| CoreScenario::from_path(&path))
             .map_err(|e| scenario_err(py, e))?;
-        Ok(Self { inner })
+        Ok(Self {
+            inner: Arc::new(inner),
+        })
     }
 
     /// Parses and validates a scenario from TOML text.
     #[staticmethod]
     fn from_toml_str(py: Python<'_>, text: &str) -> PyResult<Self> {
         let inner = CoreScenario::from_toml_str(text).map_err(|e| scenario_err(py, e))?;
-        Ok(Self { inner })
+        Ok(Self {
+            inner: Arc::new(inner),
+        })
     }
 
     /// Validates a scenario given as a dict with the tables of the TOML format.
@@ -58,7 +66,9 @@ impl Scenario {
     #[staticmethod]
     fn builtin(py: Python<'_>, name: &str) -> PyResult<Self> {
         let inner = CoreScenario::builtin(name).map_err(|e| scenario_err(py, e))?;
-        Ok(Self { inner })
+        Ok(Self {
+            inner: Arc::new(inner),
+        })
     }
 
     /// The scenario's name.
@@ -84,7 +94,7 @@ impl Scenario {
     /// ``unmatched``): the nominal controller under the same uncertainty, for comparisons.
     fn nominal(&self) -> Self {
         Self {
-            inner: self.inner.nominal(),
+            inner: Arc::new(self.inner.nominal()),
         }
     }
 

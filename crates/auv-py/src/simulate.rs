@@ -15,7 +15,8 @@ use auv_core::scenario::schema::ModelSpec;
 use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioSample};
 use auv_core::simulate::RunSummary;
 use nalgebra::{Vector4, Vector6};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::ndarray::Array2;
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -169,7 +170,7 @@ pub struct SimResult {
 /// with the same settings streams the same samples, bit for bit, straight into the recorder
 /// (no copy of the samples is kept beside the arrays).
 struct Recording {
-    scenario: auv_core::scenario::Scenario,
+    scenario: std::sync::Arc<auv_core::scenario::Scenario>,
     overrides: Overrides,
     /// The Python reference callable, if the run had one.
     reference: Option<Py<PyAny>>,
@@ -334,7 +335,7 @@ impl SimResult {
                     .get_item("_t_eval")?
                     .map_or(Ok(None), |v| v.extract())?;
                 Some(Recording {
-                    scenario,
+                    scenario: scenario.into(),
                     overrides: Overrides {
                         rtol: opt("_rtol")?,
                         atol: opt("_atol")?,
@@ -525,11 +526,12 @@ impl Columns {
     fn into_result(self, py: Python<'_>, name: &str, summary: &RunSummary) -> PyResult<SimResult> {
         let n = self.t.len();
         let dynamic = self.dynamic;
+        // One numpy array on the column's buffer (no copy, and no reshaped view of a flat
+        // array: one Python object fewer per column).
         let array = |flat: Vec<f64>, k: usize| -> PyResult<Py<PyAny>> {
-            Ok(PyArray1::from_vec(py, flat)
-                .reshape([n, k])?
-                .into_any()
-                .unbind())
+            let a = Array2::from_shape_vec((n, k), flat)
+                .map_err(|e| PyValueError::new_err(format!("internal: a column's shape: {e}")))?;
+            Ok(PyArray2::from_owned_array(py, a).into_any().unbind())
         };
         let optional = |flat: Vec<f64>, k: usize| dynamic.then(|| array(flat, k)).transpose();
         let vector =
@@ -789,7 +791,7 @@ pub fn simulate_many<'py>(
                 item.get_type()
             ))
         })?;
-        list.push(s.get().clone());
+        list.push(s.get().clone()); // a handle: the core scenario is shared
     }
     let threads = match threads {
         Some(0) => return Err(PyValueError::new_err("threads must be at least 1")),
