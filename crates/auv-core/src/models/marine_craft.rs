@@ -165,7 +165,7 @@ impl MarineCraft {
                 reason: "M = M_RB + M_A must be symmetric (value: largest asymmetry)",
             });
         }
-        let chol = nalgebra::Cholesky::new(m).ok_or(Error::InvalidParameter {
+        let chol = nalgebra::Cholesky::new(m).ok_or_else(|| Error::InvalidParameter {
             name: "added_mass",
             value: m.symmetric_eigenvalues().min(),
             reason: "M = M_RB + M_A must be positive definite (value: smallest eigenvalue)",

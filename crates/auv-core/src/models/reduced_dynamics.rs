@@ -39,7 +39,7 @@ impl ReducedDynamics {
                 reason: "the inertia matrix must be symmetric (value: largest asymmetry)",
             });
         }
-        let chol = nalgebra::Cholesky::new(mass).ok_or(Error::InvalidParameter {
+        let chol = nalgebra::Cholesky::new(mass).ok_or_else(|| Error::InvalidParameter {
             name: "mass",
             value: mass.symmetric_eigenvalues().min(),
             reason: "the inertia matrix must be positive definite (value: smallest eigenvalue)",
