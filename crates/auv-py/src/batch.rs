@@ -94,7 +94,8 @@ fn checked<const M: usize>(
     result: auv_core::Result<SVector<f64, M>>,
 ) -> Result<SVector<f64, M>, RowError> {
     match result {
-        Ok(out) if out.iter().all(|v| v.is_finite()) => Ok(out),
+        // A fold, not `all`: no branch per component.
+        Ok(out) if out.iter().fold(true, |ok, v| ok & v.is_finite()) => Ok(out),
         Ok(out) => Err(RowError::NonFinite {
             map,
             output: out.iter().copied().collect(),
@@ -174,6 +175,10 @@ fn output<'py>(
 /// `each(x, sink)` calls `sink(i, result of row i)` in row order and stops at the first error
 /// of `sink`.
 pub(crate) trait RowMap<const N: usize, const M: usize>: Send + Sync {
+    /// Whether the map checks its results itself (an `Ok` result is always finite), so that
+    /// the batch need not check them again (which cost 6–10 ns of a 25 ns row).
+    const CHECKS_RESULTS: bool = false;
+
     fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
     where
         S: FnMut(usize, auv_core::Result<SVector<f64, M>>) -> Result<(), BatchError>;
@@ -183,6 +188,9 @@ pub(crate) trait RowMap<const N: usize, const M: usize>: Send + Sync {
 pub(crate) trait RowPairMap<const N: usize, const M: usize, const K: usize>:
     Send + Sync
 {
+    /// See [`RowMap::CHECKS_RESULTS`].
+    const CHECKS_RESULTS: bool = false;
+
     fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
     where
         S: FnMut(usize, auv_core::Result<SVector<f64, K>>) -> Result<(), BatchError>;
@@ -229,6 +237,9 @@ where
 pub(crate) struct ToChainedRows;
 
 impl RowMap<6, 6> for ToChainedRows {
+    // The core's map ends with its result check (`check_result`).
+    const CHECKS_RESULTS: bool = true;
+
     #[inline]
     fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
     where
@@ -243,6 +254,9 @@ impl RowMap<6, 6> for ToChainedRows {
 pub(crate) struct FromChainedRows;
 
 impl RowMap<6, 6> for FromChainedRows {
+    // The core's map ends with its result check (`check_result`).
+    const CHECKS_RESULTS: bool = true;
+
     #[inline]
     fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
     where
@@ -256,6 +270,9 @@ impl RowMap<6, 6> for FromChainedRows {
 pub(crate) struct ChainedInputsRows;
 
 impl RowPairMap<6, 4, 4> for ChainedInputsRows {
+    // The core's map ends with its result check (`check_result`).
+    const CHECKS_RESULTS: bool = true;
+
     #[inline]
     fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
     where
@@ -269,6 +286,9 @@ impl RowPairMap<6, 4, 4> for ChainedInputsRows {
 pub(crate) struct BodyInputsRows;
 
 impl RowPairMap<6, 4, 4> for BodyInputsRows {
+    // The core's map ends with its result check (`check_result`).
+    const CHECKS_RESULTS: bool = true;
+
     #[inline]
     fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
     where
@@ -285,11 +305,11 @@ impl RowPairMap<6, 4, 4> for BodyInputsRows {
 ///
 /// # Errors
 /// The first failing row, as a Python exception.
-pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
+pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F: RowMap<N, M>>(
     py: Python<'py>,
     map: &'static str,
     input: &Contiguous<'py>,
-    f: impl RowMap<N, M>,
+    f: F,
 ) -> PyResult<Bound<'py, PyAny>> {
     let x = input_slice::<N>(input)?;
     let out = output(py, input.rows, M, input.batched);
@@ -303,7 +323,12 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
             split(rows, x, y, N, M, |x, y, first| {
                 let mut out = y.chunks_exact_mut(M);
                 f.each(x, |i, r| {
-                    let r = checked(map, r).map_err(|error| at(first + i, batched, error))?;
+                    let r = if F::CHECKS_RESULTS {
+                        r.map_err(RowError::Core)
+                    } else {
+                        checked(map, r)
+                    };
+                    let r = r.map_err(|error| at(first + i, batched, error))?;
                     if let Some(y) = out.next() {
                         y.copy_from_slice(r.as_slice());
                     }
@@ -322,12 +347,18 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize>(
 ///
 /// # Errors
 /// The first failing row, as a Python exception.
-pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K: usize>(
+pub(crate) fn map_contiguous_pairs<
+    'py,
+    const N: usize,
+    const M: usize,
+    const K: usize,
+    F: RowPairMap<N, M, K>,
+>(
     py: Python<'py>,
     map: &'static str,
     a: &Contiguous<'py>,
     b: &Contiguous<'py>,
-    f: impl RowPairMap<N, M, K>,
+    f: F,
 ) -> PyResult<Option<Bound<'py, PyAny>>> {
     if a.batched != b.batched || a.rows != b.rows {
         return Ok(None);
@@ -345,7 +376,12 @@ pub(crate) fn map_contiguous_pairs<'py, const N: usize, const M: usize, const K:
                 let xb = xb.get(first * M..).unwrap_or_default();
                 let mut out = y.chunks_exact_mut(K);
                 f.each(xa, xb, |i, r| {
-                    let r = checked(map, r).map_err(|error| at(first + i, batched, error))?;
+                    let r = if F::CHECKS_RESULTS {
+                        r.map_err(RowError::Core)
+                    } else {
+                        checked(map, r)
+                    };
+                    let r = r.map_err(|error| at(first + i, batched, error))?;
                     if let Some(y) = out.next() {
                         y.copy_from_slice(r.as_slice());
                     }
