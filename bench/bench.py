@@ -385,14 +385,19 @@ EDGE_GAPS = (("nothing", 0.0, 1000), ("1 ms busy", 1e-3, 300), ("20 ms busy", 20
 
 
 def edge(scale: float) -> None:
-    """Latency of one `auv.simulate` call: min, median, p99, calls over 2 ms."""
+    """Latency of one `auv.simulate` call: min, median, p99, calls over 2 ms; and the edge.
+
+    The edge is each call's time less the time of the core run inside it (which the extension
+    keeps for ``auv._auv._last_run_seconds()``): measured in one process, call by call, it does
+    not depend on how fast the host runs the integration at that minute.
+    """
     print("\n## The Python edge: one `auv.simulate` call of book-4.3\n")
     scenario = auv.Scenario.builtin("book-4.3-approximate-linearization")
     rows = []
     for output, t_eval in (("1001 samples", None), ("2 end points", [0.0, 10.0])):
         for between, gap, reps in EDGE_GAPS:
             reps = max(20, int(reps * scale))
-            times = []
+            times, runs = [], []
             for _ in range(reps):
                 start = time.perf_counter()
                 while time.perf_counter() - start < gap:
@@ -400,6 +405,9 @@ def edge(scale: float) -> None:
                 t0 = time.perf_counter()
                 auv.simulate(scenario, t_eval=t_eval)
                 times.append(time.perf_counter() - t0)
+                runs.append(auv._auv._last_run_seconds())
+            edges = sorted(t - r for t, r in zip(times, runs))
+            runs.sort()
             times.sort()
             slow = sum(t > 2e-3 for t in times)
             rows.append(
@@ -411,12 +419,14 @@ def edge(scale: float) -> None:
                     fmt_time(times[reps // 2]),
                     fmt_time(times[reps * 99 // 100]),
                     slow,
+                    fmt_time(runs[reps // 2]),
+                    f"{edges[reps // 2] * 1e6:.1f} µs ({edges[0] * 1e6:.1f} µs)",
                 ]
             )
     print(
         table(
             ["`auv.simulate`, output", "between calls", "calls", "min", "median", "p99",
-             "over 2 ms"],
+             "over 2 ms", "core run inside, median", "edge: call − run, median (min)"],
             rows,
         )
     )  # fmt: skip

@@ -151,6 +151,43 @@ def test_overrides(book43: auv.Scenario) -> None:
         auv.simulate(book43, t_eval=[0.0, 20.0])
 
 
+class _Float(float):
+    """A float subclass: not read by the list fast path, but by numpy."""
+
+
+@pytest.mark.parametrize(
+    "t_eval",
+    [
+        [0.0, 2.5, 10.0],  # a list of floats: read without numpy
+        (0.0, 2.5, 10.0),  # a tuple of floats: the same
+        [0, 2.5, 10],  # ints among them: numpy
+        [_Float(0.0), 2.5, 10.0],  # a float subclass: numpy
+        np.array([0.0, 2.5, 10.0], dtype=np.float32),
+    ],
+)
+def test_t_eval_reads_the_same_from_any_sequence(book43: auv.Scenario, t_eval: Any) -> None:
+    expected = auv.simulate(book43, t_eval=np.array([0.0, 2.5, 10.0]))
+    r = auv.simulate(book43, t_eval=t_eval)
+    np.testing.assert_array_equal(r.t, expected.t)
+    np.testing.assert_array_equal(r.q, expected.q)
+
+
+@pytest.mark.parametrize(
+    ("t_eval", "error", "match"),
+    [
+        ([0.0, float("nan")], ValueError, "t_eval"),
+        ([[0.0, 1.0]], ValueError, "one-dimensional"),
+        ([0.0, "1.0"], TypeError, "t_eval"),
+        ((0.0, 1j), TypeError, "t_eval"),
+    ],
+)
+def test_t_eval_errors_are_the_same_from_lists(
+    book43: auv.Scenario, t_eval: Any, error: type, match: str
+) -> None:
+    with pytest.raises(error, match=match):
+        auv.simulate(book43, t_eval=t_eval)
+
+
 def test_simulate_accepts_paths_and_dicts(book43: auv.Scenario) -> None:
     a = auv.simulate(book43)
     b = auv.simulate(book43.to_dict())

@@ -24,6 +24,7 @@ __all__ = [
     "ScenarioError",
     "SingularityError",
     "__version__",
+    "_last_run_seconds",
     "body_inputs",
     "chained_inputs",
     "from_chained",
@@ -219,6 +220,7 @@ def simulate(
     reference: Callable[[float], Any] | None = None,
     ignore_errors: bool = False,
 ) -> Result: ...
+def _last_run_seconds() -> float: ...
 
 @final
 class MonteCarloResult:

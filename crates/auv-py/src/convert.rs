@@ -18,6 +18,7 @@ use numpy::{
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PyFloat, PyList, PyTuple};
 
 /// One vector or a batch of vectors read from a Python argument.
 #[derive(Debug, Clone, PartialEq)]
@@ -168,6 +169,9 @@ pub(crate) fn python_shape(shape: &[usize]) -> String {
 /// # Errors
 /// As [`rows`]: `TypeError` for a non-numeric argument, `ValueError` for another shape.
 pub(crate) fn vector(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+    if let Some(v) = list_of_floats(obj) {
+        return Ok(v);
+    }
     let array = float64_array(obj, name)?;
     let readonly = array
         .try_readonly()
@@ -179,6 +183,24 @@ pub(crate) fn vector(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
             "{name} must be one-dimensional, got shape {}",
             python_shape(shape)
         ))),
+    }
+}
+
+/// The values of `obj` when it is a list or tuple of Python floats (exactly `float`, no
+/// subclass), read without numpy: what `numpy.asarray(obj).astype("float64")` gives, without
+/// its ≈ 8 µs (70–90 µs when its code is out of the caches, e.g. for the `t_eval` of an
+/// `auv.simulate` call after other work), or for the list a Python `fun(t, y)` returns to
+/// `auv.integrate`. `None` for anything else, which takes the numpy path.
+fn list_of_floats(obj: &Bound<'_, PyAny>) -> Option<Vec<f64>> {
+    let float = |item: Bound<'_, PyAny>| Some(item.cast_exact::<PyFloat>().ok()?.value());
+    if let Ok(list) = obj.cast_exact::<PyList>() {
+        list.iter().map(float).collect()
+    } else {
+        obj.cast_exact::<PyTuple>()
+            .ok()?
+            .iter()
+            .map(float)
+            .collect()
     }
 }
 

@@ -64,7 +64,7 @@ mod extension {
     #[pymodule_export]
     use crate::scenario::{Scenario, scenarios};
     #[pymodule_export]
-    use crate::simulate::{SimResult, simulate, simulate_many};
+    use crate::simulate::{SimResult, last_run_seconds, simulate, simulate_many};
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,

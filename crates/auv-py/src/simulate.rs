@@ -7,6 +7,7 @@
 
 use std::path::PathBuf;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use auv_core::Error;
 use auv_core::integrate::Status;
@@ -619,6 +620,20 @@ fn parallel_samples_pay(samples: usize) -> bool {
 /// When the last `simulate` call of this process ended: the pool's worker is still awake for
 /// about [`WARM`] after a run.
 static LAST_RUN_END: Mutex<Option<std::time::Instant>> = Mutex::new(None);
+/// How long the core run of the last `simulate` call of this process took, in seconds (the
+/// bits of an `f64`), for [`last_run_seconds`].
+static LAST_RUN_SECONDS: AtomicU64 = AtomicU64::new(0);
+
+/// The seconds that the core run of the last `auv.simulate` call (without a Python
+/// reference) took, inside the call: what the call cost beyond it is the Python edge. For the
+/// benchmarks (`bench/bench.py --only edge`), which subtract the two in one process instead
+/// of comparing with a separate Rust process on a host whose speed drifts.
+#[pyfunction]
+#[pyo3(name = "_last_run_seconds")]
+pub fn last_run_seconds() -> f64 {
+    f64::from_bits(LAST_RUN_SECONDS.load(Ordering::Relaxed))
+}
+
 /// How recent the last run must be for the pool's worker to be counted awake.
 const WARM: std::time::Duration = std::time::Duration::from_millis(1);
 
@@ -742,9 +757,12 @@ pub fn simulate(
         None => py.detach(|| {
             let mut core = o.as_core(None);
             core.parallel_samples = parallel_samples_pay(expected_samples(scenario, &core));
+            let start = std::time::Instant::now();
             let outcome = run_one(scenario, &core);
+            let end = std::time::Instant::now();
+            LAST_RUN_SECONDS.store((end - start).as_secs_f64().to_bits(), Ordering::Relaxed);
             if let Ok(mut last) = LAST_RUN_END.lock() {
-                *last = Some(std::time::Instant::now());
+                *last = Some(end);
             }
             outcome
         }),
