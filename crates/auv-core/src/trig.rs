@@ -507,13 +507,15 @@ mod tests {
         for k in [1e5, 3e5, 6e5, 1e6] {
             special.push((k / FRAC_PI_2).round() * FRAC_PI_2);
         }
-        // Each value in each lane, beside values of the other paths.
-        let others = [0.3, 1e-10, 2.5e5, f64::NAN];
-        for &x in &special {
-            for lane in 0..4 {
-                let mut v = others;
-                v[lane] = x;
-                check4(v);
+        // Each value in each lane, beside values of the other paths, and beside values below
+        // π/4 only (four of them take the path without reduction).
+        for others in [[0.3, 1e-10, 2.5e5, f64::NAN], [0.3, 1e-10, -0.7, -0.0]] {
+            for &x in &special {
+                for lane in 0..4 {
+                    let mut v = others;
+                    v[lane] = x;
+                    check4(v);
+                }
             }
         }
         // Where the cancellation is worst, four multiples of π/2 at a time.
@@ -614,9 +616,11 @@ mod tests {
         fn four_lanes_equal_the_scalar_on_angles(
             x in proptest::array::uniform4(-20.0f64..20.0),
             y in proptest::array::uniform4(-2.0e6f64..2.0e6),
+            small in proptest::array::uniform4(-0.8f64..0.8),
         ) {
             check4(x);
             check4(y);
+            check4(small);
         }
 
         #[test]

@@ -132,6 +132,16 @@ fn sin_cos_lanes(x4: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let medium =
         _mm256_cmp_pd::<_CMP_LT_OQ>(abs, splat(f64::from_bits(u64::from(MEDIUM_HIGH) << 32)));
 
+    // All four below π/4 (the half angles θ/2 and ψ/2 of a state in the chained form's domain
+    // always are): no reduction, which is what the general path below selects for such lanes
+    // (y₀ = x, y₁ = 0, n = 0), so no lane's result changes.
+    if _mm256_movemask_pd(small) == 0b1111 {
+        let zero = splat(0.0);
+        let s = _mm256_blendv_pd(kernel_sin(x, zero), x, tiny);
+        let c = _mm256_blendv_pd(kernel_cos(x, zero), splat(1.0), tiny);
+        return (lanes(s), lanes(c));
+    }
+
     // The reduction (`rem_pio2_medium`), all three rounds, selected per lane.
     let shifted = add(mul(x, splat(INV_PIO2)), splat(TO_INT));
     let f = sub(shifted, splat(TO_INT));
