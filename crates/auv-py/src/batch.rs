@@ -52,7 +52,7 @@ pub(crate) fn map_rows<const N: usize, const M: usize>(
     run(py, rows.len(), || {
         rows.iter()
             .enumerate()
-            .map(|(i, r)| checked(map, f(r)).map_err(|error| at(i, batched, error)))
+            .map(|(i, r)| checked(map, false, f(r)).map_err(|error| at(i, batched, error)))
             .collect()
     })
 }
@@ -71,7 +71,7 @@ pub(crate) fn map_row_pairs<const N: usize, const M: usize, const K: usize>(
         a.iter()
             .zip(b)
             .enumerate()
-            .map(|(i, (x, y))| checked(map, f(x, y)).map_err(|error| at(i, batched, error)))
+            .map(|(i, (x, y))| checked(map, false, f(x, y)).map_err(|error| at(i, batched, error)))
             .collect()
     })
 }
@@ -89,11 +89,15 @@ where
     }
 }
 
+/// `result` as a row's outcome: a core error, or a non-finite result (unless the map
+/// `checks_results` itself, see [`RowMap::CHECKS_RESULTS`]).
 fn checked<const M: usize>(
     map: &'static str,
+    checks_results: bool,
     result: auv_core::Result<SVector<f64, M>>,
 ) -> Result<SVector<f64, M>, RowError> {
     match result {
+        Ok(out) if checks_results => Ok(out),
         // A fold, not `all`: no branch per component.
         Ok(out) if out.iter().fold(true, |ok, v| ok & v.is_finite()) => Ok(out),
         Ok(out) => Err(RowError::NonFinite {
@@ -323,12 +327,8 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F: RowMap<N, M
             split(rows, x, y, N, M, |x, y, first| {
                 let mut out = y.chunks_exact_mut(M);
                 f.each(x, |i, r| {
-                    let r = if F::CHECKS_RESULTS {
-                        r.map_err(RowError::Core)
-                    } else {
-                        checked(map, r)
-                    };
-                    let r = r.map_err(|error| at(first + i, batched, error))?;
+                    let r = checked(map, F::CHECKS_RESULTS, r)
+                        .map_err(|error| at(first + i, batched, error))?;
                     if let Some(y) = out.next() {
                         y.copy_from_slice(r.as_slice());
                     }
@@ -376,12 +376,8 @@ pub(crate) fn map_contiguous_pairs<
                 let xb = xb.get(first * M..).unwrap_or_default();
                 let mut out = y.chunks_exact_mut(K);
                 f.each(xa, xb, |i, r| {
-                    let r = if F::CHECKS_RESULTS {
-                        r.map_err(RowError::Core)
-                    } else {
-                        checked(map, r)
-                    };
-                    let r = r.map_err(|error| at(first + i, batched, error))?;
+                    let r = checked(map, F::CHECKS_RESULTS, r)
+                        .map_err(|error| at(first + i, batched, error))?;
                     if let Some(y) = out.next() {
                         y.copy_from_slice(r.as_slice());
                     }

@@ -20,7 +20,7 @@
 //! Against the one-state map row by row this is 1.5–2× faster per row on one core
 //! (docs/benchmarks.md).
 
-use nalgebra::{SMatrix, Vector4, Vector6};
+use nalgebra::{Vector4, Vector6};
 
 use super::from_chained;
 
@@ -120,7 +120,7 @@ fn to_chained_blocks<E>(
         // compiler vectorizes); entries beyond the block's rows are computed and ignored.
         for k in 0..BLOCK {
             let t = h.row(k).chained_tangents();
-            regular[k] = h.row(k).regular() & t.iter().fold(true, |ok, v| ok & v.is_finite());
+            regular[k] = h.row(k).regular() & all_finite(&t);
             (x[0][k], x[1][k], x[2][k]) = (t[0], t[1], t[2]);
         }
         for (k, r) in block.chunks_exact(6).enumerate() {
@@ -225,10 +225,8 @@ fn each_pair<E>(
 fn chained_inputs_lanes(h: &HalfAngles, v: &Vector4<f64>) -> (Vector4<f64>, bool) {
     let m = input_matrix_with(h);
     let u = m * v;
-    (
-        u,
-        h.regular() & all_finite(v) & all_finite(&m) & all_finite(&u),
-    )
+    let finite = all_finite(v.as_slice()) & all_finite(m.as_slice()) & all_finite(u.as_slice());
+    (u, h.regular() & finite)
 }
 
 /// `body_inputs` at half angles `h` without its checks, and whether `body_inputs_given`
@@ -236,13 +234,16 @@ fn chained_inputs_lanes(h: &HalfAngles, v: &Vector4<f64>) -> (Vector4<f64>, bool
 #[inline(always)]
 fn body_inputs_lanes(h: &HalfAngles, u: &Vector4<f64>) -> (Vector4<f64>, bool) {
     let v = body_inputs_with(h, u);
-    (v, h.regular() & all_finite(u) & all_finite(&v))
+    (
+        v,
+        h.regular() & all_finite(u.as_slice()) & all_finite(v.as_slice()),
+    )
 }
 
-/// Whether every entry of `m` is finite (without branches).
+/// Whether every value is finite (without branches).
 #[inline(always)]
-fn all_finite<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> bool {
-    m.iter().fold(true, |ok, v| ok & v.is_finite())
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 /// `f(i, from_chained(xᵢ))` for each row `xᵢ` of `x` (row-major, 6 values per row), in order,
