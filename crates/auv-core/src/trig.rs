@@ -34,9 +34,11 @@
 //! a 256-bit register, branch free, so every lane is bit for bit the scalar result (tested on
 //! every boundary of the scalar code and on random doubles). This pays where many independent
 //! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
-//! per angle (`cargo bench --bench kinematics -- sin_cos_x64`). It does not pay inside one
-//! right-hand side: the three half angles of a state in one four-lane call measured no faster than
-//! three scalar calls, which the processor already overlaps (docs/benchmarks.md).
+//! per angle (`cargo bench --bench kinematics -- sin_cos_x64`). Inside one right-hand side the
+//! three half angles of a state in one four-lane call gain little over three scalar calls,
+//! which the processor already overlaps: no gain while the four-lane kernel always reduced its
+//! arguments, 1.5–2 % of a book-4.3 integration since it skips the reduction for small lanes
+//! (docs/benchmarks.md).
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;

@@ -34,7 +34,7 @@ use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKi
 use crate::geometry::so2::wrap_angle;
 use crate::models::{DriftlessSystem, check_finite, check_result};
 use crate::scalar::{Real, cst};
-use crate::trig::{atan, sin_cos};
+use crate::trig::{atan, sin_cos_slice};
 
 const MAP: &str = "chained form (3.23)";
 
@@ -209,12 +209,19 @@ pub(crate) struct HalfAngles {
 }
 
 impl HalfAngles {
+    /// The half angles of `q`, in one call of [`sin_cos_slice`]: on AVX2 the three angles (and
+    /// a zero) take one pass of the four-lane kernel, which skips the argument reduction when
+    /// all are below π/4 (θ/2 and ψ/2 always are in the domain). The same bits as three
+    /// `sin_cos` calls, and 1.5–2 % faster a book-4.3 integration (docs/benchmarks.md).
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
+        let half = [0.5 * q[3], 0.5 * q[4], 0.5 * q[5], 0.0];
+        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+        sin_cos_slice(&half, &mut s, &mut c);
         Self {
-            phi: sin_cos(0.5 * q[3]),
-            th: sin_cos(0.5 * q[4]),
-            psi: sin_cos(0.5 * q[5]),
+            phi: (s[0], c[0]),
+            th: (s[1], c[1]),
+            psi: (s[2], c[2]),
         }
     }
 
