@@ -17,8 +17,10 @@ use nalgebra::{Const, SVector, Vector4, Vector6};
 use crate::controllers::Controller;
 use crate::disturbance::InputDisturbance;
 use crate::error::{SingularityError, SingularityKind};
+use crate::integrate::solve_ivp::PointFn;
 use crate::integrate::{
-    Direction, Event, IntegrationError, SolveOptions, Stats, Status, solve_ivp_streaming,
+    DenseSegment, Direction, Event, IntegrationError, Observer, OutputTimes, SolveOptions, Stats,
+    Status, StepInterpolant, solve_ivp_observe,
 };
 use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::transforms::chained_form::{
@@ -28,7 +30,8 @@ use crate::transforms::chained_input::body_inputs_with;
 use crate::transforms::to_chained;
 use crate::trig::cos;
 use crate::{Error, Failed, Result};
-use std::sync::mpsc::TryRecvError;
+use std::ops::Range;
+use std::sync::mpsc::{SyncSender, TryRecvError};
 
 /// Options of a closed-loop run.
 #[derive(Debug, Clone, PartialEq)]
@@ -527,14 +530,14 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
             Err(e) => sample_error = Some(with_time(e, t)),
         }
     };
-    let integrate = |on_point: &mut dyn FnMut(f64, &SVector<f64, N>)| {
+    let integrate = |observer: &mut dyn Observer<Const<N>>| {
         let mut events = terminal.events(t_span.0, &s0, margin);
-        solve_ivp_streaming(rhs, t_span, s0, &options.solve, &mut events, on_point)
+        solve_ivp_observe(rhs, t_span, s0, &options.solve, &mut events, observer)
     };
     let result = if options.parallel_samples {
-        integrate_beside(integrate, &mut deliver)
+        integrate_beside(integrate, options.solve.t_eval.as_ref(), &mut deliver)
     } else {
-        integrate(&mut deliver)
+        integrate(&mut PointFn(&mut deliver))
     };
     summary.samples = count;
     match result {
@@ -568,24 +571,92 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     }
 }
 
-/// States handed from the integrating thread to the sampling one per message.
+/// Output points handed from the integrating thread to the sampling one per message.
 const STATES_PER_BATCH: usize = 32;
 /// Polls of an empty channel before the sampling thread sleeps (a few ms).
 const SPINS_BEFORE_SLEEP: u32 = 200_000;
 /// Polls between two yields of the spinning sampling thread to the scheduler.
 const YIELD_EVERY: u32 = 64;
 
+/// Output of the integration, as the sampling thread receives it.
+enum Output<const N: usize> {
+    /// An output point.
+    Point(f64, SVector<f64, N>),
+    /// A step's interpolant and the indices of the output times (`t_eval`) that the step
+    /// reached: the sampling thread interpolates them.
+    Segment(DenseSegment<Const<N>>, Range<usize>),
+    /// The same, the interpolant still as the step's `(t_old, t, y_old, k)`: the sampling
+    /// thread builds it too.
+    Stages(Stages<N>, Range<usize>),
+}
+
+/// An accepted step's `(t_old, t, y_old, k)` ([`StepInterpolant::Stages`], owned).
+type Stages<const N: usize> = (f64, f64, SVector<f64, N>, [SVector<f64, N>; 7]);
+
 /// What the integrating thread sends to the sampling one.
 enum Handoff<const N: usize, R> {
-    /// Output points, in order.
-    Points(Vec<(f64, SVector<f64, N>)>),
+    /// Output, in order.
+    Output(Vec<Output<N>>),
     /// The integration's end.
     Done(R),
 }
 
-/// Runs `integrate` on a rayon worker and hands its output points, in batches through a
-/// bounded channel, to `deliver` on this thread, in order
-/// ([`SimulationOptions::parallel_samples`]).
+/// The integrating thread's [`Observer`]: collects the output into batches of about
+/// [`STATES_PER_BATCH`] points and sends each batch to the sampling thread.
+struct Handing<const N: usize, R> {
+    batch: Vec<Output<N>>,
+    points: usize,
+    to_sampler: SyncSender<Handoff<N, R>>,
+}
+
+impl<const N: usize, R> Handing<N, R> {
+    fn added(&mut self, points: usize) {
+        self.points += points;
+        if self.points >= STATES_PER_BATCH {
+            self.send();
+        }
+    }
+
+    fn send(&mut self) {
+        if !self.batch.is_empty() {
+            let full = std::mem::replace(&mut self.batch, Vec::with_capacity(STATES_PER_BATCH));
+            let _ = self.to_sampler.send(Handoff::Output(full));
+        }
+        self.points = 0;
+    }
+}
+
+impl<const N: usize, R> Observer<Const<N>> for Handing<N, R> {
+    fn point(&mut self, t: f64, y: &SVector<f64, N>) {
+        self.batch.push(Output::Point(t, *y));
+        self.added(1);
+    }
+
+    fn points_in_step(
+        &mut self,
+        interpolant: &StepInterpolant<'_, Const<N>>,
+        _t_eval: &OutputTimes,
+        indices: Range<usize>,
+    ) {
+        let points = indices.len();
+        self.batch.push(match *interpolant {
+            StepInterpolant::Built(segment) => Output::Segment(segment.clone(), indices),
+            StepInterpolant::Stages { t_old, t, y_old, k } => {
+                Output::Stages((t_old, t, *y_old, *k), indices)
+            }
+        });
+        self.added(points);
+    }
+}
+
+/// Runs `integrate` on a rayon worker and hands its output, in batches through a bounded
+/// channel, to `deliver` on this thread, in order ([`SimulationOptions::parallel_samples`]).
+///
+/// The points at the output times `t_eval` are interpolated on this thread: the integrating
+/// thread, the longer of the two, only sends the stages of each step that reached one, and
+/// this thread builds the step's interpolant and evaluates it. Doing both on the integrating
+/// thread made it 13 % slower than the integration alone on book-4.3; moving them here took
+/// 9 % of its instructions (callgrind) and 7 % of the run's wall time (`call_latency`).
 ///
 /// The sampling thread waits by spinning (up to [`SPINS_BEFORE_SLEEP`] polls, then it sleeps):
 /// the next batch is usually microseconds away, and a sleep and wake-up through the kernel
@@ -598,26 +669,23 @@ enum Handoff<const N: usize, R> {
 /// the samples itself when the sampling thread lags was measured: no faster on book-4.3, and
 /// slower when it took every other batch.)
 fn integrate_beside<const N: usize, R: Send>(
-    integrate: impl FnOnce(&mut dyn FnMut(f64, &SVector<f64, N>)) -> R + Send,
+    integrate: impl FnOnce(&mut dyn Observer<Const<N>>) -> R + Send,
+    t_eval: Option<&OutputTimes>,
     deliver: &mut dyn FnMut(f64, &SVector<f64, N>),
 ) -> R {
     let (to_sampler, handoffs) = std::sync::mpsc::sync_channel::<Handoff<N, R>>(8);
     let mut done = None;
     rayon::in_place_scope(|scope| {
         scope.spawn(move |_| {
-            let mut batch = Vec::with_capacity(STATES_PER_BATCH);
+            let mut handing = Handing {
+                batch: Vec::with_capacity(STATES_PER_BATCH),
+                points: 0,
+                to_sampler,
+            };
             // The sampler receives until `Done`.
-            let r = integrate(&mut |t, s| {
-                batch.push((t, *s));
-                if batch.len() == STATES_PER_BATCH {
-                    let full = std::mem::replace(&mut batch, Vec::with_capacity(STATES_PER_BATCH));
-                    let _ = to_sampler.send(Handoff::Points(full));
-                }
-            });
-            if !batch.is_empty() {
-                let _ = to_sampler.send(Handoff::Points(batch));
-            }
-            let _ = to_sampler.send(Handoff::Done(r));
+            let r = integrate(&mut handing);
+            handing.send();
+            let _ = handing.to_sampler.send(Handoff::Done(r));
         });
         loop {
             let mut next = handoffs.try_recv();
@@ -641,9 +709,19 @@ fn integrate_beside<const N: usize, R: Send>(
                 Err(TryRecvError::Disconnected) => break,
             };
             match handoff {
-                Handoff::Points(batch) => {
-                    for (t, s) in &batch {
-                        deliver(*t, s);
+                Handoff::Output(batch) => {
+                    for output in &batch {
+                        match output {
+                            Output::Point(t, s) => deliver(*t, s),
+                            Output::Segment(segment, indices) => {
+                                deliver_interpolated(deliver, segment, t_eval, indices);
+                            }
+                            Output::Stages(stages, indices) => {
+                                let (t_old, t, y_old, k) = stages;
+                                let segment = DenseSegment::from_stages(*t_old, *t, *y_old, k);
+                                deliver_interpolated(deliver, &segment, t_eval, indices);
+                            }
+                        }
                     }
                 }
                 Handoff::Done(r) => {
@@ -654,6 +732,18 @@ fn integrate_beside<const N: usize, R: Send>(
         }
     });
     done.expect("the integration sends Done, or its panic is re-raised by the scope")
+}
+
+/// `deliver(t, segment.evaluate(t))` for the output times `t_eval[indices]`.
+fn deliver_interpolated<const N: usize>(
+    deliver: &mut dyn FnMut(f64, &SVector<f64, N>),
+    segment: &DenseSegment<Const<N>>,
+    t_eval: Option<&OutputTimes>,
+    indices: &Range<usize>,
+) {
+    for t in indices.clone().filter_map(|i| t_eval?.get(i)) {
+        deliver(t, &segment.evaluate(t));
+    }
 }
 
 /// Which factor of `cos ψ cos θ` vanished.

@@ -8,11 +8,11 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};
 
-use super::dense_output::{DenseSegment, OdeSolution};
+use super::dense_output::{DenseSegment, OdeSolution, StepInterpolant};
 use super::error::IntegrationError;
 use super::events::{Event, brentq, is_active};
 use super::failed::Failed;
-use super::options::SolveOptions;
+use super::options::{OutputTimes, SolveOptions};
 use super::solver::{Rk45, Stats, StepStatus};
 use crate::Error;
 
@@ -47,6 +47,24 @@ where
     /// terminal event). Called only with `dense_output`, before the step's points.
     fn segment(&mut self, segment: &DenseSegment<D>, t_end: f64) {
         let _ = (segment, t_end);
+    }
+
+    /// The output times `t_eval[indices]` (consecutive, at least one) that the step just
+    /// accepted reached, with that step's interpolant. By default the interpolant is built
+    /// and each point interpolated here and handed to [`point`](Self::point); an observer may
+    /// instead keep the interpolant and evaluate the points later or elsewhere (the
+    /// closed-loop simulations' sampling thread does, so that the interpolation leaves the
+    /// integrating thread). Either way the points are `(t, interpolant.build().evaluate(t))`.
+    fn points_in_step(
+        &mut self,
+        interpolant: &StepInterpolant<'_, D>,
+        t_eval: &OutputTimes,
+        indices: std::ops::Range<usize>,
+    ) {
+        let segment = interpolant.build();
+        for t in indices.filter_map(|i| t_eval.get(i)) {
+            self.point(t, &segment.evaluate(t));
+        }
     }
 }
 
@@ -143,7 +161,8 @@ where
     }
 }
 
-struct PointFn<G>(G);
+/// An [`Observer`] of the points only, by a closure `(t, y)`.
+pub(crate) struct PointFn<G>(pub(crate) G);
 
 impl<D: Dim, G: FnMut(f64, &OVector<f64, D>)> Observer<D> for PointFn<G>
 where
@@ -474,11 +493,23 @@ where
                     }
                     last_segment_end = Some(t);
                 }
-                while let Some(t_out) = te.get(te_i).filter(|&t_out| direction * (t_out - t) <= 0.0)
+                let first = te_i;
+                while te
+                    .get(te_i)
+                    .is_some_and(|t_out| direction * (t_out - t) <= 0.0)
                 {
-                    let seg = segment.get_or_insert_with(|| step_segment(&solver, t_old));
-                    observer.point(t_out, &seg.evaluate(t_out));
                     te_i += 1;
+                }
+                if te_i > first {
+                    // The interpolant as built for the events, or else the step's stages (an
+                    // observer may build it elsewhere).
+                    let interpolant = match (&segment, solver.stages()) {
+                        (None, Some(stages)) => stages,
+                        _ => StepInterpolant::Built(
+                            segment.get_or_insert_with(|| step_segment(&solver, t_old)),
+                        ),
+                    };
+                    observer.points_in_step(&interpolant, te, first..te_i);
                 }
             }
         }

@@ -9,7 +9,7 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
-use super::dense_output::DenseSegment;
+use super::dense_output::{DenseSegment, StepInterpolant};
 use super::error::IntegrationError;
 use super::options::SolveOptions;
 use super::step_control::{error_scale, rms_norm, select_initial_step, step_factor};
@@ -400,6 +400,20 @@ where
         let f_new = eval(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new)?;
         self.k[Dp::N_STAGES] = f_new.clone();
         Ok((y_new, f_new))
+    }
+
+    /// The stages of the last accepted step, from which [`dense_output`](Self::dense_output)
+    /// builds its interpolant ([`StepInterpolant::Stages`]); `None` before the first step and
+    /// for the degenerate step of an empty span (whose interpolant is constant).
+    #[must_use]
+    pub(crate) fn stages(&self) -> Option<StepInterpolant<'_, D>> {
+        let t_old = self.t_old?;
+        (!self.degenerate && self.t != t_old).then_some(StepInterpolant::Stages {
+            t_old,
+            t: self.t,
+            y_old: &self.y_old,
+            k: &self.k,
+        })
     }
 
     /// The interpolant over the last accepted step (`None` before the first step).
