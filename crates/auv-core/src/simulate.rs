@@ -177,7 +177,10 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     }
 
     fn reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
-        self.reference.map(|r| r.reference_point(t)).transpose()
+        match self.reference {
+            Some(r) => Ok(Some(r.flat_outputs(t)?.reference_point(t)?)),
+            None => Ok(None),
+        }
     }
 
     /// The reference as the right-hand side needs it: the flat outputs and the chained
@@ -224,7 +227,13 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     pub fn sample(&self, t: f64, s: &SVector<f64, N>) -> Result<Sample<NC>> {
         let (q, zeta) = Self::split(s);
         let (x, h) = to_chained_with_half_angles(&q)?;
-        let reference = self.reference_at(t)?;
+        // `FlatTrajectory::reference_point` with its concrete half inlined here, so that the
+        // point (264 bytes) is built in place: moved out of the `Result` of a call through the
+        // trait object, it cost three copies a sample.
+        let reference = match self.reference {
+            Some(r) => Some(r.flat_outputs(t)?.reference_point(t)?),
+            None => None,
+        };
         let (u, _) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
         let v = body_inputs_with(&h, &u);
         Ok(Sample {
@@ -522,10 +531,11 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
         if sample_error.is_some() {
             return;
         }
+        // Read in place (`ref`): moving the sample out of the `Result` copied it.
         match sample(t, s) {
-            Ok(sample) => {
+            Ok(ref sample) => {
                 count += 1;
-                on_sample(&sample);
+                on_sample(sample);
             }
             Err(e) => sample_error = Some(with_time(e, t)),
         }

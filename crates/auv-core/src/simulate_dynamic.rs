@@ -272,7 +272,10 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
     }
 
     fn reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
-        self.reference.map(|r| r.reference_point(t)).transpose()
+        match self.reference {
+            Some(r) => Ok(Some(r.flat_outputs(t)?.reference_point(t)?)),
+            None => Ok(None),
+        }
     }
 
     /// The kinematic controller at `(t, q, ζ)`, chained coordinates unchecked (a trial stage

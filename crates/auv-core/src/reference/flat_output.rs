@@ -78,6 +78,7 @@ impl FlatOutputs {
     /// # Errors
     /// As [`chained`](Self::chained), or the chained form's singularity at `q_d` (a pitch
     /// reference at ±π/2: `|Ż/Ẋ|` unbounded).
+    #[inline]
     pub fn reference_point(&self, t: f64) -> Result<ReferencePoint> {
         let with_t = |e: crate::Error| match e {
             crate::Error::Singularity(s) => s.at_time(t).into(),
@@ -120,7 +121,9 @@ pub trait FlatTrajectory: Send + Sync {
         Ok(self.flat_outputs(t)?.rate[0])
     }
 
-    /// The reference point at time `t`.
+    /// The reference point at time `t`: `flat_outputs(t)?.reference_point(t)`, which is how
+    /// the closed loops compute it (an override is not called by them; the reference is what
+    /// [`flat_outputs`](Self::flat_outputs) says).
     ///
     /// # Errors
     /// See [`FlatOutputs::reference_point`].
