@@ -46,6 +46,7 @@ impl FlatOutputs {
     /// # Errors
     /// [`SingularityKind::StoppedReference`] when `|ẋ_d1| <` [`SINGULARITY_TOL`];
     /// [`crate::Error::InvalidParameter`] for non-finite outputs.
+    #[inline]
     pub fn chained(&self) -> Result<(Vector6<f64>, Vector4<f64>)> {
         check_finite("flat outputs", self.value.as_slice())?;
         check_finite("flat output rates", self.rate.as_slice())?;
@@ -53,14 +54,7 @@ impl FlatOutputs {
         let (p, d, dd) = (&self.value, &self.rate, &self.accel);
         let xdot = d[0];
         if xdot.abs() < SINGULARITY_TOL {
-            let state = [p.as_slice(), d.as_slice()].concat();
-            return Err(SingularityError::new(
-                SingularityKind::StoppedReference,
-                "u_d1 = ẋ_d",
-                xdot,
-                &state,
-            )
-            .into());
+            return Err(self.stopped());
         }
         let x = Vector6::new(p[0], d[1] / xdot, p[1], d[2] / xdot, p[2], p[3]);
         let xdot2 = xdot * xdot;
@@ -71,6 +65,20 @@ impl FlatOutputs {
             d[3],
         );
         Ok((x, u))
+    }
+
+    /// The error of [`chained`](Self::chained) for a stopped reference (out of line: `chained`
+    /// runs on every right-hand side).
+    #[cold]
+    fn stopped(&self) -> crate::Error {
+        let state = [self.value.as_slice(), self.rate.as_slice()].concat();
+        SingularityError::new(
+            SingularityKind::StoppedReference,
+            "u_d1 = ẋ_d",
+            self.rate[0],
+            &state,
+        )
+        .into()
     }
 
     /// The full reference point at time `t`: chained `(x_d, u_d)` and original `(q_d, v_d)`.
