@@ -720,17 +720,31 @@ fn integrate_beside<const N: usize, R: Send>(
             };
             match handoff {
                 Handoff::Output(batch) => {
+                    // The points of a step as the integrator's default observer would give
+                    // them (`Observer::points_in_step`), here on this thread.
+                    let mut points = PointFn(&mut *deliver);
                     for output in &batch {
-                        match output {
-                            Output::Point(t, s) => deliver(*t, s),
+                        let (interpolant, indices) = match output {
+                            Output::Point(t, s) => {
+                                points.point(*t, s);
+                                continue;
+                            }
                             Output::Segment(segment, indices) => {
-                                deliver_interpolated(deliver, segment, t_eval, indices);
+                                (StepInterpolant::Built(segment), indices)
                             }
-                            Output::Stages(stages, indices) => {
-                                let (t_old, t, y_old, k) = stages;
-                                let segment = DenseSegment::from_stages(*t_old, *t, *y_old, k);
-                                deliver_interpolated(deliver, &segment, t_eval, indices);
-                            }
+                            Output::Stages((t_old, t, y_old, k), indices) => (
+                                StepInterpolant::Stages {
+                                    t_old: *t_old,
+                                    t: *t,
+                                    y_old,
+                                    k,
+                                },
+                                indices,
+                            ),
+                        };
+                        // Steps are sent only with output times.
+                        if let Some(t_eval) = t_eval {
+                            points.points_in_step(&interpolant, t_eval, indices.clone());
                         }
                     }
                 }
@@ -742,18 +756,6 @@ fn integrate_beside<const N: usize, R: Send>(
         }
     });
     done.expect("the integration sends Done, or its panic is re-raised by the scope")
-}
-
-/// `deliver(t, segment.evaluate(t))` for the output times `t_eval[indices]`.
-fn deliver_interpolated<const N: usize>(
-    deliver: &mut dyn FnMut(f64, &SVector<f64, N>),
-    segment: &DenseSegment<Const<N>>,
-    t_eval: Option<&OutputTimes>,
-    indices: &Range<usize>,
-) {
-    for t in indices.clone().filter_map(|i| t_eval?.get(i)) {
-        deliver(t, &segment.evaluate(t));
-    }
 }
 
 /// Which factor of `cos ψ cos θ` vanished.
