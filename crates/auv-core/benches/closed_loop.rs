@@ -7,11 +7,13 @@
 //! Under `cargo bench` a plain wall-clock table follows the criterion figures: per scenario
 //! the run time with and without the output grid, the floor nfev × (one RHS) and the
 //! integrator's overhead over it. The RHS and sample costs are averaged over 64 states taken
-//! along the scenario's own trajectory (so the branches are those of a real run). The RHS is
-//! timed twice: on independent states (the processor overlaps consecutive evaluations: their
-//! throughput) and as a dependent chain, each state moved by `0 · f` of the evaluation before
-//! it (their latency: a Runge–Kutta stage cannot start before the stage it is built from
-//! ends, so nfev × the chained cost is the floor an explicit RK method can reach). Every figure
+//! along the scenario's own trajectory (so the branches are those of a real run), and the RHS
+//! is evaluated as a run evaluates it (`ClosedLoop::rhs_fn`: one evaluation in six is at the
+//! time of the one before it and reuses its reference). It is timed twice: on independent
+//! states (the processor overlaps consecutive evaluations: their throughput) and as a
+//! dependent chain, each state moved by `0 · f` of the evaluation before it (their latency: a
+//! Runge–Kutta stage cannot start before the stage it is built from ends, so nfev × the
+//! chained cost is the floor an explicit RK method can reach). Every figure
 //! of that table is the best of 61 rounds: on a shared machine the minimum is the run least
 //! disturbed by other processes, the same estimator is used for the run and for the floor it
 //! is compared with, and a round measures every figure in turn, so that the bests come from
@@ -32,6 +34,8 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector6};
 
 const STATES: usize = 64;
+/// Every `REPEAT + 1`-th state is evaluated at the time of the one before it.
+const REPEAT: usize = 5;
 
 /// One scenario: its closed loop and `STATES` points `(t, s)` along its trajectory.
 struct Case<'a, C, const N: usize, const NC: usize> {
@@ -57,7 +61,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
         let run = cl
             .run((0.0, t_end), &q0, &options)
             .expect("the scenario runs");
-        let points = run
+        let mut points: Vec<(f64, SVector<f64, N>)> = run
             .samples
             .iter()
             .map(|s| {
@@ -65,13 +69,20 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
                 (s.t, state)
             })
             .collect();
+        // As in a run, one evaluation in six is at the time of the one before it (the sixth
+        // and seventh stages of a step, both at t + h), where `ClosedLoop::rhs_fn` reuses the
+        // reference: the floor is the RHS as the run evaluates it.
+        for k in (REPEAT..points.len()).step_by(REPEAT + 1) {
+            points[k].0 = points[k - 1].0;
+        }
         Self { name, cl, points }
     }
 
     fn rhs_all(&self) -> f64 {
+        let mut rhs = self.cl.rhs_fn();
         let mut acc = 0.0;
         for (t, s) in &self.points {
-            if let Ok(f) = self.cl.rhs(black_box(*t), black_box(s)) {
+            if let Ok(f) = rhs(black_box(*t), black_box(s)) {
                 acc += f[0];
             }
         }
@@ -83,11 +94,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> Case<'a, C, N, NC> 
     /// the processor cannot overlap one evaluation with the next (the latency, not the
     /// throughput, of one RHS).
     fn rhs_chain(&self) -> f64 {
+        let mut rhs = self.cl.rhs_fn();
         let zero = black_box(0.0);
         let mut carry = SVector::<f64, N>::zeros();
         for (t, s) in &self.points {
             let state = s + carry;
-            if let Ok(f) = self.cl.rhs(black_box(*t), &state) {
+            if let Ok(f) = rhs(black_box(*t), &state) {
                 carry = f * zero;
             }
         }

@@ -33,6 +33,14 @@ use crate::{Error, Failed, Result};
 use std::ops::Range;
 use std::sync::mpsc::{SyncSender, TryRecvError};
 
+/// The reference of the last right-hand side of a run ([`ClosedLoop::rhs_reusing`]) and the
+/// time it is at (`None` before the first).
+#[derive(Default)]
+struct LastReference {
+    at: Option<f64>,
+    point: Option<ReferencePoint>,
+}
+
 /// Options of a closed-loop run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationOptions {
@@ -262,11 +270,37 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// # Errors
     /// A singular reference or controller.
     pub fn rhs(&self, t: f64, s: &SVector<f64, N>) -> Result<SVector<f64, N>> {
+        self.rhs_reusing(t, s, &mut LastReference::default())
+    }
+
+    /// The right-hand side as a run evaluates it: [`rhs`](Self::rhs), except that a call at
+    /// the same time as the call before it takes that call's reference instead of computing it
+    /// again. The sixth and seventh stages of every Dormand–Prince step are both at `t + h`,
+    /// so one reference in six is reused (3–4 % of a book-4.3 integration). The values are
+    /// those of `rhs`, bit for bit.
+    pub fn rhs_fn(&self) -> impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>> + Send {
+        let mut last = LastReference::default();
+        move |t, s| self.rhs_reusing(t, s, &mut last)
+    }
+
+    /// [`rhs`](Self::rhs), taking the reference from `last` when it was computed at this `t`
+    /// (and leaving this one there; see [`rhs_fn`](Self::rhs_fn)).
+    fn rhs_reusing(
+        &self,
+        t: f64,
+        s: &SVector<f64, N>,
+        last: &mut LastReference,
+    ) -> Result<SVector<f64, N>> {
         let (q, zeta) = Self::split(s);
         let h = HalfAngles::new(&q);
         let x = h.chained(&q);
-        let reference = self.rhs_reference_at(t)?;
-        let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
+        if last.at.map(f64::to_bits) != Some(t.to_bits()) {
+            // On an error both stay as they were: the previous point and its time.
+            last.point = self.rhs_reference_at(t)?;
+            last.at = Some(t);
+        }
+        let reference = last.point.as_ref();
+        let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference)?;
         let mut v = body_inputs_with(&h, &u);
         if let Some(d) = &self.disturbance {
             v += d.at(t);
@@ -302,7 +336,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         };
         drive(
             &self.terminal(),
-            |t, s| self.rhs(t, s),
+            self.rhs_fn(),
             |t, s| self.sample(t, s),
             (t_span, s0),
             options,
@@ -828,5 +862,47 @@ mod tests {
             worst = worst.max((ours - model).norm() / scale);
         }
         assert!(worst < 1e-14, "largest scaled difference {worst:e}");
+    }
+
+    /// The reference reused from the previous right-hand side (`rhs_reusing`) gives the
+    /// one-call `rhs` bit for bit, at a repeated time, at a new one and back; a failed
+    /// reference is not kept (the next call at that time fails again).
+    #[test]
+    fn reused_reference_is_the_one_at_that_time() {
+        use crate::controllers::{ApproxLinearization, ApproxLinearizationGains};
+        use crate::reference::{FlatFn, FlatOutputs, Sinusoid};
+        let gains = ApproxLinearizationGains::new([2.0, 4.0, 4.0, 4.0, 4.0, 2.0]).unwrap();
+        let controller = ApproxLinearization::new(gains);
+        let sinusoid = Sinusoid::book();
+        // Stopped (ẋ_d = 0) at t = 0.5 only.
+        let stops = FlatFn::new(|t: f64| {
+            let rate = if t == 0.5 { 0.0 } else { 1.0 + t };
+            FlatOutputs::new(
+                Vector4::new(t, 0.1 * t, 0.0, 0.0),
+                Vector4::new(rate, 0.1, 0.0, 0.0),
+                Vector4::zeros(),
+            )
+        });
+        let state = |k: u32| {
+            let k = f64::from(k);
+            Vector6::new(0.1 * k, -0.2, 0.3, 0.05 * k, -0.1, 0.02 * k)
+        };
+        for reference in [&sinusoid as &dyn FlatTrajectory, &stops] {
+            let lp = ClosedLoop::<_, 6, 0>::new(&controller, Some(reference)).unwrap();
+            let mut last = LastReference::default();
+            for (k, t) in [0.1, 0.1, 0.2, 0.1, 0.5, 0.5, 0.3, 0.3, 0.1]
+                .into_iter()
+                .enumerate()
+            {
+                let s = state(u32::try_from(k).unwrap());
+                match (lp.rhs_reusing(t, &s, &mut last), lp.rhs(t, &s)) {
+                    (Ok(reused), Ok(fresh)) => assert_eq!(reused, fresh, "t = {t}, call {k}"),
+                    (Err(reused), Err(fresh)) => {
+                        assert_eq!(reused.to_string(), fresh.to_string(), "t = {t}, call {k}");
+                    }
+                    (reused, fresh) => panic!("t = {t}, call {k}: {reused:?} against {fresh:?}"),
+                }
+            }
+        }
     }
 }
