@@ -188,7 +188,9 @@ fn each_pair<E>(
     let rows = (q.len() / 6).min(w.len() / 4);
     let mut h = HalfAngleBlock::new();
     let mut wb = [[0.0; BLOCK]; 4];
-    let mut out = [[0.0; BLOCK]; 4];
+    // The results by row: read whole below (assembled there from four arrays, each result was
+    // reloaded before its stores had left the store buffer, which cost a third of the batch).
+    let mut out = [[0.0; 4]; BLOCK];
     let mut valid = [false; BLOCK];
     for (b, (block, w)) in q[..6 * rows]
         .chunks(6 * BLOCK)
@@ -203,12 +205,12 @@ fn each_pair<E>(
         for k in 0..BLOCK {
             let wk = Vector4::new(wb[0][k], wb[1][k], wb[2][k], wb[3][k]);
             let (o, ok) = lanes(&h.row(k), &wk);
-            (out[0][k], out[1][k], out[2][k], out[3][k]) = (o[0], o[1], o[2], o[3]);
+            out[k] = o.into();
             valid[k] = ok;
         }
         for (k, (r, w)) in block.chunks_exact(6).zip(w.chunks_exact(4)).enumerate() {
             let y = if valid[k] & r[0].is_finite() & r[1].is_finite() & r[2].is_finite() {
-                Ok(Vector4::new(out[0][k], out[1][k], out[2][k], out[3][k]))
+                Ok(Vector4::from(out[k]))
             } else {
                 let (r, w) = (Vector6::from_column_slice(r), Vector4::from_column_slice(w));
                 map(&r, &w, h.row(k))
