@@ -213,15 +213,21 @@ impl HalfAngles {
     /// a zero) take one pass of the four-lane kernel, which skips the argument reduction when
     /// all are below π/4 (θ/2 and ψ/2 always are in the domain). The same bits as three
     /// `sin_cos` calls, and 1.5–2 % faster a book-4.3 integration (docs/benchmarks.md).
+    ///
+    /// The lanes are `[θ/2, ψ/2, φ/2, 0]`: θ and ψ, the last two components of `q`, are read
+    /// as one 16-byte pair, which the integrator's stores of a stage state (in pairs from the
+    /// first component) forward. In the order φ, θ the pair straddled two of those stores,
+    /// which cost a store-forwarding stall on every right-hand side (4 % of a book-4.3
+    /// integration).
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
-        let half = [0.5 * q[3], 0.5 * q[4], 0.5 * q[5], 0.0];
+        let half = [0.5 * q[4], 0.5 * q[5], 0.5 * q[3], 0.0];
         let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
         sin_cos_slice(&half, &mut s, &mut c);
         Self {
-            phi: (s[0], c[0]),
-            th: (s[1], c[1]),
-            psi: (s[2], c[2]),
+            phi: (s[2], c[2]),
+            th: (s[0], c[0]),
+            psi: (s[1], c[1]),
         }
     }
 
