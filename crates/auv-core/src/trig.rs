@@ -38,7 +38,8 @@
 //! three half angles of a state in one four-lane call gain little over three scalar calls,
 //! which the processor already overlaps: no gain while the four-lane kernel always reduced its
 //! arguments, 1.5–2 % of a book-4.3 integration since it skips the reduction for small lanes
-//! (docs/benchmarks.md).
+//! (docs/benchmarks.md), and 2–3 % more since [`sin_cos4`] takes them in registers instead of
+//! an array that was just stored.
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -216,7 +217,7 @@ pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: `avx2::sin_cos_slice` needs AVX2 and nothing else; the CPU has it (checked
-        // just above). One of the workspace's three `unsafe` blocks (see `unsafe_code` in the
+        // just above). One of the workspace's four `unsafe` blocks (see `unsafe_code` in the
         // workspace's Cargo.toml).
         #[allow(unsafe_code)]
         return unsafe { avx2::sin_cos_slice(x, s, c) };
@@ -333,6 +334,32 @@ pub fn atan(x: f64) -> f64 {
     let (s1, s2) = atan_poly(r);
     let z = ATAN_HI[id] - ((r * (s1 + s2) - ATAN_LO[id]) - r);
     if negative { -z } else { z }
+}
+
+/// `(sin, cos)` of four values, each bit for bit [`sin_cos`] of its argument: on AVX2 one
+/// pass of the four-lane kernel of [`sin_cos_slice`], with the arguments in registers.
+///
+/// For a few values that were just computed, as the half angles of one state: through
+/// [`sin_cos_slice`] they would be stored to an array that the kernel loads at once, and that
+/// load waits until the separate stores have landed (a failed store-to-load forward, ≈ 2.5 %
+/// of a book-4.3 integration, whose right-hand side takes the half angles every time).
+///
+/// ```
+/// let (s, c) = auv_core::trig::sin_cos4(0.1, -2.0, 3e5, 0.0);
+/// assert_eq!((s[1], c[1]), auv_core::trig::sin_cos(-2.0));
+/// assert_eq!((s[3], c[3]), (0.0, 1.0));
+/// ```
+#[inline]
+#[must_use]
+pub fn sin_cos4(a: f64, b: f64, c: f64, d: f64) -> ([f64; 4], [f64; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: as in `sin_cos_slice`.
+        #[allow(unsafe_code)]
+        return unsafe { avx2::sin_cos4(a, b, c, d) };
+    }
+    let [(s0, c0), (s1, c1), (s2, c2), (s3, c3)] = [a, b, c, d].map(sin_cos);
+    ([s0, s1, s2, s3], [c0, c1, c2, c3])
 }
 
 /// `atan xᵢ` of every element of `x`, into `out`: the batch form of [`atan`], each element
@@ -467,9 +494,16 @@ mod tests {
     ];
 
     /// Every element of [`sin_cos_slice`] is bit for bit [`sin_cos`] of it (NaN: both NaN).
+    /// `sin_cos_slice` and `sin_cos4` of four values, lane by lane against `sin_cos`.
     fn check4(x: [f64; 4]) {
         let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
         sin_cos_slice(&x, &mut s, &mut c);
+        check4_lanes(x, s, c);
+        let (s, c) = sin_cos4(x[0], x[1], x[2], x[3]);
+        check4_lanes(x, s, c);
+    }
+
+    fn check4_lanes(x: [f64; 4], s: [f64; 4], c: [f64; 4]) {
         for i in 0..4 {
             let (s0, c0) = sin_cos(x[i]);
             let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());

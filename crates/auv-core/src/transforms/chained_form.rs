@@ -34,7 +34,7 @@ use crate::error::{DomainError, SINGULARITY_TOL, SingularityError, SingularityKi
 use crate::geometry::so2::wrap_angle;
 use crate::models::{DriftlessSystem, check_finite, check_result};
 use crate::scalar::{Real, cst};
-use crate::trig::{atan, sin_cos_slice};
+use crate::trig::{atan, sin_cos4};
 
 const MAP: &str = "chained form (3.23)";
 
@@ -209,10 +209,11 @@ pub(crate) struct HalfAngles {
 }
 
 impl HalfAngles {
-    /// The half angles of `q`, in one call of [`sin_cos_slice`]: on AVX2 the three angles (and
+    /// The half angles of `q`, in one call of [`sin_cos4`]: on AVX2 the three angles (and
     /// a zero) take one pass of the four-lane kernel, which skips the argument reduction when
     /// all are below π/4 (θ/2 and ψ/2 always are in the domain). The same bits as three
-    /// `sin_cos` calls, and 1.5–2 % faster a book-4.3 integration (docs/benchmarks.md).
+    /// `sin_cos` calls, and 1.5–2 % faster a book-4.3 integration (docs/benchmarks.md); 2–3 %
+    /// more since the angles go to the kernel in registers, not in an array just stored.
     ///
     /// The lanes are `[θ/2, ψ/2, φ/2, 0]`: θ and ψ, the last two components of `q`, are read
     /// as one 16-byte pair, which the integrator's stores of a stage state (in pairs from the
@@ -221,9 +222,7 @@ impl HalfAngles {
     /// integration).
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
-        let half = [0.5 * q[4], 0.5 * q[5], 0.5 * q[3], 0.0];
-        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-        sin_cos_slice(&half, &mut s, &mut c);
+        let (s, c) = sin_cos4(0.5 * q[4], 0.5 * q[5], 0.5 * q[3], 0.0);
         Self {
             phi: (s[2], c[2]),
             th: (s[0], c[0]),

@@ -117,10 +117,20 @@ fn next_round(f: __m256d, r: __m256d, part: f64, tail: f64) -> (__m256d, __m256d
 
 /// `(sin x, cos x)` of four lanes, each bit for bit [`sin_cos`](super::sin_cos) of its lane
 /// (inlined into the loop of [`sin_cos_slice`], its one caller).
+///
+/// The lanes come as four scalars (in registers when the call is not inlined), not as an
+/// array in memory: a caller that has just stored the four values in pieces would have the
+/// 32-byte load of the array wait for its stores to land (a failed store-to-load forward).
+///
+/// `CALLER` only makes one copy of the function per caller ([`sin_cos_slice`] and
+/// [`sin_cos4`]), so that each copy has one call site and is inlined there: a target-feature
+/// function cannot be `#[inline(always)]`, and with two call sites LLVM kept the kernel out of
+/// line, which cost the batch loop a call and the constants' set-up per four values.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn sin_cos_lanes(x4: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    let x = _mm256_setr_pd(x4[0], x4[1], x4[2], x4[3]);
+fn sin_cos_lanes<const CALLER: u8>(a: f64, b: f64, c: f64, d: f64) -> ([f64; 4], [f64; 4]) {
+    let x4 = [a, b, c, d];
+    let x = _mm256_setr_pd(a, b, c, d);
     let abs = _mm256_and_pd(x, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)));
     // The scalar code's tests on the high word `h` of |x|, as comparisons of |x|:
     // h ≤ PIO4_HIGH, h < TINY_HIGH, h < MEDIUM_HIGH.
@@ -211,6 +221,12 @@ fn sin_cos_lanes(x4: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     (s, c)
 }
 
+/// [`sin_cos4`](super::sin_cos4): one pass of the four-lane kernel.
+#[target_feature(enable = "avx2")]
+pub(super) fn sin_cos4(a: f64, b: f64, c: f64, d: f64) -> ([f64; 4], [f64; 4]) {
+    sin_cos_lanes::<1>(a, b, c, d)
+}
+
 /// [`sin_cos_slice`](super::sin_cos_slice): four lanes at a time, the rest one by one.
 #[target_feature(enable = "avx2")]
 pub(super) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
@@ -218,7 +234,7 @@ pub(super) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     let (s4, s_rest) = s.as_chunks_mut::<4>();
     let (c4, c_rest) = c.as_chunks_mut::<4>();
     for ((x, s), c) in x4.iter().zip(s4).zip(c4) {
-        (*s, *c) = sin_cos_lanes(*x);
+        (*s, *c) = sin_cos_lanes::<0>(x[0], x[1], x[2], x[3]);
     }
     for ((&x, s), c) in rest.iter().zip(s_rest).zip(c_rest) {
         (*s, *c) = super::sin_cos(x);
