@@ -196,23 +196,30 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// The original-coordinate `q_d = T⁻¹(x_d)` and `v_d = F(q_d)⁻¹u_d`, which no feedback law
     /// reads and which cost two thirds of a reference point, are computed for the recorded
     /// samples only (see [`rhs`](Self::rhs)); here they are NaN.
-    fn rhs_reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
+    ///
+    /// Written into `slot` (left as it was on an error): returned in a `Result` and moved
+    /// there, the point was reloaded in pairs before its scalar stores had landed (a
+    /// store-forwarding stall on every right-hand side).
+    #[inline]
+    fn rhs_reference_into(&self, t: f64, slot: &mut Option<ReferencePoint>) -> Result<()> {
         let Some(r) = self.reference else {
-            return Ok(None);
+            *slot = None;
+            return Ok(());
         };
         let flat = r.flat_outputs(t)?;
         let (x, u) = flat.chained().map_err(|e| match e {
             Error::Singularity(s) => s.at_time(t).into(),
             other => other,
         })?;
-        Ok(Some(ReferencePoint {
+        *slot = Some(ReferencePoint {
             t,
             flat,
             x,
             u,
             q: Vector6::repeat(f64::NAN),
             v: Vector4::repeat(f64::NAN),
-        }))
+        });
+        Ok(())
     }
 
     /// The initial closed-loop state `[q₀; ζ₀]` at `t0`.
@@ -296,7 +303,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         let x = h.chained(&q);
         if last.at.map(f64::to_bits) != Some(t.to_bits()) {
             // On an error both stay as they were: the previous point and its time.
-            last.point = self.rhs_reference_at(t)?;
+            self.rhs_reference_into(t, &mut last.point)?;
             last.at = Some(t);
         }
         let reference = last.point.as_ref();
