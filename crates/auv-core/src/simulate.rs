@@ -206,14 +206,19 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             *slot = None;
             return Ok(());
         };
-        let flat = r.flat_outputs(t)?;
-        let (x, u) = flat.chained().map_err(|e| match e {
+        // The outputs are read in place, and copied into the slot only after `chained` has
+        // read them: copied at once, they too were reloaded before their stores had landed.
+        let flat = r.flat_outputs(t);
+        let Ok(outputs) = &flat else {
+            return flat.map(|_| ());
+        };
+        let (x, u) = outputs.chained().map_err(|e| match e {
             Error::Singularity(s) => s.at_time(t).into(),
             other => other,
         })?;
         *slot = Some(ReferencePoint {
             t,
-            flat,
+            flat: *outputs,
             x,
             u,
             q: Vector6::repeat(f64::NAN),
