@@ -90,6 +90,19 @@ pub struct Sample<const NC: usize> {
 }
 
 impl<const NC: usize> Sample<NC> {
+    /// A sample of NaN without a reference, to be filled in place.
+    fn blank() -> Self {
+        Self {
+            t: f64::NAN,
+            q: Vector6::repeat(f64::NAN),
+            v: Vector4::repeat(f64::NAN),
+            x: Vector6::repeat(f64::NAN),
+            u: Vector4::repeat(f64::NAN),
+            zeta: SVector::repeat(f64::NAN),
+            reference: None,
+        }
+    }
+
     /// `q − q_d`, with the angle errors wrapped to (−π, π] ([`ReferencePoint::q_error`]).
     #[must_use]
     pub fn q_error(&self) -> Option<Vector6<f64>> {
@@ -245,26 +258,35 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// # Errors
     /// A singular state, reference or controller.
     pub fn sample(&self, t: f64, s: &SVector<f64, N>) -> Result<Sample<NC>> {
+        let mut sample = Sample::blank();
+        self.sample_into(t, s, &mut sample)?;
+        Ok(sample)
+    }
+
+    /// [`sample`](Self::sample) written into `out` (a run reuses one for all its samples):
+    /// built and returned, the 592 bytes of a sample, its reference point among them, were
+    /// copied once more a sample. On an error `out` is partly overwritten.
+    fn sample_into(&self, t: f64, s: &SVector<f64, N>, out: &mut Sample<NC>) -> Result<()> {
         let (q, zeta) = Self::split(s);
         let (x, h) = to_chained_with_half_angles(&q)?;
-        // `FlatTrajectory::reference_point` with its concrete half inlined here, so that the
-        // point (264 bytes) is built in place: moved out of the `Result` of a call through the
-        // trait object, it cost three copies a sample.
-        let reference = match self.reference {
-            Some(r) => Some(r.flat_outputs(t)?.reference_point(t)?),
-            None => None,
-        };
-        let (u, _) = self.controller.control(t, &x, &zeta, reference.as_ref())?;
-        let v = body_inputs_with(&h, &u);
-        Ok(Sample {
-            t,
-            q,
-            v,
-            x,
-            u,
-            zeta,
-            reference,
-        })
+        // `FlatTrajectory::reference_point` with its concrete half inlined, into `out`.
+        match self.reference {
+            Some(r) => {
+                let point = out.reference.get_or_insert_with(ReferencePoint::blank);
+                r.flat_outputs(t)?.reference_point_into(t, point)?;
+            }
+            None => out.reference = None,
+        }
+        let (u, _) = self
+            .controller
+            .control(t, &x, &zeta, out.reference.as_ref())?;
+        out.t = t;
+        out.q = q;
+        out.v = body_inputs_with(&h, &u);
+        out.x = x;
+        out.u = u;
+        out.zeta = zeta;
+        Ok(())
     }
 
     /// The right-hand side `ṡ = [G(q)F(q)⁻¹u; ζ̇]`.
@@ -349,7 +371,9 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         drive(
             &self.terminal(),
             self.rhs_fn(),
-            |t, s| self.sample(t, s),
+            |t, s, out: &mut Option<Sample<NC>>| {
+                self.sample_into(t, s, out.get_or_insert_with(Sample::blank))
+            },
             (t_span, s0),
             options,
             summary,
@@ -561,7 +585,7 @@ pub(crate) fn check_margin(margin: f64) -> Result<()> {
 pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     terminal: &TerminalEvents<'_, C, NC>,
     rhs: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>> + Send,
-    sample: impl Fn(f64, &SVector<f64, N>) -> Result<S>,
+    sample: impl Fn(f64, &SVector<f64, N>, &mut Option<S>) -> Result<()>,
     (t_span, s0): ((f64, f64), SVector<f64, N>),
     options: &SimulationOptions,
     mut summary: RunSummary,
@@ -573,15 +597,18 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     let mut count = 0usize;
     // Evaluates and delivers the samples in order; after the first that fails, none (the run
     // then ends with that error).
+    // The samples are computed into one slot, in place.
+    let mut slot: Option<S> = None;
     let mut deliver = |t: f64, s: &SVector<f64, N>| {
         if sample_error.is_some() {
             return;
         }
-        // Read in place (`ref`): moving the sample out of the `Result` copied it.
-        match sample(t, s) {
-            Ok(ref sample) => {
-                count += 1;
-                on_sample(sample);
+        match sample(t, s, &mut slot) {
+            Ok(()) => {
+                if let Some(sample) = &slot {
+                    count += 1;
+                    on_sample(sample);
+                }
             }
             Err(e) => sample_error = Some(with_time(e, t)),
         }

@@ -88,6 +88,19 @@ impl FlatOutputs {
     /// reference at ±π/2: `|Ż/Ẋ|` unbounded).
     #[inline]
     pub fn reference_point(&self, t: f64) -> Result<ReferencePoint> {
+        let mut point = ReferencePoint::blank();
+        self.reference_point_into(t, &mut point)?;
+        Ok(point)
+    }
+
+    /// [`reference_point`](Self::reference_point) written into `out` field by field (the
+    /// recorded samples fill one point in place: built and moved, the 264 bytes were a
+    /// `memcpy` a sample). On an error `out` is partly overwritten.
+    ///
+    /// # Errors
+    /// As [`reference_point`](Self::reference_point).
+    #[inline]
+    pub(crate) fn reference_point_into(&self, t: f64, out: &mut ReferencePoint) -> Result<()> {
         let with_t = |e: crate::Error| match e {
             crate::Error::Singularity(s) => s.at_time(t).into(),
             other => other,
@@ -95,14 +108,13 @@ impl FlatOutputs {
         let (x, u) = self.chained().map_err(with_t)?;
         let q = from_chained(&x)?;
         let v = body_inputs(&q, &u).map_err(with_t)?;
-        Ok(ReferencePoint {
-            t,
-            flat: *self,
-            x,
-            u,
-            q,
-            v,
-        })
+        out.t = t;
+        out.flat = *self;
+        out.x = x;
+        out.u = u;
+        out.q = q;
+        out.v = v;
+        Ok(())
     }
 }
 
@@ -158,6 +170,19 @@ pub struct ReferencePoint {
 }
 
 impl ReferencePoint {
+    /// A point of NaN, to be filled in place.
+    pub(crate) fn blank() -> Self {
+        let nan4 = Vector4::repeat(f64::NAN);
+        Self {
+            t: f64::NAN,
+            flat: FlatOutputs::new(nan4, nan4, nan4),
+            x: Vector6::repeat(f64::NAN),
+            u: nan4,
+            q: Vector6::repeat(f64::NAN),
+            v: nan4,
+        }
+    }
+
     /// The configuration error `q − q_d`, with the angle errors (φ, θ, ψ) wrapped to (−π, π].
     #[must_use]
     pub fn q_error(&self, q: &Vector6<f64>) -> Vector6<f64> {
