@@ -595,9 +595,8 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     let kinds = terminal.kinds();
     let mut sample_error: Option<Error> = None;
     let mut count = 0usize;
-    // Evaluates and delivers the samples in order; after the first that fails, none (the run
-    // then ends with that error).
-    // The samples are computed into one slot, in place.
+    // Evaluates the samples in order into one slot, in place, and delivers them; after the
+    // first that fails, none (the run then ends with that error).
     let mut slot: Option<S> = None;
     let mut deliver = |t: f64, s: &SVector<f64, N>| {
         if sample_error.is_some() {
