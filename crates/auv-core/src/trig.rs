@@ -493,8 +493,8 @@ mod tests {
         -f64::MAX,
     ];
 
-    /// Every element of [`sin_cos_slice`] is bit for bit [`sin_cos`] of it (NaN: both NaN).
-    /// `sin_cos_slice` and `sin_cos4` of four values, lane by lane against `sin_cos`.
+    /// Every lane of [`sin_cos_slice`] and of [`sin_cos4`] of four values is bit for bit
+    /// [`sin_cos`] of it (NaN: both NaN).
     fn check4(x: [f64; 4]) {
         let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
         sin_cos_slice(&x, &mut s, &mut c);

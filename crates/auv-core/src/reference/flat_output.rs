@@ -88,26 +88,26 @@ impl FlatOutputs {
     /// reference at ±π/2: `|Ż/Ẋ|` unbounded).
     #[inline]
     pub fn reference_point(&self, t: f64) -> Result<ReferencePoint> {
-        let mut point = ReferencePoint::blank();
-        self.reference_point_into(t, &mut point)?;
-        Ok(point)
+        let (x, u, q, v) = self.reference_parts(t)?;
+        Ok(ReferencePoint {
+            t,
+            flat: *self,
+            x,
+            u,
+            q,
+            v,
+        })
     }
 
     /// [`reference_point`](Self::reference_point) written into `out` field by field (the
     /// recorded samples fill one point in place: built and moved, the 264 bytes were a
-    /// `memcpy` a sample). On an error `out` is partly overwritten.
+    /// `memcpy` a sample). On an error `out` is left as it was.
     ///
     /// # Errors
     /// As [`reference_point`](Self::reference_point).
     #[inline]
     pub(crate) fn reference_point_into(&self, t: f64, out: &mut ReferencePoint) -> Result<()> {
-        let with_t = |e: crate::Error| match e {
-            crate::Error::Singularity(s) => s.at_time(t).into(),
-            other => other,
-        };
-        let (x, u) = self.chained().map_err(with_t)?;
-        let q = from_chained(&x)?;
-        let v = body_inputs(&q, &u).map_err(with_t)?;
+        let (x, u, q, v) = self.reference_parts(t)?;
         out.t = t;
         out.flat = *self;
         out.x = x;
@@ -116,7 +116,23 @@ impl FlatOutputs {
         out.v = v;
         Ok(())
     }
+
+    /// `(x_d, u_d, q_d, v_d)` of [`reference_point`](Self::reference_point).
+    #[inline(always)]
+    fn reference_parts(&self, t: f64) -> Result<ReferenceParts> {
+        let with_t = |e: crate::Error| match e {
+            crate::Error::Singularity(s) => s.at_time(t).into(),
+            other => other,
+        };
+        let (x, u) = self.chained().map_err(with_t)?;
+        let q = from_chained(&x)?;
+        let v = body_inputs(&q, &u).map_err(with_t)?;
+        Ok((x, u, q, v))
+    }
 }
+
+/// `(x_d, u_d, q_d, v_d)` of a reference point.
+type ReferenceParts = (Vector6<f64>, Vector4<f64>, Vector6<f64>, Vector4<f64>);
 
 /// A reference trajectory given by its flat outputs (book §4.2).
 ///

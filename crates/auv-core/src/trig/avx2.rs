@@ -115,8 +115,7 @@ fn next_round(f: __m256d, r: __m256d, part: f64, tail: f64) -> (__m256d, __m256d
     (r, w)
 }
 
-/// `(sin x, cos x)` of four lanes, each bit for bit [`sin_cos`](super::sin_cos) of its lane
-/// (inlined into the loop of [`sin_cos_slice`], its one caller).
+/// `(sin x, cos x)` of four lanes, each bit for bit [`sin_cos`](super::sin_cos) of its lane.
 ///
 /// The lanes come as four scalars (in registers when the call is not inlined), not as an
 /// array in memory: a caller that has just stored the four values in pieces would have the
