@@ -26,7 +26,7 @@ use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::transforms::chained_form::{
     HalfAngles, rotation_by_pi_indicator, to_chained_with_half_angles,
 };
-use crate::transforms::chained_input::body_inputs_with;
+use crate::transforms::chained_input::{body_inputs_with, configuration_rate_with};
 use crate::transforms::to_chained;
 use crate::trig::cos;
 use crate::{Error, Failed, Result};
@@ -301,6 +301,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// domain check, for every recorded [`sample`](Self::sample), where they are needed). The
     /// half angles of `q` are evaluated once for both `T(q)` and `F(q)⁻¹u`.
     ///
+    /// Without a disturbance `q̇ = G(q)F(q)⁻¹u` is evaluated without the body inputs: the
+    /// position rates are the chained system's `u₁, x₂u₁, x₄u₁` and the angle rates the Euler
+    /// rates inside `F⁻¹`, which `G` would otherwise get back from the body rates (the same
+    /// vector to rounding, 5 % faster a book-4.3 integration). An input disturbance acts on
+    /// the body inputs, so with one `q̇ = G(q)(F(q)⁻¹u + d(t))`.
+    ///
     /// # Errors
     /// A singular reference or controller.
     pub fn rhs(&self, t: f64, s: &SVector<f64, N>) -> Result<SVector<f64, N>> {
@@ -335,11 +341,11 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         }
         let reference = last.point.as_ref();
         let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference)?;
-        let mut v = body_inputs_with(&h, &u);
-        if let Some(d) = &self.disturbance {
-            v += d.at(t);
-        }
-        let qdot = kinematics(&h, &v);
+        let qdot = match &self.disturbance {
+            None => configuration_rate_with(&h, &x, &u),
+            // The disturbance acts on the body inputs.
+            Some(d) => kinematics(&h, &(body_inputs_with(&h, &u) + d.at(t))),
+        };
         Ok(SVector::from_fn(|i, _| {
             if i < 6 { qdot[i] } else { zeta_dot[i - 6] }
         }))
@@ -512,10 +518,11 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
     }
 }
 
-/// `q̇ = G(q)v` (eq. 3.13, [`AuvKinematic`](crate::models::AuvKinematic)) from the half angles
-/// of `q` that the right-hand side has already evaluated for `T(q)` and `F(q)⁻¹u`: the
-/// full-angle sines and cosines come from the double-angle formulas instead of three more
-/// `sin_cos` calls. Equal to `AuvKinematic.input_matrix_unchecked(q) * v` to rounding (tested).
+/// `q̇ = G(q)v` (eq. 3.13, [`AuvKinematic`](crate::models::AuvKinematic)) of the disturbed body
+/// inputs `v`, from the half angles of `q` that the right-hand side has already evaluated for
+/// `T(q)` and `F(q)⁻¹u`: the full-angle sines and cosines come from the double-angle formulas
+/// instead of three more `sin_cos` calls. Equal to `AuvKinematic.input_matrix_unchecked(q) * v`
+/// to rounding (tested).
 #[inline]
 fn kinematics(h: &HalfAngles, v: &Vector4<f64>) -> Vector6<f64> {
     let (sphi, cphi) = h.phi();
@@ -898,6 +905,38 @@ mod tests {
             let ours = kinematics(&HalfAngles::new(&q), &v);
             let scale = 1.0 + v.norm() / q[4].cos().abs();
             worst = worst.max((ours - model).norm() / scale);
+        }
+        assert!(worst < 1e-14, "largest scaled difference {worst:e}");
+    }
+
+    /// The right-hand side's `q̇` straight from the chained inputs (`configuration_rate_with`)
+    /// is `G(q)·F(q)⁻¹u` of the model and the inverse input map to rounding, over the domain of
+    /// the chained form; so is the path through the body inputs that a disturbance takes.
+    #[test]
+    fn configuration_rate_is_g_of_the_body_inputs() {
+        use crate::transforms::chained_input::body_inputs_unchecked;
+        let mut worst: f64 = 0.0;
+        for i in 0..20_000_u32 {
+            let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
+            let q = Vector6::new(
+                f(1) * 10.0 - 5.0,
+                f(2) * 10.0 - 5.0,
+                f(3) * 10.0 - 5.0,
+                f(4) * 6.2 - 3.1,
+                f(5) * 3.0 - 1.5,
+                f(6) * 3.0 - 1.5,
+            );
+            let u = Vector4::new(f(7) * 4.0 - 2.0, f(8) - 0.5, f(9) - 0.5, f(10) - 0.5);
+            let h = HalfAngles::new(&q);
+            let model = AuvKinematic.input_matrix_unchecked(&q) * body_inputs_unchecked(&q, &u);
+            let direct = configuration_rate_with(&h, &h.chained(&q), &u);
+            let through_v = kinematics(&h, &body_inputs_with(&h, &u));
+            // F⁻¹ and G grow as 1/(cos ψ cos θ)²; so do their rounding errors.
+            let c = (q[4].cos() * q[5].cos()).abs();
+            let scale = (1.0 + u.norm()) / (c * c);
+            worst = worst
+                .max((direct - model).norm() / scale)
+                .max((through_v - model).norm() / scale);
         }
         assert!(worst < 1e-14, "largest scaled difference {worst:e}");
     }

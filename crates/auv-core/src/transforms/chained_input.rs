@@ -185,13 +185,37 @@ pub fn body_inputs_unchecked(q: &Vector6<f64>, u: &Vector4<f64>) -> Vector4<f64>
 pub(crate) fn body_inputs_with(h: &HalfAngles, u: &Vector4<f64>) -> Vector4<f64> {
     let t = Trig::new(h);
     let vx = u[0] / (t.cpsi * t.cth);
-    let psi_dot = t.cpsi * t.cpsi * u[1];
-    let th_dot = -t.cth * t.cth * t.cpsi * u[2] - t.cth * t.sth * t.spsi * t.cpsi * u[1];
+    let (phi_dot, th_dot, psi_dot) = euler_rates(&t, u);
     let wy = t.cphi * th_dot + t.sphi * t.cth * psi_dot;
     let wz = -t.sphi * th_dot + t.cphi * t.cth * psi_dot;
-    let phi_dot = 2.0 * (u[3] * t.inv_k + t.p_psi * psi_dot + t.p_th * th_dot);
     let wx = phi_dot - t.sth * psi_dot;
     Vector4::new(vx, wx, wy, wz)
+}
+
+/// The Euler-angle rates `(φ̇, θ̇, ψ̇)` that the chained inputs `u` ask for (the first steps of
+/// `F⁻¹`, see the [module documentation](self)).
+#[inline(always)]
+fn euler_rates(t: &Trig, u: &Vector4<f64>) -> (f64, f64, f64) {
+    let psi_dot = t.cpsi * t.cpsi * u[1];
+    let th_dot = -t.cth * t.cth * t.cpsi * u[2] - t.cth * t.sth * t.spsi * t.cpsi * u[1];
+    let phi_dot = 2.0 * (u[3] * t.inv_k + t.p_psi * psi_dot + t.p_th * th_dot);
+    (phi_dot, th_dot, psi_dot)
+}
+
+/// `q̇ = G(q)F(q)⁻¹u`, the vehicle's rate under the chained inputs `u` (eqs. 3.13 and 3.25),
+/// without going through the body inputs: the positions are the chained coordinates
+/// `x₁, x₃, x₅`, so their rates are those of the chained system (3.24), `u₁, x₂u₁, x₄u₁`, and
+/// the angles' rates are the Euler rates of `F⁻¹` before they are turned into body rates (which
+/// `G` would turn back). `h` are the half angles of `q` and `x = T(q)`. Equal to `G(q)·F(q)⁻¹u`
+/// to rounding (tested).
+#[inline(always)]
+pub(crate) fn configuration_rate_with(
+    h: &HalfAngles,
+    x: &Vector6<f64>,
+    u: &Vector4<f64>,
+) -> Vector6<f64> {
+    let (phi_dot, th_dot, psi_dot) = euler_rates(&Trig::new(h), u);
+    Vector6::new(u[0], x[1] * u[0], x[3] * u[0], phi_dot, th_dot, psi_dot)
 }
 
 /// The inverse input matrix `F(q)⁻¹` (so `v = F(q)⁻¹·u`).
