@@ -20,7 +20,8 @@ use crate::Result;
 use crate::error::{SINGULARITY_TOL, SingularityError, SingularityKind};
 use crate::geometry::so2::wrap_angle;
 use crate::models::check_finite;
-use crate::transforms::{body_inputs, from_chained};
+use crate::transforms::chained_form::from_chained_with_half_angles;
+use crate::transforms::chained_input::body_inputs_given;
 
 /// The flat outputs `(x, y, z, x₆)` of a reference and their first two time derivatives at one
 /// instant.
@@ -125,8 +126,8 @@ impl FlatOutputs {
             other => other,
         };
         let (x, u) = self.chained().map_err(with_t)?;
-        let q = from_chained(&x)?;
-        let v = body_inputs(&q, &u).map_err(with_t)?;
+        let (q, h) = from_chained_with_half_angles(&x)?;
+        let v = body_inputs_given(&q, &u, h).map_err(with_t)?;
         Ok((x, u, q, v))
     }
 }

@@ -356,10 +356,57 @@ pub(crate) fn is_moderate(x2: f64, x4: f64, x6: f64) -> bool {
 /// The four tangents of [`moderate_tangents`] from `x₂, x₄, x₆`, without the size check.
 #[inline(always)]
 pub(crate) fn tangents(x2: f64, x4: f64, x6: f64) -> [f64; 4] {
+    tangents_and_halves(x2, x4, x6).0
+}
+
+/// [`tangents`], and the two half-angle tangents `tan(ψ/2)`, `tan(θ/2)` whose product is the
+/// fourth.
+#[inline(always)]
+fn tangents_and_halves(x2: f64, x4: f64, x6: f64) -> ([f64; 4], (f64, f64)) {
     let r = (1.0 + x2 * x2).sqrt();
     let m = -x4 / r;
-    let p = (x2 / (1.0 + r)) * (m / (1.0 + (1.0 + m * m).sqrt()));
-    [x2, m, x6, p]
+    let (half_psi, half_th) = (x2 / (1.0 + r), m / (1.0 + (1.0 + m * m).sqrt()));
+    ([x2, m, x6, half_psi * half_th], (half_psi, half_th))
+}
+
+/// [`from_chained`], and the half angles of the `q` it returns, for the input map at `q`
+/// ([`body_inputs_given`](super::chained_input)): from the tangents of the inverse map instead
+/// of three more `sin_cos`. With `τ = tan(ψ/2)`, `cos(ψ/2) = 1/√(1 + τ²)` and
+/// `sin(ψ/2) = τ cos(ψ/2)`, the same for θ; and `φ/2 = atan x₆ + atan p`, so with
+/// `n = 1/√((1 + x₆²)(1 + p²))`, `cos(φ/2) = (1 − x₆p) n` and `sin(φ/2) = (x₆ + p) n`, both
+/// negated when the cosine is negative (the half angle of φ wrapped to (−π, π]). Equal to
+/// `HalfAngles::new(q)` to rounding (tested); for coordinates too large for the algebra, that
+/// is what it returns.
+///
+/// # Errors
+/// As [`from_chained`].
+#[inline]
+pub(crate) fn from_chained_with_half_angles(
+    x: &Vector6<f64>,
+) -> Result<(Vector6<f64>, HalfAngles)> {
+    check_finite("x", x.as_slice())?;
+    if !is_moderate(x[1], x[3], x[5]) {
+        let q = check_result("x", from_chained_unchecked(x))?;
+        return Ok((q, HalfAngles::new(&q)));
+    }
+    let (t, (half_psi, half_th)) = tangents_and_halves(x[1], x[3], x[5]);
+    let q = check_result("x", from_atans(x, t.map(atan)))?;
+    let half = |tau: f64| {
+        let c = 1.0 / (1.0 + tau * tau).sqrt();
+        (tau * c, c)
+    };
+    let (a, b) = (x[5], t[3]);
+    let n = 1.0 / ((1.0 + a * a) * (1.0 + b * b)).sqrt();
+    let (s, c) = ((a + b) * n, (1.0 - a * b) * n);
+    let phi = if c < 0.0 { (-s, -c) } else { (s, c) };
+    Ok((
+        q,
+        HalfAngles {
+            phi,
+            th: half(half_th),
+            psi: half(half_psi),
+        },
+    ))
 }
 
 /// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: ψ = a₀, θ = a₁,
@@ -445,6 +492,52 @@ mod tests {
                 }
             }
         }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+        /// The inverse with its half angles returns `from_chained` bit for bit, and half angles
+        /// that are `HalfAngles::new` of it to rounding (absolute: they are at most 1; the
+        /// angle φ from which `HalfAngles::new` starts is itself rounded to a few 1e-16), over
+        /// many orders of magnitude of the coordinates and across φ = ±π.
+        #[test]
+        fn half_angles_of_the_inverse_are_those_of_its_result(
+            e in prop::array::uniform3(-8.0f64..8.0),
+            s in prop::array::uniform3(-1.0f64..1.0),
+        ) {
+            let c = |k: usize| s[k] * 10f64.powf(e[k]);
+            let x = Vector6::new(1.0, c(0), 2.0, c(1), 3.0, c(2));
+            let (q, h) = from_chained_with_half_angles(&x).unwrap();
+            prop_assert_eq!(q, from_chained(&x).unwrap());
+            let h0 = HalfAngles::new(&q);
+            let pairs = [(h.phi, h0.phi), (h.th, h0.th), (h.psi, h0.psi)];
+            for (k, ((s, c), (s0, c0))) in pairs.into_iter().enumerate() {
+                // At φ = ±π the half angle ±π/2 has either sign of the cosine's rounding.
+                let flip = k == 0 && c.abs() < 1e-8 && s * s0 < 0.0;
+                let (s, c) = if flip { (-s, -c) } else { (s, c) };
+                prop_assert!((s - s0).abs() <= 1e-15 && (c - c0).abs() <= 1e-15,
+                    "x = {x:?}: half angle {k} ({s}, {c}) vs ({s0}, {c0})");
+            }
+        }
+    }
+
+    #[test]
+    fn half_angles_of_the_inverse_fail_as_it_does() {
+        for x in [
+            Vector6::new(0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0),
+            Vector6::new(f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0),
+        ] {
+            // (Compared as text: the errors hold the NaN.)
+            assert_eq!(
+                format!("{:?}", from_chained_with_half_angles(&x).map(|(q, _)| q)),
+                format!("{:?}", from_chained(&x))
+            );
+        }
+        let x = Vector6::new(0.0, 1e200, 0.0, -1e200, 0.0, 1e200);
+        let (q, h) = from_chained_with_half_angles(&x).unwrap();
+        assert_eq!(q, from_chained(&x).unwrap());
+        assert_eq!(h.phi, HalfAngles::new(&q).phi);
     }
 
     #[test]
