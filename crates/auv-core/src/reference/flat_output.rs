@@ -47,7 +47,10 @@ impl FlatOutputs {
     /// # Errors
     /// [`SingularityKind::StoppedReference`] when `|ẋ_d1| <` [`SINGULARITY_TOL`];
     /// [`crate::Error::InvalidParameter`] for non-finite outputs.
-    #[inline]
+    // Always inlined: out of line, `(x_d, u_d)` came back through memory, stored in scalars and
+    // reloaded in pairs at once (a store-forwarding stall on every right-hand side;
+    // book-4.3/4.4 integrations −7 %).
+    #[inline(always)]
     pub fn chained(&self) -> Result<(Vector6<f64>, Vector4<f64>)> {
         check_finite("flat outputs", self.value.as_slice())?;
         check_finite("flat output rates", self.rate.as_slice())?;
