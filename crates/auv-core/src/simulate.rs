@@ -331,14 +331,17 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         s: &SVector<f64, N>,
         last: &mut LastReference,
     ) -> Result<SVector<f64, N>> {
-        let (q, zeta) = Self::split(s);
-        let h = HalfAngles::new(&q);
-        let x = h.chained(&q);
         if last.at.map(f64::to_bits) != Some(t.to_bits()) {
             // On an error both stay as they were: the previous point and its time.
             self.rhs_reference_into(t, &mut last.point)?;
             last.at = Some(t);
         }
+        // The half angles after the reference: the controller reads the point in pieces that
+        // straddle the stores which wrote it, so it must wait for them to land; this work
+        // (independent of the point) gives them the time.
+        let (q, zeta) = Self::split(s);
+        let h = HalfAngles::new(&q);
+        let x = h.chained(&q);
         let reference = last.point.as_ref();
         let (u, zeta_dot) = self.controller.control(t, &x, &zeta, reference)?;
         let qdot = match &self.disturbance {
