@@ -12,8 +12,8 @@
 //! `cargo bench -p auv-core --bench call_latency` (a plain main, not criterion).
 //!
 //! With `-- --serve` it prints no table but answers requests on stdin, one per line,
-//! `runs gap_seconds parallel(0|1) output(all|ends)`, with the latencies of those runs in
-//! seconds on one line of stdout. `bench/bench.py --only edge` drives it so that the Rust runs
+//! `runs gap_seconds parallel(0|1) output(all|ends) [scenario]` (a built-in scenario, book-4.3
+//! when left out), with the latencies of those runs in seconds on one line of stdout. `bench/bench.py --only edge` drives it so that the Rust runs
 //! and the `auv.simulate` calls alternate in blocks, and both sides see the same machine: on a
 //! host whose speed drifts by tens of percent from minute to minute, two tables taken one
 //! after the other cannot resolve a 20 µs difference.
@@ -56,23 +56,42 @@ fn collect_run(scenario: &Scenario, o: &RunOverrides<'_>) {
     black_box((end.is_ok(), samples));
 }
 
-/// The `--serve` mode: answers `runs gap parallel output` requests until stdin closes.
-fn serve(scenario: &Scenario, ends: &[f64]) {
+/// The `--serve` mode: answers `runs gap parallel output [scenario]` requests until stdin
+/// closes.
+fn serve(default: &Scenario) {
     use std::io::{BufRead, Write};
     let mut out = std::io::stdout().lock();
     for line in std::io::stdin().lock().lines() {
         let Ok(line) = line else { return };
         let words: Vec<&str> = line.split_whitespace().collect();
-        let [runs, gap, parallel, output] = words[..] else {
-            eprintln!("call_latency --serve: expected `runs gap parallel output`, got {line:?}");
+        let (&[runs, gap, parallel, output], name) = (&words[..words.len().min(4)], words.get(4))
+        else {
+            eprintln!(
+                "call_latency --serve: expected `runs gap parallel output [scenario]`, got {line:?}"
+            );
             return;
         };
         let (Ok(runs), Ok(gap)) = (runs.parse::<usize>(), gap.parse::<f64>()) else {
             eprintln!("call_latency --serve: bad numbers in {line:?}");
             return;
         };
+        let named;
+        let scenario = match name {
+            None => default,
+            Some(name) => match Scenario::builtin(name) {
+                Ok(s) => {
+                    named = s;
+                    &named
+                }
+                Err(e) => {
+                    eprintln!("call_latency --serve: {e}");
+                    return;
+                }
+            },
+        };
+        let ends = [scenario.spec().time.start, scenario.spec().time.end];
         let o = RunOverrides {
-            t_eval: (output == "ends").then_some(ends),
+            t_eval: (output == "ends").then_some(&ends[..]),
             parallel_samples: parallel == "1",
             ..RunOverrides::default()
         };
@@ -106,7 +125,7 @@ fn main() {
         Scenario::builtin("book-4.3-approximate-linearization").expect("a built-in scenario");
     let ends = [scenario.spec().time.start, scenario.spec().time.end];
     if std::env::args().any(|a| a == "--serve") {
-        serve(&scenario, &ends);
+        serve(&scenario);
         return;
     }
     println!(
