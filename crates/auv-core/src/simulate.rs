@@ -888,22 +888,31 @@ mod tests {
     use super::*;
     use crate::models::{AuvKinematic, DriftlessSystem};
 
+    /// The `i`-th of a deterministic spread of configurations and inputs: positions in
+    /// [−5, 5), the angles `(φ, θ, ψ)` in [−a, a) for `a = half_widths`, inputs in
+    /// [−2, 2) × [−½, ½)³.
+    fn spread(i: u32, half_widths: [f64; 3]) -> (Vector6<f64>, Vector4<f64>) {
+        let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
+        let angle = |k: u32, a: f64| (f(k) * 2.0 - 1.0) * a;
+        let q = Vector6::new(
+            f(1) * 10.0 - 5.0,
+            f(2) * 10.0 - 5.0,
+            f(3) * 10.0 - 5.0,
+            angle(4, half_widths[0]),
+            angle(5, half_widths[1]),
+            angle(6, half_widths[2]),
+        );
+        let w = Vector4::new(f(7) * 4.0 - 2.0, f(8) - 0.5, f(9) - 0.5, f(10) - 0.5);
+        (q, w)
+    }
+
     /// The right-hand side's `G(q)v` from the half angles is the model's `G(q)v` to rounding,
     /// over the domain of the chained form (|θ|, |ψ| < π/2) and beyond it.
     #[test]
     fn kinematics_from_half_angles_is_the_models() {
         let mut worst: f64 = 0.0;
         for i in 0..20_000_u32 {
-            let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
-            let q = Vector6::new(
-                f(1) * 10.0 - 5.0,
-                f(2) * 10.0 - 5.0,
-                f(3) * 10.0 - 5.0,
-                f(4) * 8.0 - 4.0,
-                f(5) * 3.0 - 1.5,
-                f(6) * 6.0 - 3.0,
-            );
-            let v = Vector4::new(f(7) * 4.0 - 2.0, f(8) - 0.5, f(9) - 0.5, f(10) - 0.5);
+            let (q, v) = spread(i, [4.0, 1.5, 3.0]);
             let model = AuvKinematic.input_matrix_unchecked(&q) * v;
             let ours = kinematics(&HalfAngles::new(&q), &v);
             let scale = 1.0 + v.norm() / q[4].cos().abs();
@@ -920,16 +929,7 @@ mod tests {
         use crate::transforms::chained_input::body_inputs_unchecked;
         let mut worst: f64 = 0.0;
         for i in 0..20_000_u32 {
-            let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
-            let q = Vector6::new(
-                f(1) * 10.0 - 5.0,
-                f(2) * 10.0 - 5.0,
-                f(3) * 10.0 - 5.0,
-                f(4) * 6.2 - 3.1,
-                f(5) * 3.0 - 1.5,
-                f(6) * 3.0 - 1.5,
-            );
-            let u = Vector4::new(f(7) * 4.0 - 2.0, f(8) - 0.5, f(9) - 0.5, f(10) - 0.5);
+            let (q, u) = spread(i, [3.1, 1.5, 1.5]);
             let h = HalfAngles::new(&q);
             let model = AuvKinematic.input_matrix_unchecked(&q) * body_inputs_unchecked(&q, &u);
             let direct = configuration_rate_with(&h, &h.chained(&q), &u);
