@@ -136,7 +136,7 @@ impl Controller<0> for ApproxLinearization {
 
     // Inlined into the closed loop's right-hand side: called out of line, its result came
     // back through memory, stored in scalars and reloaded in pairs before the stores had
-    // landed (a store-forwarding stall on every evaluation; book-4.3/4.4 integrations −9/−5 %).
+    // landed (a store-forwarding stall on every evaluation; book-4.3 integration −9 %).
     #[inline(always)]
     fn control(
         &self,

@@ -120,7 +120,7 @@ impl Controller<2> for DynamicLinearization {
 
     // Inlined into the closed loop's right-hand side: called out of line, its result came
     // back through memory, stored in scalars and reloaded in pairs before the stores had
-    // landed (a store-forwarding stall on every evaluation; book-4.3/4.4 integrations −9/−5 %).
+    // landed (a store-forwarding stall on every evaluation; book-4.4 integration −5 %).
     #[inline(always)]
     fn control(
         &self,
