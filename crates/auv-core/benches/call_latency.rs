@@ -13,7 +13,8 @@
 //!
 //! With `-- --serve` it prints no table but answers requests on stdin, one per line,
 //! `runs gap_seconds parallel(0|1) output(all|ends) [scenario]` (a built-in scenario, book-4.3
-//! when left out), with the latencies of those runs in seconds on one line of stdout. `bench/bench.py --only edge` drives it so that the Rust runs
+//! when left out), with the latencies of those runs in seconds on one line of stdout.
+//! `bench/bench.py --only edge` drives it so that the Rust runs
 //! and the `auv.simulate` calls alternate in blocks, and both sides see the same machine: on a
 //! host whose speed drifts by tens of percent from minute to minute, two tables taken one
 //! after the other cannot resolve a 20 µs difference.

@@ -225,10 +225,8 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         let Ok(outputs) = &flat else {
             return flat.map(|_| ());
         };
-        let (x, u) = outputs.chained().map_err(|e| match e {
-            Error::Singularity(s) => s.at_time(t).into(),
-            other => other,
-        })?;
+        // (`chained` knows no time: its singularities get this one.)
+        let (x, u) = outputs.chained().map_err(|e| with_time(e, t))?;
         *slot = Some(ReferencePoint {
             t,
             flat: *outputs,
