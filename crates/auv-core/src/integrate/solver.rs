@@ -16,8 +16,19 @@ use super::step_control::{error_scale, rms_norm, select_initial_step, step_facto
 use super::tableau::{DormandPrince54 as Dp, Tableau};
 use crate::Error;
 
-/// The new state and the derivative there, `(y_new, f_new)`, of one Runge–Kutta step.
-type StepPair<D> = (OVector<f64, D>, OVector<f64, D>);
+/// The new state and the seven stages of one Runge–Kutta step, `(y_new, k)`.
+type StepPair<D> = (OVector<f64, D>, [OVector<f64, D>; 7]);
+
+/// `k₀ c₀ + k₁ c₁ + …`, summed in that order (as scipy's `np.dot(K.T, c)` for these sizes),
+/// written out term by term.
+macro_rules! combination {
+    ($k0:ident $([$i0:expr])? * $c0:expr $(, $k:ident $([$i:expr])? * $c:expr)* $(,)?) => {{
+        #[allow(unused_mut)]
+        let mut acc = &$k0$([$i0])? * $c0;
+        $(acc += &$k$([$i])? * $c;)*
+        acc
+    }};
+}
 
 /// Status of the stepper after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -49,6 +60,7 @@ where
 }
 
 /// Evaluates the right-hand side, counting the call and checking the result.
+#[inline(always)]
 fn eval<D: Dim, F>(
     rhs: &mut F,
     nfev: &mut usize,
@@ -342,12 +354,18 @@ where
             h = t_new - t;
             h_abs = h.abs();
 
-            let (y_new, f_new) = self.rk_step(t, &y, h)?;
+            let (y_new, k) = self.rk_step(t, &y, h)?;
             let scale = error_scale(&y, &y_new, self.rtol, &self.atol);
-            let mut err = &self.k[0] * Dp::E[0];
-            for (kj, ej) in self.k.iter().zip(Dp::E).skip(1) {
-                err += kj * ej;
-            }
+            let e = &Dp::E;
+            let err = combination!(
+                k[0] * e[0],
+                k[1] * e[1],
+                k[2] * e[2],
+                k[3] * e[3],
+                k[4] * e[4],
+                k[5] * e[5],
+                k[6] * e[6]
+            );
             let error_norm = rms_norm(&(err * h).component_div(&scale));
 
             let factor = step_factor(error_norm, exponent, step_rejected);
@@ -359,7 +377,8 @@ where
                 self.t = t_new;
                 self.y = y_new;
                 self.h_abs = h_abs;
-                self.f = f_new;
+                self.f = k[Dp::N_STAGES].clone();
+                self.k = k;
                 self.degenerate = false;
                 return Ok(());
             }
@@ -368,28 +387,62 @@ where
         }
     }
 
-    /// One Runge–Kutta step of size `h` from `(t, y)` (scipy's `rk_step`); fills the stages.
+    /// One Runge–Kutta step of size `h` from `(t, y)` (scipy's `rk_step`): the new state and
+    /// the seven stages, the last being the derivative at the new state (FSAL).
+    ///
+    /// The stages are locals and the combinations are written out, in the order of the loops
+    /// over `self.k` they replace, so every result is bit for bit the same: those loops cost
+    /// about a hundred instructions of iterator bookkeeping a step (book-4.3: 5 % fewer
+    /// instructions, its integration 5 % faster). Only an accepted step keeps its stages, in
+    /// `self.k` for the dense output, so a failed step leaves the last accepted step's
+    /// interpolant intact.
+    #[inline(always)]
     fn rk_step(
         &mut self,
         t: f64,
         y: &OVector<f64, D>,
         h: f64,
     ) -> Result<StepPair<D>, IntegrationError> {
-        self.k[0] = self.f.clone();
-        for s in 1..Dp::N_STAGES {
-            let a = &Dp::A[s];
-            let mut dy = &self.k[0] * a[0];
-            for (kj, aj) in self.k.iter().zip(a).take(s).skip(1) {
-                dy += kj * *aj;
-            }
-            let ys = y + dy * h;
-            self.k[s] = eval(&mut self.rhs, &mut self.stats.nfev, t + Dp::C[s] * h, &ys)?;
-        }
-        let mut acc = &self.k[0] * Dp::B[0];
-        for j in 1..Dp::N_STAGES {
-            acc += &self.k[j] * Dp::B[j];
-        }
-        let y_new = y + acc * h;
+        let a = &Dp::A;
+        let k0 = self.f.clone();
+        let k1 = self.stage(1, t, y, h, combination!(k0 * a[1][0]))?;
+        let k2 = self.stage(2, t, y, h, combination!(k0 * a[2][0], k1 * a[2][1]))?;
+        let k3 = self.stage(
+            3,
+            t,
+            y,
+            h,
+            combination!(k0 * a[3][0], k1 * a[3][1], k2 * a[3][2]),
+        )?;
+        let k4 = self.stage(
+            4,
+            t,
+            y,
+            h,
+            combination!(k0 * a[4][0], k1 * a[4][1], k2 * a[4][2], k3 * a[4][3]),
+        )?;
+        let k5 = self.stage(
+            5,
+            t,
+            y,
+            h,
+            combination!(
+                k0 * a[5][0],
+                k1 * a[5][1],
+                k2 * a[5][2],
+                k3 * a[5][3],
+                k4 * a[5][4]
+            ),
+        )?;
+        let b = &Dp::B;
+        let y_new = y + combination!(
+            k0 * b[0],
+            k1 * b[1],
+            k2 * b[2],
+            k3 * b[3],
+            k4 * b[4],
+            k5 * b[5]
+        ) * h;
         if let Some(component) = first_non_finite(&y_new) {
             return Err(IntegrationError::NonFinite {
                 t: t + h,
@@ -397,9 +450,26 @@ where
                 component,
             });
         }
-        let f_new = eval(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new)?;
-        self.k[Dp::N_STAGES] = f_new.clone();
-        Ok((y_new, f_new))
+        let k6 = eval(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new)?;
+        Ok((y_new, [k0, k1, k2, k3, k4, k5, k6]))
+    }
+
+    /// The stage `f(t + c_s h, y + h dy)`.
+    #[inline(always)]
+    fn stage(
+        &mut self,
+        s: usize,
+        t: f64,
+        y: &OVector<f64, D>,
+        h: f64,
+        dy: OVector<f64, D>,
+    ) -> Result<OVector<f64, D>, IntegrationError> {
+        eval(
+            &mut self.rhs,
+            &mut self.stats.nfev,
+            t + Dp::C[s] * h,
+            &(y + dy * h),
+        )
     }
 
     /// The stages of the last accepted step, from which [`dense_output`](Self::dense_output)
@@ -474,6 +544,38 @@ mod tests {
         let f = *s.f();
         s.step().unwrap();
         assert_eq!(s.k[0], f);
+    }
+
+    #[test]
+    fn a_failed_step_leaves_the_last_accepted_step_and_its_interpolant() {
+        // The derivative turns NaN past t = 0.5: some trial stage of the step across it fails.
+        let f = |t: f64, y: &Vector1<f64>| Ok(if t < 0.5 { -y } else { Vector1::new(f64::NAN) });
+        let o = SolveOptions::default().rtol(1e-6).atol(1e-9);
+        let mut s = Rk45::new(f, 0.0, Vector1::new(1.0), 1.0, &o).unwrap();
+        let e = loop {
+            if let Err(e) = s.step() {
+                break e;
+            }
+        };
+        assert!(
+            matches!(
+                e,
+                IntegrationError::NonFinite {
+                    what: "derivative",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        // The stages kept are those of the last accepted step: its interpolant runs from y_old
+        // to y, and the FSAL stage is f there.
+        let (t_old, t) = (s.t_old().unwrap(), s.t());
+        assert!(t < 0.5 && t_old < t);
+        let d = s.dense_output().unwrap();
+        assert!((d.evaluate(t)[0] - s.y()[0]).abs() < 1e-15);
+        assert!((d.evaluate(t_old)[0] - (-t_old).exp()).abs() < 1e-6);
+        assert_eq!(s.k[6], *s.f());
+        assert_eq!(*s.f(), -s.y());
     }
 
     #[test]
