@@ -140,6 +140,7 @@ impl DynamicLinearization {
     /// The outputs `z = (x₁, x₃, x₅, x₆)` and their rates `ż = (ζ₁, x₂ζ₁, x₄ζ₁, ζ₂)` as the
     /// compensator models them.
     #[must_use]
+    #[inline]
     pub fn outputs(x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> (Vector4<f64>, Vector4<f64>) {
         let (z1, z4) = (zeta[0], zeta[1]);
         (
@@ -150,6 +151,7 @@ impl DynamicLinearization {
 
     /// The linearizing input `rᵢ = z̈_dᵢ + k_vᵢ(ż_dᵢ − żᵢ) + k_pᵢ(z_dᵢ − zᵢ)` (eq. 4.30).
     #[must_use]
+    #[inline]
     pub fn linearizing_input(
         &self,
         x: &Vector6<f64>,
@@ -168,6 +170,7 @@ impl DynamicLinearization {
     /// `u = (ζ₁, (r₂ − x₂r₁)/ζ₁, (r₃ − x₄r₁)/ζ₁, ζ₂)`, `ζ̇ = (r₁, r₄)` (ζ₁ ≠ 0 checked by the
     /// caller).
     #[must_use]
+    #[inline]
     pub fn inputs(
         x: &Vector6<f64>,
         zeta: &SVector<f64, 2>,
@@ -184,14 +187,19 @@ impl DynamicLinearization {
     }
 }
 
+#[inline]
 pub(crate) fn check_zeta1(t: f64, x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> Result<()> {
     if zeta[0].abs() < SINGULARITY_TOL || !zeta[0].is_finite() {
-        let state = [x.as_slice(), zeta.as_slice()].concat();
-        return Err(
-            SingularityError::new(SingularityKind::Zeta1Zero, "ζ₁", zeta[0], &state)
-                .at_time(t)
-                .into(),
-        );
+        return Err(zeta1_zero(t, x, zeta));
     }
     Ok(())
+}
+
+/// The error of [`check_zeta1`], built out of line.
+#[cold]
+fn zeta1_zero(t: f64, x: &Vector6<f64>, zeta: &SVector<f64, 2>) -> Error {
+    let state = [x.as_slice(), zeta.as_slice()].concat();
+    SingularityError::new(SingularityKind::Zeta1Zero, "ζ₁", zeta[0], &state)
+        .at_time(t)
+        .into()
 }
