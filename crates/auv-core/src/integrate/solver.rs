@@ -19,8 +19,8 @@ use crate::Error;
 /// The new state and the seven stages of one Runge–Kutta step, `(y_new, k)`.
 type StepPair<D> = (OVector<f64, D>, [OVector<f64, D>; 7]);
 
-/// `k₀ c₀ + k₁ c₁ + …`, summed in that order (as scipy's `np.dot(K.T, c)` for these sizes),
-/// written out term by term.
+/// `k₀ c₀ + k₁ c₁ + …`, summed from the left (the order of the loops it replaced, whose step
+/// sequences matched scipy's), written out term by term.
 macro_rules! combination {
     ($k0:ident $([$i0:expr])? * $c0:expr $(, $k:ident $([$i:expr])? * $c:expr)* $(,)?) => {{
         #[allow(unused_mut)]
