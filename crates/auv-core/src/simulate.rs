@@ -31,6 +31,7 @@ use crate::transforms::to_chained;
 use crate::trig::cos;
 use crate::{Error, Failed, Result};
 use std::ops::Range;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{SyncSender, TryRecvError};
 
 /// The reference of the last right-hand side of a run ([`ClosedLoop::rhs_reusing`]) and the
@@ -257,21 +258,43 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// A singular state, reference or controller.
     pub fn sample(&self, t: f64, s: &SVector<f64, N>) -> Result<Sample<NC>> {
         let mut sample = Sample::blank();
-        self.sample_into(t, s, &mut sample)?;
+        self.sample_into(t, s, None, &mut sample)?;
         Ok(sample)
+    }
+
+    /// The reference point at `t` as [`sample`](Self::sample) computes it, into `point`, for
+    /// the integrating thread to compute ahead of the sampling one ([`Prepare`]); `false` (and
+    /// `point` partly overwritten) where it fails or there is no reference: the sampling thread
+    /// then computes it again and meets the error in its place.
+    fn prepare_reference(&self, t: f64, point: &mut ReferencePoint) -> bool {
+        self.reference.is_some_and(|r| {
+            r.flat_outputs(t)
+                .is_ok_and(|f| f.reference_point_into(t, point).is_ok())
+        })
     }
 
     /// [`sample`](Self::sample) written into `out` (a run reuses one for all its samples):
     /// built and returned, the 592 bytes of a sample, its reference point among them, were
-    /// copied once more a sample. On an error `out` is partly overwritten.
-    fn sample_into(&self, t: f64, s: &SVector<f64, N>, out: &mut Sample<NC>) -> Result<()> {
+    /// copied once more a sample. On an error `out` is partly overwritten. `prepared` is the
+    /// reference point at `t` when the integrating thread computed it already
+    /// ([`prepare_reference`](Self::prepare_reference)).
+    fn sample_into(
+        &self,
+        t: f64,
+        s: &SVector<f64, N>,
+        prepared: Option<&ReferencePoint>,
+        out: &mut Sample<NC>,
+    ) -> Result<()> {
         let (q, zeta) = Self::split(s);
         let (x, h) = to_chained_with_half_angles(&q)?;
         // `FlatTrajectory::reference_point` with its concrete half inlined, into `out`.
         match self.reference {
             Some(r) => {
                 let point = out.reference.get_or_insert_with(ReferencePoint::blank);
-                r.flat_outputs(t)?.reference_point_into(t, point)?;
+                match prepared {
+                    Some(p) => *point = *p,
+                    None => r.flat_outputs(t)?.reference_point_into(t, point)?,
+                }
             }
             None => out.reference = None,
         }
@@ -375,12 +398,14 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             Ok(s0) => s0,
             Err(e) => return failed(summary, with_time(e, t_span.0)),
         };
+        let prepare = |t: f64, point: &mut ReferencePoint| self.prepare_reference(t, point);
         drive(
             &self.terminal(),
             self.rhs_fn(),
-            |t, s, out: &mut Option<Sample<NC>>| {
-                self.sample_into(t, s, out.get_or_insert_with(Sample::blank))
+            |t, s, prepared: Option<&ReferencePoint>, out: &mut Option<Sample<NC>>| {
+                self.sample_into(t, s, prepared, out.get_or_insert_with(Sample::blank))
             },
+            self.reference.map(|_| &prepare as Prepare<'_>),
             (t_span, s0),
             options,
             summary,
@@ -629,7 +654,8 @@ pub(crate) fn check_margin(margin: f64) -> Result<()> {
 pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     terminal: &TerminalEvents<'_, C, NC>,
     rhs: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>> + Send,
-    sample: impl Fn(f64, &SVector<f64, N>, &mut Option<S>) -> Result<()>,
+    sample: impl Fn(f64, &SVector<f64, N>, Option<&ReferencePoint>, &mut Option<S>) -> Result<()>,
+    prepare: Option<Prepare<'_>>,
     (t_span, s0): ((f64, f64), SVector<f64, N>),
     options: &SimulationOptions,
     mut summary: RunSummary,
@@ -642,11 +668,11 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     // Evaluates the samples in order into one slot, in place, and delivers them; after the
     // first that fails, none (the run then ends with that error).
     let mut slot: Option<S> = None;
-    let mut deliver = |t: f64, s: &SVector<f64, N>| {
+    let mut deliver = |t: f64, s: &SVector<f64, N>, prepared: Option<&ReferencePoint>| {
         if sample_error.is_some() {
             return;
         }
-        match sample(t, s, &mut slot) {
+        match sample(t, s, prepared, &mut slot) {
             Ok(()) => {
                 if let Some(sample) = &slot {
                     count += 1;
@@ -661,9 +687,16 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
         solve_ivp_observe(rhs, t_span, s0, &options.solve, &mut events, observer)
     };
     let result = if options.parallel_samples {
-        integrate_beside(integrate, options.solve.t_eval.as_ref(), &mut deliver)
+        integrate_beside(
+            integrate,
+            options.solve.t_eval.as_ref(),
+            prepare,
+            &mut deliver,
+        )
     } else {
-        integrate(&mut PointFn(&mut deliver))
+        integrate(&mut PointFn(|t: f64, s: &SVector<f64, N>| {
+            deliver(t, s, None)
+        }))
     };
     summary.samples = count;
     match result {
@@ -719,23 +752,59 @@ enum Output<const N: usize> {
 /// An accepted step's `(t_old, t, y_old, k)` ([`StepInterpolant::Stages`], owned).
 type Stages<const N: usize> = (f64, f64, SVector<f64, N>, [SVector<f64, N>; 7]);
 
+/// The reference point at an output time, as the sampling thread would compute it, computed
+/// instead by the integrating thread when that one is ahead ([`Handing::send`]); `false` where
+/// it fails (the sampling thread computes it again and meets the error in its place).
+pub(crate) type Prepare<'a> = &'a (dyn Fn(f64, &mut ReferencePoint) -> bool + Sync);
+
+/// The sampling thread's delivery of an output point `(t, s)`, with its prepared reference
+/// point if there is one.
+type Deliver<'a, const N: usize> = dyn FnMut(f64, &SVector<f64, N>, Option<&ReferencePoint>) + 'a;
+
 /// What the integrating thread sends to the sampling one.
 enum Handoff<const N: usize, R> {
-    /// Output, in order.
-    Output(Vec<Output<N>>),
+    /// Output, in order, with the reference points of its output points when the integrating
+    /// thread computed them ([`Prepared`]).
+    Output(Vec<Output<N>>, Option<Prepared>),
     /// The integration's end.
     Done(R),
 }
 
+/// The reference points of a batch's output points, in their order: `(t, point)`, `None`
+/// where [`Prepare`] failed.
+type Prepared = Vec<Option<(f64, ReferencePoint)>>;
+
+/// Batches sent and not yet taken from which the integrating thread counts as ahead of the
+/// sampling thread, and computes the reference points of the next batch itself.
+/// (Measured in Python on book-4.3, where the sampling thread also fills the `Result`'s
+/// columns: 2, 3 and 4 alike, 1 less good, 0 — every batch — much slower, the integrating
+/// thread then being the longer one.)
+const AHEAD: usize = 2;
+
+/// [`AHEAD`], or the unit tests' override on this thread.
+fn ahead() -> usize {
+    #[cfg(test)]
+    if let Some(a) = tests::AHEAD_OVERRIDE.with(std::cell::Cell::get) {
+        return a;
+    }
+    AHEAD
+}
+
 /// The integrating thread's [`Observer`]: collects the output into batches of about
 /// [`STATES_PER_BATCH`] points and sends each batch to the sampling thread.
-struct Handing<const N: usize, R> {
+struct Handing<'a, const N: usize, R> {
     batch: Vec<Output<N>>,
     points: usize,
     to_sampler: SyncSender<Handoff<N, R>>,
+    /// Batches sent and not yet taken by the sampling thread.
+    pending: &'a AtomicUsize,
+    /// From how many pending batches on this thread prepares the reference points ([`AHEAD`]).
+    ahead: usize,
+    t_eval: Option<&'a OutputTimes>,
+    prepare: Option<Prepare<'a>>,
 }
 
-impl<const N: usize, R> Handing<N, R> {
+impl<const N: usize, R> Handing<'_, N, R> {
     fn added(&mut self, points: usize) {
         self.points += points;
         if self.points >= STATES_PER_BATCH {
@@ -743,16 +812,50 @@ impl<const N: usize, R> Handing<N, R> {
         }
     }
 
+    /// Sends the batch; when the sampling thread lags ([`AHEAD`] batches pending), with the
+    /// reference points of its output points, which are a third of a sample's work and
+    /// depend on the time only.
     fn send(&mut self) {
         if !self.batch.is_empty() {
             let full = std::mem::replace(&mut self.batch, Vec::with_capacity(STATES_PER_BATCH));
-            let _ = self.to_sampler.send(Handoff::Output(full));
+            let prepared = match self.prepare {
+                Some(prepare) if self.pending.load(Ordering::Relaxed) >= self.ahead => {
+                    Some(self.prepared(&full, prepare))
+                }
+                _ => None,
+            };
+            self.pending.fetch_add(1, Ordering::Relaxed);
+            let _ = self.to_sampler.send(Handoff::Output(full, prepared));
         }
         self.points = 0;
     }
+
+    /// The reference points at the output points of `batch`, in the order the sampling
+    /// thread delivers them.
+    fn prepared(&self, batch: &[Output<N>], prepare: Prepare<'_>) -> Prepared {
+        let mut out = Vec::with_capacity(self.points);
+        let mut at = |t: f64| {
+            let mut point = ReferencePoint::blank();
+            out.push(prepare(t, &mut point).then_some((t, point)));
+        };
+        for output in batch {
+            match output {
+                Output::Point(t, _) => at(*t),
+                Output::Segment(_, indices) | Output::Stages(_, indices) => {
+                    if let Some(t_eval) = self.t_eval {
+                        indices
+                            .clone()
+                            .filter_map(|i| t_eval.get(i))
+                            .for_each(&mut at);
+                    }
+                }
+            }
+        }
+        out
+    }
 }
 
-impl<const N: usize, R> Observer<Const<N>> for Handing<N, R> {
+impl<const N: usize, R> Observer<Const<N>> for Handing<'_, N, R> {
     fn point(&mut self, t: f64, y: &SVector<f64, N>) {
         self.batch.push(Output::Point(t, *y));
         self.added(1);
@@ -794,19 +897,35 @@ impl<const N: usize, R> Observer<Const<N>> for Handing<N, R> {
 /// the scope closes without another wake-up. (Letting the integrating thread evaluate some of
 /// the samples itself when the sampling thread lags was measured: no faster on book-4.3, and
 /// slower when it took every other batch.)
+///
+/// What the integrating thread does take on when it is ahead ([`AHEAD`] batches waiting) is
+/// the reference points of the next batch's output times, through `prepare`: they depend on
+/// the time only and are a third of a sample's work, and a point (264 bytes) is cheaper to
+/// read than to compute. The sampling thread uses a prepared point at its own time only, and
+/// computes the others (those `prepare` failed on too: the error then arises here, in order),
+/// so the samples are the same bit for bit. `auv.simulate` of book-4.3 −16 %, book-4.4 −8 %
+/// (docs/benchmarks.md).
 fn integrate_beside<const N: usize, R: Send>(
     integrate: impl FnOnce(&mut dyn Observer<Const<N>>) -> R + Send,
     t_eval: Option<&OutputTimes>,
-    deliver: &mut dyn FnMut(f64, &SVector<f64, N>),
+    prepare: Option<Prepare<'_>>,
+    deliver: &mut Deliver<'_, N>,
 ) -> R {
     let (to_sampler, handoffs) = std::sync::mpsc::sync_channel::<Handoff<N, R>>(8);
+    let pending = AtomicUsize::new(0);
+    let ahead = ahead();
     let mut done = None;
     rayon::in_place_scope(|scope| {
+        let pending = &pending;
         scope.spawn(move |_| {
             let mut handing = Handing {
                 batch: Vec::with_capacity(STATES_PER_BATCH),
                 points: 0,
                 to_sampler,
+                pending,
+                ahead,
+                t_eval,
+                prepare,
             };
             // The sampler receives until `Done`.
             let r = integrate(&mut handing);
@@ -835,10 +954,16 @@ fn integrate_beside<const N: usize, R: Send>(
                 Err(TryRecvError::Disconnected) => break,
             };
             match handoff {
-                Handoff::Output(batch) => {
+                Handoff::Output(batch, prepared) => {
+                    pending.fetch_sub(1, Ordering::Relaxed);
                     // The points of a step as the integrator's default observer would give
-                    // them (`Observer::points_in_step`), here on this thread.
-                    let mut points = PointFn(&mut *deliver);
+                    // them (`Observer::points_in_step`), here on this thread, each with its
+                    // reference point if the integrating thread computed it (at that time).
+                    let mut prepared = prepared.iter().flatten();
+                    let mut points = PointFn(|t: f64, s: &SVector<f64, N>| {
+                        let point = prepared.next().and_then(Option::as_ref);
+                        deliver(t, s, point.filter(|(at, _)| *at == t).map(|(_, p)| p));
+                    });
                     for output in &batch {
                         let (interpolant, indices) = match output {
                             Output::Point(t, s) => {
@@ -921,6 +1046,12 @@ pub(crate) fn unwrap_rhs(e: Error) -> Error {
 mod tests {
     use super::*;
     use crate::models::{AuvKinematic, DriftlessSystem};
+
+    thread_local! {
+        /// Overrides [`AHEAD`] for the parallel runs started on this test thread.
+        pub(super) static AHEAD_OVERRIDE: std::cell::Cell<Option<usize>> =
+            const { std::cell::Cell::new(None) };
+    }
 
     /// The `i`-th of a deterministic spread of configurations and inputs: positions in
     /// [−5, 5), the angles `(φ, θ, ψ)` in [−a, a) for `a = half_widths`, inputs in
@@ -1025,6 +1156,83 @@ mod tests {
                 closest < 2.0 + 1e-9 / margin + 1e-3,
                 "{margin}: closest {closest}"
             );
+        }
+    }
+
+    /// The integrating thread preparing the reference points of every batch (override 0) or
+    /// of none gives the sequential samples and end bit for bit: for the book's tracking
+    /// scenarios, and for a reference that fails at one output time only (not prepared there:
+    /// the sampling thread meets the error in its place, after the same samples).
+    #[test]
+    fn prepared_reference_points_change_nothing() {
+        use crate::controllers::{ApproxLinearization, ApproxLinearizationGains};
+        use crate::reference::{FlatFn, FlatOutputs};
+        use crate::scenario::{RunOverrides, Scenario};
+        let text = |samples: &[Sample<0>]| samples.iter().map(|s| format!("{s:?}")).collect();
+        for name in [
+            "book-4.3-approximate-linearization",
+            "book-4.4-dynamic-feedback",
+        ] {
+            let scenario = Scenario::builtin(name).unwrap();
+            let run = |parallel: bool, ahead: Option<usize>| {
+                AHEAD_OVERRIDE.with(|a| a.set(ahead));
+                let o = RunOverrides {
+                    parallel_samples: parallel,
+                    ..RunOverrides::default()
+                };
+                let mut samples = Vec::new();
+                let end = scenario.run_streaming_with(&o, |s| samples.push(format!("{s:?}")));
+                AHEAD_OVERRIDE.with(|a| a.set(None));
+                (samples, format!("{end:?}"))
+            };
+            let sequential = run(false, None);
+            assert!(sequential.0.len() > 1000, "{name}");
+            for ahead in [0, usize::MAX] {
+                assert!(
+                    run(true, Some(ahead)) == sequential,
+                    "{name}, ahead {ahead}"
+                );
+            }
+        }
+        let gains = ApproxLinearizationGains::new([2.0, 4.0, 4.0, 4.0, 4.0, 2.0]).unwrap();
+        let controller = ApproxLinearization::new(gains);
+        // Not finite at the output time t = 5 only (the right-hand side never meets it).
+        let fails = FlatFn::new(|t: f64| {
+            let y = if t == 5.0 { f64::NAN } else { 0.2 * t.sin() };
+            FlatOutputs::new(
+                Vector4::new(t, y, 0.0, 0.0),
+                Vector4::new(1.0, 0.2 * t.cos(), 0.0, 0.0),
+                Vector4::new(0.0, -0.2 * t.sin(), 0.0, 0.0),
+            )
+        });
+        let lp = ClosedLoop::<_, 6, 0>::new(&controller, Some(&fails)).unwrap();
+        let q0 = Vector6::new(0.0, 0.1, 0.0, 0.0, 0.0, 0.0);
+        let t_eval: Vec<f64> = (0..=400).map(|i| f64::from(i) / 40.0).collect();
+        let run = |parallel: bool, ahead: Option<usize>| {
+            AHEAD_OVERRIDE.with(|a| a.set(ahead));
+            let options = SimulationOptions {
+                solve: SolveOptions::default()
+                    .rtol(1e-6)
+                    .atol(1e-9)
+                    .t_eval(t_eval.clone()),
+                parallel_samples: parallel,
+                ..SimulationOptions::default()
+            };
+            let mut samples = Vec::new();
+            let end = lp.run_streaming((0.0, 10.0), &q0, &options, |s| samples.push(*s));
+            AHEAD_OVERRIDE.with(|a| a.set(None));
+            let end = end.map_err(|f| (f.error.to_string(), format!("{:?}", f.partial)));
+            (text(&samples), format!("{end:?}"))
+        };
+        let sequential: (Vec<String>, String) = run(false, None);
+        assert_eq!(sequential.0.len(), 200, "the samples before t = 5");
+        assert!(
+            sequential.1.contains("`flat outputs` = NaN"),
+            "{}",
+            sequential.1
+        );
+        for ahead in [0, usize::MAX] {
+            assert!(run(true, Some(ahead)) == sequential, "ahead {ahead}");
         }
     }
 

@@ -450,10 +450,11 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         drive(
             &self.terminal(),
             |t, s| self.rhs(t, s, feedforward),
-            |t, s, out: &mut Option<DynamicSample<NC>>| {
+            |t, s, _: Option<&ReferencePoint>, out: &mut Option<DynamicSample<NC>>| {
                 *out = Some(self.sample(t, s, feedforward)?);
                 Ok(())
             },
+            None,
             (t_span, s0),
             &options.simulation,
             summary,
