@@ -338,8 +338,10 @@ pub fn from_chained_unchecked(x: &Vector6<f64>) -> Vector6<f64> {
 const MODERATE: f64 = 1e100;
 
 /// The inverse chained map without cos and tan: for ψ = atan x₂ ∈ (−π/2, π/2),
-/// r = √(1 + x₂²) = 1/cos ψ and tan(ψ/2) = x₂/(1 + r); then tan θ = m = −x₄/r and
-/// tan(θ/2) = m/(1 + √(1 + m²)); and φ/2 = atan x₆ + atan p with p = tan(ψ/2)·tan(θ/2).
+/// r = √(1 + x₂²) = 1/cos ψ and tan(ψ/2) = x₂/(1 + r); then tan θ = m = −x₄/r and, with
+/// R = √(1 + x₂² + x₄²) = r√(1 + m²), tan(θ/2) = m/(1 + √(1 + m²)) = −x₄/(r + R) (the two
+/// square roots wait neither for each other nor for a division); and φ/2 = atan x₆ + atan p
+/// with p = tan(ψ/2)·tan(θ/2).
 /// Returns the four tangents `[x₂, m, x₆, p]` whose arctangents give ψ, θ and φ/2 (see
 /// [`from_atans`]), or `None` when a coordinate is too large for the algebra (or not finite).
 #[inline(always)]
@@ -356,23 +358,30 @@ pub(crate) fn is_moderate(x2: f64, x4: f64, x6: f64) -> bool {
 /// The four tangents of [`moderate_tangents`] from `x₂, x₄, x₆`, without the size check.
 #[inline(always)]
 pub(crate) fn tangents(x2: f64, x4: f64, x6: f64) -> [f64; 4] {
-    tangents_and_halves(x2, x4, x6).0
+    tangents_halves_and_cosines(x2, x4, x6).0
 }
 
-/// [`tangents`], and the two half-angle tangents `tan(ψ/2)`, `tan(θ/2)` whose product is the
-/// fourth.
+/// [`tangents`], the two half-angle tangents `tan(ψ/2)`, `tan(θ/2)` whose product is the
+/// fourth, and `(r, R) = (1/cos ψ, r/cos θ)`.
 #[inline(always)]
-fn tangents_and_halves(x2: f64, x4: f64, x6: f64) -> ([f64; 4], (f64, f64)) {
-    let r = (1.0 + x2 * x2).sqrt();
+fn tangents_halves_and_cosines(x2: f64, x4: f64, x6: f64) -> ([f64; 4], (f64, f64), (f64, f64)) {
+    let r2 = 1.0 + x2 * x2;
+    let (r, big_r) = (r2.sqrt(), (r2 + x4 * x4).sqrt());
     let m = -x4 / r;
-    let (half_psi, half_th) = (x2 / (1.0 + r), m / (1.0 + (1.0 + m * m).sqrt()));
-    ([x2, m, x6, half_psi * half_th], (half_psi, half_th))
+    let (half_psi, half_th) = (x2 / (1.0 + r), -x4 / (r + big_r));
+    (
+        [x2, m, x6, half_psi * half_th],
+        (half_psi, half_th),
+        (r, big_r),
+    )
 }
 
 /// [`from_chained`], and the half angles of the `q` it returns, for the input map at `q`
 /// ([`body_inputs_given`](super::chained_input)): from the tangents of the inverse map instead
-/// of three more `sin_cos`. With `τ = tan(ψ/2)`, `cos(ψ/2) = 1/√(1 + τ²)` and
-/// `sin(ψ/2) = τ cos(ψ/2)`, the same for θ; and `φ/2 = atan x₆ + atan p`, so with
+/// of three more `sin_cos`. With `r = 1/cos ψ` and `R = r/cos θ` of the inverse map,
+/// `cos(ψ/2) = √((r + 1)/(2r))`, `cos(θ/2) = √((R + r)/(2R))` (the half-angle formula, from
+/// the square roots the map has anyway, not after its divisions) and `sin(α/2) = tan(α/2)
+/// cos(α/2)`; and `φ/2 = atan x₆ + atan p`, so with
 /// `n = 1/√((1 + x₆²)(1 + p²))`, `cos(φ/2) = (1 − x₆p) n` and `sin(φ/2) = (x₆ + p) n`, both
 /// negated when the cosine is negative (the half angle of φ wrapped to (−π, π]). Equal to
 /// `HalfAngles::new(q)` to rounding (tested); for coordinates too large for the algebra, that
@@ -389,24 +398,22 @@ pub(crate) fn from_chained_with_half_angles(
         let q = check_result("x", from_chained_unchecked(x))?;
         return Ok((q, HalfAngles::new(&q)));
     }
-    let (t, (half_psi, half_th)) = tangents_and_halves(x[1], x[3], x[5]);
+    let (t, (half_psi, half_th), (r, big_r)) = tangents_halves_and_cosines(x[1], x[3], x[5]);
     let q = check_result("x", from_atans(x, t.map(atan)))?;
-    let half = |tau: f64| {
-        let c = 1.0 / (1.0 + tau * tau).sqrt();
-        (tau * c, c)
+    // cos(α/2) = √((1 + cos α)/2) with cos ψ = 1/r and cos θ = r/R, both positive.
+    let psi = {
+        let c = ((r + 1.0) / (2.0 * r)).sqrt();
+        (half_psi * c, c)
+    };
+    let th = {
+        let c = ((big_r + r) / (2.0 * big_r)).sqrt();
+        (half_th * c, c)
     };
     let (a, b) = (x[5], t[3]);
     let n = 1.0 / ((1.0 + a * a) * (1.0 + b * b)).sqrt();
     let (s, c) = ((a + b) * n, (1.0 - a * b) * n);
     let phi = if c < 0.0 { (-s, -c) } else { (s, c) };
-    Ok((
-        q,
-        HalfAngles {
-            phi,
-            th: half(half_th),
-            psi: half(half_psi),
-        },
-    ))
+    Ok((q, HalfAngles { phi, th, psi }))
 }
 
 /// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: ψ = a₀, θ = a₁,
