@@ -511,12 +511,14 @@ def test_integer_too_large_for_toml_is_a_value_error() -> None:
 
 
 def test_simulate_is_the_same_on_one_core_and_two(book43: auv.Scenario) -> None:
-    """Whether a call integrates beside its samples (back to back, or 2048 samples and more)
-    or on the calling thread only (an isolated call, or simulate_many) changes no bit."""
+    """Whether a call integrates beside its samples (back to back, or 1000 samples and more)
+    or on the calling thread only (an isolated call with fewer, or simulate_many) changes no
+    bit."""
     fine = np.linspace(0.0, 10.0, 5001)  # always beside, on a machine with two cores
+    coarse = np.linspace(0.0, 10.0, 201)  # beside only back to back
     arrays = ("t", "q", "v", "x", "u", "q_ref", "v_ref", "x_ref", "u_ref", "q_error")
-    for t_eval in (None, fine):
-        time.sleep(0.01)  # the first call after a pause runs on one thread
+    for t_eval in (None, fine, coarse):
+        time.sleep(0.01)  # the first call after a pause runs on one thread if it has fewer
         first = auv.simulate(book43, t_eval=t_eval)
         runs = [auv.simulate(book43, t_eval=t_eval) for _ in range(3)]  # back to back
         (single,) = auv.simulate_many([book43], threads=1, t_eval=t_eval)

@@ -596,17 +596,14 @@ impl Overrides {
 /// this thread computes the samples (the results are the same bit for bit either way).
 ///
 /// It pays when the other core is there, the samples are many enough to be worth handing over,
-/// and the pool's worker is awake: waking a sleeping worker on an idle virtual CPU costs
-/// 100–250 µs here, more than the samples of book-4.3 (1001 points, ≈ 0.15 ms) save. So a
-/// call within [`WARM`] of the previous one (a loop over runs) goes parallel, a first
-/// or isolated call runs on this thread, and a run with many samples always goes parallel
+/// and the pool's worker is awake, or the samples outweigh waking it: waking a sleeping worker
+/// on an idle virtual CPU costs 100–250 µs here. So a call within [`WARM`] of the previous one
+/// (a loop over runs) goes parallel, and so does a run of [`ALWAYS_SAMPLES`] output points or
+/// more; a first or isolated call with fewer runs on this thread
 /// (`cargo bench -p auv-core --bench call_latency`, `bench/bench.py --only edge`).
 fn parallel_samples_pay(samples: usize) -> bool {
     /// Below this many output points the samples cost less than the hand-over.
     const MIN_SAMPLES: usize = 64;
-    /// From this many output points the samples outweigh a cold start of the worker (at 1001,
-    /// book-4.3's grid, the two are even; at 2001 the samples take ≈ 0.5 ms on this thread).
-    const ALWAYS_SAMPLES: usize = 2048;
     crate::available_cores() >= 2
         && samples >= MIN_SAMPLES
         && (samples >= ALWAYS_SAMPLES
@@ -636,6 +633,17 @@ pub fn last_run_seconds() -> f64 {
 
 /// How recent the last run must be for the pool's worker to be counted awake.
 const WARM: std::time::Duration = std::time::Duration::from_millis(1);
+
+/// From this many output points a run goes parallel even with the pool's worker asleep.
+///
+/// Since the integrating thread prepares reference points when it is ahead (`auv_core`'s
+/// `integrate_beside`), a cold parallel call of book-4.3 (1001 points) costs what the call on
+/// one thread does (523–563 against 527–538 µs as the first call after a scipy run, three
+/// runs), and it leaves the worker awake for the next call: the second call after the scipy
+/// run took 299–339 µs instead of 443–515 (woken then), and calls 1 ms apart 0.67–0.75× the
+/// time (paired, wheels in alternating processes; 20 ms apart, even: 0.88–1.02). The rule was
+/// 2048 points before, when a cold start was worth it from about there.
+const ALWAYS_SAMPLES: usize = 1000;
 
 /// What one run produced, before it meets Python.
 struct Outcome {
