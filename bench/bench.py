@@ -464,8 +464,9 @@ def edge_interleaved(scale: float) -> None:
     for output, t_eval, which in outputs:
         for between, gap, per in EDGE_AB_GAPS:
             # What auv.simulate chooses (simulate.rs: parallel_samples_pay): parallel samples
-            # for 1001 points on two cores when the previous call ended under 1 ms ago.
-            parallel = two_cores and gap < 1e-3 and which == "all"
+            # for 1001 points on two cores (1000 points or more always; 64 or more when the
+            # previous call ended under 1 ms ago), the two end points on one thread.
+            parallel = two_cores and which == "all"
             rust: list[float] = []
             python: list[float] = []
             for _ in range(max(4, int(12 * scale))):
