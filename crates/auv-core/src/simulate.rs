@@ -903,8 +903,8 @@ impl<const N: usize, R> Observer<Const<N>> for Handing<'_, N, R> {
 /// the time only and are a third of a sample's work, and a point (264 bytes) is cheaper to
 /// read than to compute. The sampling thread uses a prepared point at its own time only, and
 /// computes the others (those `prepare` failed on too: the error then arises here, in order),
-/// so the samples are the same bit for bit. `auv.simulate` of book-4.3 −16 %, book-4.4 −8 %
-/// (docs/benchmarks.md).
+/// so the samples are the same bit for bit. `auv.simulate` of book-4.3 took 0.83–0.99× the
+/// time in four paired series, book-4.4 0.92–0.99× (docs/benchmarks.md).
 fn integrate_beside<const N: usize, R: Send>(
     integrate: impl FnOnce(&mut dyn Observer<Const<N>>) -> R + Send,
     t_eval: Option<&OutputTimes>,
