@@ -119,6 +119,8 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
     print("\n## The book's scenarios: auv.simulate vs a scipy loop (rtol 1e-6, atol 1e-9)\n")
     print(
         f"load average before: {load_average()}; CPU pressure {cpu_pressure()}; "
+        f"two busy processes each at {pair_speed():.2f}× the speed of one alone (below 1 the "
+        f"host shares the two cores, and `auv.simulate`'s two threads slow down); "
         f"{reps} alternating rounds\n"
     )
     rows = []
@@ -305,10 +307,13 @@ def batch(n: int, reps: int) -> None:
             rows,
         )
     )
+    cores, speed = available_cores(), pair_speed()
     print(
         f"\n{nfev} RHS evaluations per batch ({nfev / n:.0f} per run); load {load_average()}; "
-        f"CPU pressure: {cpu_pressure()}; two busy processes obtain {available_cores():.2f} "
-        "cores right now (the ceiling of the speed-up)"
+        f"CPU pressure: {cpu_pressure()}; two busy processes obtain {cores:.2f} cores right "
+        f"now (the ceiling of the speed-up), each at {speed:.2f}× the speed of one alone (a "
+        "probe of 3 s after the batches: below 1 the host shares the two cores, and the "
+        "speed-up falls with it)"
     )
 
     # Memory: RSS before, with the results held, after dropping them; repeated batches.
@@ -368,6 +373,33 @@ def available_cores(seconds: float = 1.0) -> float:
 
     with multiprocessing.get_context("fork").Pool(2) as pool:
         return sum(pool.map(_burn, [seconds, seconds])) / seconds
+
+
+def _spin(seconds: float) -> int:
+    """Iterations of a busy loop in `seconds` of wall time."""
+    start, n = time.perf_counter(), 0
+    while time.perf_counter() - start < seconds:
+        n += 1
+    return n
+
+
+def pair_speed(seconds: float = 0.2, rounds: int = 5) -> float:
+    """How fast each of two busy processes runs, against one alone (1.0 when the two cores are
+    independent; lower when the host shares them, as hyperthreads of one core would be).
+
+    The median over `rounds` of one alone, the two together, one alone again: the speed of one
+    busy process on this host moves by up to 3× from one second to the next.
+    """
+    import multiprocessing
+
+    ratios = []
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        for _ in range(rounds):
+            before = pool.apply(_spin, (seconds,))
+            pair = pool.map(_spin, [seconds, seconds])
+            after = pool.apply(_spin, (seconds,))
+            ratios.append(sum(pair) / (before + after))
+    return median(ratios)
 
 
 def cpu_pressure() -> str:
