@@ -267,10 +267,8 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// `point` partly overwritten) where it fails or there is no reference: the sampling thread
     /// then computes it again and meets the error in its place.
     fn prepare_reference(&self, t: f64, point: &mut ReferencePoint) -> bool {
-        self.reference.is_some_and(|r| {
-            r.flat_outputs(t)
-                .is_ok_and(|f| f.reference_point_into(t, point).is_ok())
-        })
+        self.reference
+            .is_some_and(|r| reference_point_at(r, t, point).is_ok())
     }
 
     /// [`sample`](Self::sample) written into `out` (a run reuses one for all its samples):
@@ -287,13 +285,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     ) -> Result<()> {
         let (q, zeta) = Self::split(s);
         let (x, h) = to_chained_with_half_angles(&q)?;
-        // `FlatTrajectory::reference_point` with its concrete half inlined, into `out`.
         match self.reference {
             Some(r) => {
                 let point = out.reference.get_or_insert_with(ReferencePoint::blank);
                 match prepared {
                     Some(p) => *point = *p,
-                    None => r.flat_outputs(t)?.reference_point_into(t, point)?,
+                    None => reference_point_at(r, t, point)?,
                 }
             }
             None => out.reference = None,
@@ -997,6 +994,13 @@ fn integrate_beside<const N: usize, R: Send>(
         }
     });
     done.expect("the integration sends Done, or its panic is re-raised by the scope")
+}
+
+/// `FlatTrajectory::reference_point` at `t` with its concrete half inlined, into `point`: the
+/// one computation of a sample's reference point, on whichever thread computes it.
+#[inline]
+fn reference_point_at(r: &dyn FlatTrajectory, t: f64, point: &mut ReferencePoint) -> Result<()> {
+    r.flat_outputs(t)?.reference_point_into(t, point)
 }
 
 /// Which factor of `cos ψ cos θ` vanished.
