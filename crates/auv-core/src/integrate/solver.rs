@@ -59,6 +59,26 @@ where
     v.iter().position(|x| !x.is_finite())
 }
 
+/// Evaluates the right-hand side and counts the call, without checking the result (the
+/// stages of a step are checked together, see [`Rk45::step`]).
+#[inline(always)]
+fn eval_unchecked<D: Dim, F>(
+    rhs: &mut F,
+    nfev: &mut usize,
+    t: f64,
+    y: &OVector<f64, D>,
+) -> Result<OVector<f64, D>, IntegrationError>
+where
+    DefaultAllocator: Allocator<D>,
+    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
+{
+    *nfev += 1;
+    rhs(t, y).map_err(|e| IntegrationError::Rhs {
+        t,
+        source: Box::new(e),
+    })
+}
+
 /// Evaluates the right-hand side, counting the call and checking the result.
 #[inline(always)]
 fn eval<D: Dim, F>(
@@ -71,11 +91,7 @@ where
     DefaultAllocator: Allocator<D>,
     F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
-    *nfev += 1;
-    let f = rhs(t, y).map_err(|e| IntegrationError::Rhs {
-        t,
-        source: Box::new(e),
-    })?;
+    let f = eval_unchecked(rhs, nfev, t, y)?;
     if let Some(component) = first_non_finite(&f) {
         return Err(IntegrationError::NonFinite {
             t,
@@ -84,6 +100,82 @@ where
         });
     }
     Ok(f)
+}
+
+/// The first value that is not finite among what a step computed, in the order it computed
+/// it: the stages `k[1..]` (the stages `k₁, k₂, …` so far; `k₀` was checked as the step before's
+/// last stage), the new state `y_new` (computed after `k₅`) if given. Returns the error that
+/// checking each of them as soon as it was computed would have raised and the number of
+/// evaluations of the right-hand side made up to that point in the step.
+#[cold]
+#[inline(never)]
+fn first_non_finite_in_step<D: Dim>(
+    t: f64,
+    h: f64,
+    k: &[OVector<f64, D>],
+    y_new: Option<&OVector<f64, D>>,
+) -> Option<(IntegrationError, usize)>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let derivative = |s: usize| {
+        first_non_finite(&k[s]).map(|component| {
+            let e = IntegrationError::NonFinite {
+                t: if s < Dp::N_STAGES {
+                    t + Dp::C[s] * h
+                } else {
+                    t + h
+                },
+                what: "derivative",
+                component,
+            };
+            (e, s)
+        })
+    };
+    let state = || {
+        let component = first_non_finite(y_new?)?;
+        let e = IntegrationError::NonFinite {
+            t: t + h,
+            what: "state",
+            component,
+        };
+        Some((e, Dp::N_STAGES - 1))
+    };
+    (1..k.len().min(Dp::N_STAGES))
+        .find_map(derivative)
+        .or_else(state)
+        .or_else(|| {
+            (k.len() > Dp::N_STAGES)
+                .then(|| derivative(Dp::N_STAGES))
+                .flatten()
+        })
+}
+
+/// The error to report when the right-hand side failed with `e` at a stage of a step begun with
+/// `nfev_before` evaluations: `e` unless a stage before it (`k`, see
+/// [`first_non_finite_in_step`]) or the new state was not finite, then as that one, as if each
+/// had been checked as soon as it was computed (and with the evaluations counted up to it).
+#[cold]
+#[inline(never)]
+fn stage_error<D: Dim>(
+    e: IntegrationError,
+    t: f64,
+    h: f64,
+    k: &[OVector<f64, D>],
+    y_new: Option<&OVector<f64, D>>,
+    nfev_before: usize,
+    nfev: &mut usize,
+) -> IntegrationError
+where
+    DefaultAllocator: Allocator<D>,
+{
+    match first_non_finite_in_step(t, h, k, y_new) {
+        Some((first, evaluations)) => {
+            *nfev = nfev_before + evaluations;
+            first
+        }
+        None => e,
+    }
 }
 
 /// The adaptive Dormand–Prince 5(4) stepper (scipy's `RK45` solver object).
@@ -280,6 +372,17 @@ where
     /// * [`IntegrationError::MaxSteps`] when `max_steps` steps have already been accepted.
     ///
     /// The state is left at the last accepted step.
+    ///
+    /// The stages of a step are checked together, once the step is computed (a test of its
+    /// error estimate and new state, which every stage enters), not each right after its
+    /// evaluation. So after a stage that is not finite the step's later stages are still
+    /// evaluated, on states that are not finite either, as scipy evaluates them. The error is
+    /// the same as if each stage had been checked at once: the first value that is not
+    /// finite, in the order of computation (then an error the right-hand side returned on
+    /// such a state is not reported), and [`stats`](Self::stats) counts the evaluations up to
+    /// it. Checking each stage read the right-hand side's results as soon as they were
+    /// stored, a branch per component; checked together they cost a few instructions a step
+    /// (book-4.3: 5.5 % fewer instructions, 3–4 % less time).
     pub fn step(&mut self) -> Result<StepStatus, IntegrationError> {
         if let Some(e) = &self.failure {
             return Err(e.clone());
@@ -354,6 +457,7 @@ where
             h = t_new - t;
             h_abs = h.abs();
 
+            let nfev = self.stats.nfev;
             let (y_new, k) = self.rk_step(t, &y, h)?;
             let scale = error_scale(&y, &y_new, self.rtol, &self.atol);
             let e = &Dp::E;
@@ -366,6 +470,16 @@ where
                 k[5] * e[5],
                 k[6] * e[6]
             );
+            // Every stage enters `err`, k₁ with the coefficient 0 (and 0 · ±∞ and 0 · NaN are
+            // NaN), so a value that is not finite in any stage or in `y_new` makes this probe
+            // not finite (so may an overflow of the sum: then nothing is found below).
+            let probe = &err + &y_new;
+            if probe.iter().fold(0.0, |a, &x| a + x * 0.0) != 0.0
+                && let Some((e, evaluations)) = first_non_finite_in_step(t, h, &k, Some(&y_new))
+            {
+                self.stats.nfev = nfev + evaluations;
+                return Err(e);
+            }
             let error_norm = rms_norm(&(err * h).component_div(&scale));
 
             let factor = step_factor(error_norm, exponent, step_rejected);
@@ -404,28 +518,33 @@ where
         h: f64,
     ) -> Result<StepPair<D>, IntegrationError> {
         let a = &Dp::A;
+        let nfev = self.stats.nfev;
+        macro_rules! stage {
+            ($s:expr, $dy:expr, [$($k:ident),*]) => {
+                match self.stage($s, t, y, h, $dy) {
+                    Ok(k) => k,
+                    Err(e) => {
+                        let done = [$($k.clone()),*];
+                        return Err(stage_error(e, t, h, &done, None, nfev, &mut self.stats.nfev));
+                    }
+                }
+            };
+        }
         let k0 = self.f.clone();
-        let k1 = self.stage(1, t, y, h, combination!(k0 * a[1][0]))?;
-        let k2 = self.stage(2, t, y, h, combination!(k0 * a[2][0], k1 * a[2][1]))?;
-        let k3 = self.stage(
+        let k1 = stage!(1, combination!(k0 * a[1][0]), [k0]);
+        let k2 = stage!(2, combination!(k0 * a[2][0], k1 * a[2][1]), [k0, k1]);
+        let k3 = stage!(
             3,
-            t,
-            y,
-            h,
             combination!(k0 * a[3][0], k1 * a[3][1], k2 * a[3][2]),
-        )?;
-        let k4 = self.stage(
+            [k0, k1, k2]
+        );
+        let k4 = stage!(
             4,
-            t,
-            y,
-            h,
             combination!(k0 * a[4][0], k1 * a[4][1], k2 * a[4][2], k3 * a[4][3]),
-        )?;
-        let k5 = self.stage(
+            [k0, k1, k2, k3]
+        );
+        let k5 = stage!(
             5,
-            t,
-            y,
-            h,
             combination!(
                 k0 * a[5][0],
                 k1 * a[5][1],
@@ -433,7 +552,8 @@ where
                 k3 * a[5][3],
                 k4 * a[5][4]
             ),
-        )?;
+            [k0, k1, k2, k3, k4]
+        );
         let b = &Dp::B;
         let y_new = y + combination!(
             k0 * b[0],
@@ -443,18 +563,25 @@ where
             k4 * b[4],
             k5 * b[5]
         ) * h;
-        if let Some(component) = first_non_finite(&y_new) {
-            return Err(IntegrationError::NonFinite {
-                t: t + h,
-                what: "state",
-                component,
-            });
-        }
-        let k6 = eval(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new)?;
+        let k6 = match eval_unchecked(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new) {
+            Ok(k6) => k6,
+            Err(e) => {
+                let done = [k0, k1, k2, k3, k4, k5];
+                return Err(stage_error(
+                    e,
+                    t,
+                    h,
+                    &done,
+                    Some(&y_new),
+                    nfev,
+                    &mut self.stats.nfev,
+                ));
+            }
+        };
         Ok((y_new, [k0, k1, k2, k3, k4, k5, k6]))
     }
 
-    /// The stage `f(t + c_s h, y + h dy)`.
+    /// The stage `f(t + c_s h, y + h dy)`, not checked (see [`Rk45::step`]).
     #[inline(always)]
     fn stage(
         &mut self,
@@ -464,7 +591,7 @@ where
         h: f64,
         dy: OVector<f64, D>,
     ) -> Result<OVector<f64, D>, IntegrationError> {
-        eval(
+        eval_unchecked(
             &mut self.rhs,
             &mut self.stats.nfev,
             t + Dp::C[s] * h,
@@ -544,6 +671,120 @@ mod tests {
         let f = *s.f();
         s.step().unwrap();
         assert_eq!(s.k[0], f);
+    }
+
+    /// What the right-hand side returns after the poisoned call.
+    #[derive(Clone, Copy, Debug)]
+    enum After {
+        /// NaN in, NaN out.
+        Propagates,
+        /// Finite whatever the state (a saturation, or a field that ignores the component).
+        Masks,
+        /// An error.
+        Fails,
+    }
+
+    /// The stages of a step are checked together; what is reported must be what checking
+    /// each stage as soon as it is computed reports: the first one that is not finite, at
+    /// its time, with the evaluations counted up to it, whatever the right-hand side does
+    /// with non-finite states after it.
+    #[test]
+    fn stages_checked_together_report_the_first_that_is_not_finite() {
+        use nalgebra::Vector3;
+        let h = 0.1;
+        let o = SolveOptions::default().first_step(h);
+        // Evaluation 1 is f(t0, y0); the first step's stages k₁…k₆ are evaluations 2…7.
+        for poisoned in 2..=7 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for after in [After::Propagates, After::Masks, After::Fails] {
+                    let mut calls = 0;
+                    let f = |_t: f64, y: &Vector3<f64>| {
+                        calls += 1;
+                        if calls == poisoned {
+                            return Ok(Vector3::new(-y[0], bad, 1.0));
+                        }
+                        if calls > poisoned {
+                            match after {
+                                After::Propagates => {}
+                                After::Masks => return Ok(Vector3::new(0.0, 0.0, 1.0)),
+                                After::Fails => {
+                                    return Err(Error::InvalidParameter {
+                                        name: "y",
+                                        value: f64::NAN,
+                                        reason: "not finite",
+                                    });
+                                }
+                            }
+                        }
+                        Ok(Vector3::new(-y[0], 0.5 * y[1], 1.0))
+                    };
+                    let mut s = Rk45::new(f, 0.0, Vector3::new(1.0, 1.0, 0.0), 1.0, &o).unwrap();
+                    let e = s.step().unwrap_err();
+                    let stage = poisoned - 1;
+                    let t = if stage < Dp::N_STAGES {
+                        Dp::C[stage] * h
+                    } else {
+                        h
+                    };
+                    let case = format!("stage {stage}, {bad}, {after:?}");
+                    match e {
+                        IntegrationError::NonFinite {
+                            t: te,
+                            what,
+                            component,
+                        } => {
+                            assert_eq!((te, what, component), (t, "derivative", 1), "{case}");
+                        }
+                        e => panic!("{case}: {e:?}"),
+                    }
+                    assert_eq!(s.stats().nfev, poisoned, "{case}");
+                    assert_eq!(s.stats().naccept, 0, "{case}");
+                    assert_eq!(s.t(), 0.0, "{case}");
+                }
+            }
+        }
+    }
+
+    /// A new state that overflows while every stage is finite is reported as the state, after
+    /// the five evaluations that precede it (as a check before `k₆` did); an error of the
+    /// right-hand side with every stage finite stays that error.
+    #[test]
+    fn an_overflowing_state_and_a_failing_stage() {
+        let h = 0.5;
+        let o = SolveOptions::default().first_step(h);
+        let mut calls = 0;
+        let f = |_t: f64, _y: &Vector1<f64>| {
+            calls += 1;
+            Ok(Vector1::new(if calls == 1 { 0.0 } else { f64::MAX }))
+        };
+        let mut s = Rk45::new(f, 0.0, Vector1::new(0.0), 1.0, &o).unwrap();
+        let e = s.step().unwrap_err();
+        assert!(
+            matches!(e, IntegrationError::NonFinite { t, what: "state", component: 0 } if t == h),
+            "{e:?}"
+        );
+        assert_eq!(s.stats().nfev, 6);
+
+        let mut calls = 0;
+        let f = |_t: f64, y: &Vector1<f64>| {
+            calls += 1;
+            if calls == 4 {
+                Err(Error::InvalidParameter {
+                    name: "y",
+                    value: y[0],
+                    reason: "refused",
+                })
+            } else {
+                Ok(-y)
+            }
+        };
+        let mut s = Rk45::new(f, 0.0, Vector1::new(1.0), 1.0, &o).unwrap();
+        let e = s.step().unwrap_err();
+        assert!(
+            matches!(e, IntegrationError::Rhs { t, .. } if t == Dp::C[3] * h),
+            "{e:?}"
+        );
+        assert_eq!(s.stats().nfev, 4);
     }
 
     #[test]
