@@ -16,9 +16,6 @@ use super::step_control::{error_scale, rms_norm, select_initial_step, step_facto
 use super::tableau::{DormandPrince54 as Dp, Tableau};
 use crate::Error;
 
-/// The new state and the seven stages of one Runge–Kutta step, `(y_new, k)`.
-type StepPair<D> = (OVector<f64, D>, [OVector<f64, D>; 7]);
-
 /// `k₀ c₀ + k₁ c₁ + …`, summed from the left (the order of the loops it replaced, whose step
 /// sequences matched scipy's), written out term by term.
 macro_rules! combination {
@@ -210,7 +207,11 @@ where
     atol: OVector<f64, D>,
     max_step: f64,
     max_steps: usize,
-    k: [OVector<f64, D>; 7],
+    /// Two sets of seven stages: `k[accepted]` those of the last accepted step (for the dense
+    /// output), the other the trial step's, computed in place; accepting a step swaps the
+    /// roles instead of copying the stages.
+    k: [[OVector<f64, D>; 7]; 2],
+    accepted: usize,
     stats: Stats,
     status: Option<StepStatus>,
     failure: Option<IntegrationError>,
@@ -275,7 +276,8 @@ where
             atol,
             max_step: options.max_step,
             max_steps: options.max_steps,
-            k: std::array::from_fn(|_| OVector::zeros_generic(dim, U1)),
+            k: std::array::from_fn(|_| std::array::from_fn(|_| OVector::zeros_generic(dim, U1))),
+            accepted: 0,
             stats: Stats::default(),
             status: Some(StepStatus::Running),
             failure: None,
@@ -458,7 +460,8 @@ where
             h_abs = h.abs();
 
             let nfev = self.stats.nfev;
-            let (y_new, k) = self.rk_step(t, &y, h)?;
+            let y_new = self.rk_step(t, &y, h)?;
+            let k = &self.k[1 - self.accepted];
             let scale = error_scale(&y, &y_new, self.rtol, &self.atol);
             let e = &Dp::E;
             let err = combination!(
@@ -475,7 +478,7 @@ where
             // not finite (so may an overflow of the sum: then nothing is found below).
             let probe = &err + &y_new;
             if probe.iter().fold(0.0, |a, &x| a + x * 0.0) != 0.0
-                && let Some((e, evaluations)) = first_non_finite_in_step(t, h, &k, Some(&y_new))
+                && let Some((e, evaluations)) = first_non_finite_in_step(t, h, k, Some(&y_new))
             {
                 self.stats.nfev = nfev + evaluations;
                 return Err(e);
@@ -492,7 +495,7 @@ where
                 self.y = y_new;
                 self.h_abs = h_abs;
                 self.f = k[Dp::N_STAGES].clone();
-                self.k = k;
+                self.accepted = 1 - self.accepted;
                 self.degenerate = false;
                 return Ok(());
             }
@@ -501,102 +504,80 @@ where
         }
     }
 
-    /// One Runge–Kutta step of size `h` from `(t, y)` (scipy's `rk_step`): the new state and
-    /// the seven stages, the last being the derivative at the new state (FSAL).
+    /// One Runge–Kutta step of size `h` from `(t, y)` (scipy's `rk_step`): the new state, with
+    /// the seven stages in the trial set `self.k[1 − accepted]`, the last being the derivative
+    /// at the new state (FSAL).
     ///
-    /// The stages are locals and the combinations are written out, in the order of the loops
-    /// over `self.k` they replace, so every result is bit for bit the same: those loops cost
-    /// about a hundred instructions of iterator bookkeeping a step (book-4.3: 5 % fewer
-    /// instructions, its integration 5 % faster). Only an accepted step keeps its stages, in
-    /// `self.k` for the dense output, so a failed step leaves the last accepted step's
-    /// interpolant intact.
+    /// The combinations are written out, in the order of the loops over the stages they
+    /// replace, so every result is bit for bit the same: those loops cost about a hundred
+    /// instructions of iterator bookkeeping a step (book-4.3: 5 % fewer instructions, its
+    /// integration 5 % faster). Only an accepted step makes its stages the accepted set, so a
+    /// failed step leaves the last accepted step's interpolant intact.
     #[inline(always)]
     fn rk_step(
         &mut self,
         t: f64,
         y: &OVector<f64, D>,
         h: f64,
-    ) -> Result<StepPair<D>, IntegrationError> {
+    ) -> Result<OVector<f64, D>, IntegrationError> {
         let a = &Dp::A;
-        let nfev = self.stats.nfev;
+        let nfev_before = self.stats.nfev;
+        let (rhs, nfev) = (&mut self.rhs, &mut self.stats.nfev);
+        let [first, second] = &mut self.k;
+        let k = if self.accepted == 0 { second } else { first };
+        k[0] = self.f.clone();
         macro_rules! stage {
-            ($s:expr, $dy:expr, [$($k:ident),*]) => {
-                match self.stage($s, t, y, h, $dy) {
-                    Ok(k) => k,
+            ($s:expr, $dy:expr) => {
+                match eval_unchecked(rhs, nfev, t + Dp::C[$s] * h, &(y + $dy * h)) {
+                    Ok(f) => k[$s] = f,
                     Err(e) => {
-                        let done = [$($k.clone()),*];
-                        return Err(stage_error(e, t, h, &done, None, nfev, &mut self.stats.nfev));
+                        return Err(stage_error(e, t, h, &k[..$s], None, nfev_before, nfev));
                     }
                 }
             };
         }
-        let k0 = self.f.clone();
-        let k1 = stage!(1, combination!(k0 * a[1][0]), [k0]);
-        let k2 = stage!(2, combination!(k0 * a[2][0], k1 * a[2][1]), [k0, k1]);
-        let k3 = stage!(
+        stage!(1, combination!(k[0] * a[1][0]));
+        stage!(2, combination!(k[0] * a[2][0], k[1] * a[2][1]));
+        stage!(
             3,
-            combination!(k0 * a[3][0], k1 * a[3][1], k2 * a[3][2]),
-            [k0, k1, k2]
+            combination!(k[0] * a[3][0], k[1] * a[3][1], k[2] * a[3][2])
         );
-        let k4 = stage!(
+        stage!(
             4,
-            combination!(k0 * a[4][0], k1 * a[4][1], k2 * a[4][2], k3 * a[4][3]),
-            [k0, k1, k2, k3]
+            combination!(
+                k[0] * a[4][0],
+                k[1] * a[4][1],
+                k[2] * a[4][2],
+                k[3] * a[4][3]
+            )
         );
-        let k5 = stage!(
+        stage!(
             5,
             combination!(
-                k0 * a[5][0],
-                k1 * a[5][1],
-                k2 * a[5][2],
-                k3 * a[5][3],
-                k4 * a[5][4]
-            ),
-            [k0, k1, k2, k3, k4]
+                k[0] * a[5][0],
+                k[1] * a[5][1],
+                k[2] * a[5][2],
+                k[3] * a[5][3],
+                k[4] * a[5][4]
+            )
         );
         let b = &Dp::B;
         let y_new = y + combination!(
-            k0 * b[0],
-            k1 * b[1],
-            k2 * b[2],
-            k3 * b[3],
-            k4 * b[4],
-            k5 * b[5]
+            k[0] * b[0],
+            k[1] * b[1],
+            k[2] * b[2],
+            k[3] * b[3],
+            k[4] * b[4],
+            k[5] * b[5]
         ) * h;
-        let k6 = match eval_unchecked(&mut self.rhs, &mut self.stats.nfev, t + h, &y_new) {
-            Ok(k6) => k6,
+        match eval_unchecked(rhs, nfev, t + h, &y_new) {
+            Ok(f) => k[6] = f,
             Err(e) => {
-                let done = [k0, k1, k2, k3, k4, k5];
-                return Err(stage_error(
-                    e,
-                    t,
-                    h,
-                    &done,
-                    Some(&y_new),
-                    nfev,
-                    &mut self.stats.nfev,
-                ));
+                let e = stage_error(e, t, h, &k[..6], Some(&y_new), nfev_before, nfev);
+                return Err(e);
             }
-        };
-        Ok((y_new, [k0, k1, k2, k3, k4, k5, k6]))
-    }
-
-    /// The stage `f(t + c_s h, y + h dy)`, not checked (see [`Rk45::step`]).
-    #[inline(always)]
-    fn stage(
-        &mut self,
-        s: usize,
-        t: f64,
-        y: &OVector<f64, D>,
-        h: f64,
-        dy: OVector<f64, D>,
-    ) -> Result<OVector<f64, D>, IntegrationError> {
-        eval_unchecked(
-            &mut self.rhs,
-            &mut self.stats.nfev,
-            t + Dp::C[s] * h,
-            &(y + dy * h),
-        )
+        }
+        Ok(y_new)
     }
 
     /// The stages of the last accepted step, from which [`dense_output`](Self::dense_output)
@@ -609,7 +590,7 @@ where
             t_old,
             t: self.t,
             y_old: &self.y_old,
-            k: &self.k,
+            k: &self.k[self.accepted],
         })
     }
 
@@ -624,7 +605,7 @@ where
                 t_old,
                 self.t,
                 self.y_old.clone(),
-                &self.k,
+                &self.k[self.accepted],
             ))
         }
     }
@@ -648,7 +629,7 @@ mod tests {
         s.step().unwrap();
         assert_eq!(s.t(), h);
         let mut est = 0.0;
-        for (k, e) in s.k.iter().zip(Dp::E) {
+        for (k, e) in s.k[s.accepted].iter().zip(Dp::E) {
             est += k[0] * e * h;
         }
         let error = s.y()[0] - h.exp();
@@ -663,14 +644,14 @@ mod tests {
         assert_eq!(s.stats().nfev, 2);
         s.step().unwrap();
         // f is the last stage and equals f(t, y) at the accepted point, bit for bit.
-        assert_eq!(*s.f(), s.k[6]);
+        assert_eq!(*s.f(), s.k[s.accepted][6]);
         assert_eq!(*s.f(), growth(s.t(), s.y()).unwrap());
         let st = s.stats();
         assert_eq!(st.nfev, 2 + 6 * (st.naccept + st.nreject));
         // The next step starts from it: its first stage is the stored f.
         let f = *s.f();
         s.step().unwrap();
-        assert_eq!(s.k[0], f);
+        assert_eq!(s.k[s.accepted][0], f);
     }
 
     /// What the right-hand side returns after the poisoned call.
@@ -815,7 +796,7 @@ mod tests {
         let d = s.dense_output().unwrap();
         assert!((d.evaluate(t)[0] - s.y()[0]).abs() < 1e-15);
         assert!((d.evaluate(t_old)[0] - (-t_old).exp()).abs() < 1e-6);
-        assert_eq!(s.k[6], *s.f());
+        assert_eq!(s.k[s.accepted][6], *s.f());
         assert_eq!(*s.f(), -s.y());
     }
 
