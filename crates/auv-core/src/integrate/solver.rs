@@ -384,7 +384,8 @@ where
     /// such a state is not reported), and [`stats`](Self::stats) counts the evaluations up to
     /// it. Checking each stage read the right-hand side's results as soon as they were
     /// stored, a branch per component; checked together they cost a few instructions a step
-    /// (book-4.3: 5.5 % fewer instructions, 3–4 % less time).
+    /// (5.5 % fewer instructions in book-4.3 and book-4.4; book-4.4 4–11 % faster, book-4.3
+    /// within the noise).
     pub fn step(&mut self) -> Result<StepStatus, IntegrationError> {
         if let Some(e) = &self.failure {
             return Err(e.clone());
