@@ -61,6 +61,7 @@ pub mod dense_output;
 mod error;
 pub mod events;
 mod failed;
+mod fifth_root;
 pub mod options;
 pub mod solve_ivp;
 pub mod solver;

@@ -64,7 +64,7 @@ pub fn step_factor(error_norm: f64, exponent: f64, after_rejection: bool) -> f64
         let mut factor = if error_norm == 0.0 {
             MAX_FACTOR
         } else {
-            MAX_FACTOR.min(SAFETY * error_norm.powf(exponent))
+            MAX_FACTOR.min(SAFETY * norm_power(error_norm, exponent))
         };
         if after_rejection {
             factor = factor.min(1.0);
@@ -72,8 +72,20 @@ pub fn step_factor(error_norm: f64, exponent: f64, after_rejection: bool) -> f64
         factor
     } else {
         // Python's max(MIN_FACTOR, nan) is MIN_FACTOR too.
-        let f = SAFETY * error_norm.powf(exponent);
+        let f = SAFETY * norm_power(error_norm, exponent);
         if f > MIN_FACTOR { f } else { MIN_FACTOR }
+    }
+}
+
+/// `error_norm^exponent`; for Dormand–Prince's `−1/5` (the double `−0.2`) by
+/// [`inverse_fifth_root`](super::fifth_root::inverse_fifth_root), within 1 ulp of libm's `pow`
+/// and with two thirds of its latency, which is on the critical path of a step.
+#[inline]
+fn norm_power(error_norm: f64, exponent: f64) -> f64 {
+    if exponent == -0.2 {
+        super::fifth_root::inverse_fifth_root(error_norm)
+    } else {
+        error_norm.powf(exponent)
     }
 }
 
