@@ -12,7 +12,7 @@ use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 use super::dense_output::{DenseSegment, StepInterpolant};
 use super::error::IntegrationError;
 use super::options::SolveOptions;
-use super::step_control::{error_scale, rms_norm, select_initial_step, step_factor};
+use super::step_control::{scaled_error_norm, select_initial_step, step_factor};
 use super::tableau::{DormandPrince54 as Dp, Tableau};
 use crate::Error;
 
@@ -463,7 +463,6 @@ where
             let nfev = self.stats.nfev;
             let y_new = self.rk_step(t, &y, h)?;
             let k = &self.k[1 - self.accepted];
-            let scale = error_scale(&y, &y_new, self.rtol, &self.atol);
             let e = &Dp::E;
             let err = combination!(
                 k[0] * e[0],
@@ -484,7 +483,7 @@ where
                 self.stats.nfev = nfev + evaluations;
                 return Err(e);
             }
-            let error_norm = rms_norm(&(err * h).component_div(&scale));
+            let error_norm = scaled_error_norm(&err, h, &y, &y_new, self.rtol, &self.atol);
 
             let factor = step_factor(error_norm, exponent, step_rejected);
             h_abs *= factor;

@@ -53,6 +53,46 @@ where
     })
 }
 
+/// The error norm of a step, `‖h · err / scale‖_rms` with `scale` of [`error_scale`], in an
+/// order of operations chosen for its latency.
+///
+/// It is on the critical path of an integration (the next step cannot start before its size,
+/// which depends on it, is known) and only `err` waits for the step's last stage. So `h /
+/// scale_i` is formed without it (a division less on the path), the squares are summed in two
+/// interleaved partial sums (`⌈N/2⌉ + 1` dependent additions instead of `N − 1`) and the mean
+/// is a multiplication by `1/N` before one square root. The value differs from scipy's
+/// `norm(err * h / scale)` (the same formula, operation by operation, as [`rms_norm`] of
+/// `err · h ⊘ scale`) by rounding only, a few ulp; the step sequences of the parity tests with
+/// scipy are unchanged.
+#[inline]
+#[must_use]
+pub fn scaled_error_norm<D: Dim>(
+    err: &OVector<f64, D>,
+    h: f64,
+    y: &OVector<f64, D>,
+    y_new: &OVector<f64, D>,
+    rtol: f64,
+    atol: &OVector<f64, D>,
+) -> f64
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let mut sums = [0.0; 2];
+    for i in 0..err.len() {
+        let scale = atol[i] + y[i].abs().max(y_new[i].abs()) * rtol;
+        let ratio = h / scale;
+        // `h / scale` overflows only for absurd tolerances (a scale near the smallest
+        // doubles): then as scipy, the division last.
+        let x = if ratio.abs() < f64::INFINITY {
+            err[i] * ratio
+        } else {
+            err[i] * h / scale
+        };
+        sums[i % 2] += x * x;
+    }
+    ((sums[0] + sums[1]) * (1.0 / err.len() as f64)).sqrt()
+}
+
 /// Factor by which the step is multiplied after a step with error norm `error_norm`.
 ///
 /// `exponent` is `−1/(q+1)`; `after_rejection` caps the factor at 1 for an accepted step that
@@ -156,6 +196,43 @@ mod tests {
     fn rms_norm_matches_definition() {
         let x = Vector2::new(3.0, 4.0);
         assert!((rms_norm(&x) - (12.5_f64).sqrt()).abs() < 1e-15);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(5000))]
+
+        /// The step's error norm is scipy's `norm(err * h / scale)` up to rounding.
+        #[test]
+        fn scaled_error_norm_is_the_rms_norm_of_the_scaled_error(
+            v in proptest::collection::vec((-1e3..1e3f64, -1e3..1e3f64, -1e-2..1e-2f64), 8),
+            h in 1e-6..10.0f64,
+            rtol in 1e-12..1e-2f64,
+            atol in 1e-14..1e-3f64,
+        ) {
+            let y = nalgebra::SVector::<f64, 8>::from_fn(|i, _| v[i].0);
+            let y_new = nalgebra::SVector::<f64, 8>::from_fn(|i, _| v[i].1);
+            let err = nalgebra::SVector::<f64, 8>::from_fn(|i, _| v[i].2);
+            let atol = nalgebra::SVector::<f64, 8>::repeat(atol);
+            let scale = error_scale(&y, &y_new, rtol, &atol);
+            let scipy = rms_norm(&(err * h).component_div(&scale));
+            let ours = scaled_error_norm(&err, h, &y, &y_new, rtol, &atol);
+            proptest::prop_assert!((ours - scipy).abs() <= 8.0 * f64::EPSILON * scipy, "{ours} vs {scipy}");
+        }
+    }
+
+    #[test]
+    fn scaled_error_norm_when_h_over_the_scale_overflows() {
+        // A scale of 1e-310 (a subnormal atol, the state at zero): h / scale overflows, the
+        // norm does not.
+        let z = Vector2::zeros();
+        let atol = Vector2::repeat(1e-310);
+        let err = Vector2::new(1e-300, 0.0);
+        let n = scaled_error_norm(&err, 1.0, &z, &z, 1e-3, &atol);
+        let scipy = rms_norm(&err.component_div(&error_scale(&z, &z, 1e-3, &atol)));
+        assert!(
+            n.is_finite() && (n - scipy).abs() <= 4.0 * f64::EPSILON * scipy,
+            "{n} vs {scipy}"
+        );
     }
 
     #[test]
