@@ -56,27 +56,14 @@ where
     v.iter().position(|x| !x.is_finite())
 }
 
-/// Evaluates the right-hand side and counts the call, without checking the result (the
-/// stages of a step are checked together, see [`Rk45::step`]).
-#[inline(always)]
-fn eval_unchecked<D: Dim, F>(
-    rhs: &mut F,
-    nfev: &mut usize,
-    t: f64,
-    y: &OVector<f64, D>,
-) -> Result<OVector<f64, D>, IntegrationError>
-where
-    DefaultAllocator: Allocator<D>,
-    F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
-{
-    *nfev += 1;
-    rhs(t, y).map_err(|e| IntegrationError::Rhs {
-        t,
-        source: Box::new(e),
-    })
-}
-
 /// Evaluates the right-hand side, counting the call and checking the result.
+///
+/// Each stage is checked right after its evaluation. Checking the stages of a step together
+/// instead (one probe of the error estimate and the new state, which every stage enters) made
+/// 5.5 % fewer instructions but was slower where it matters: the check reads the result as
+/// scalars, in the widths the right-hand side stored it, and the stage arithmetic that reads
+/// it first without the check loads pairs that straddle those stores, which stalls store
+/// forwarding on every stage (book-4.3 3–5 % slower, book-4.5 2–4 %; `docs/benchmarks.md`).
 #[inline(always)]
 fn eval<D: Dim, F>(
     rhs: &mut F,
@@ -88,7 +75,11 @@ where
     DefaultAllocator: Allocator<D>,
     F: FnMut(f64, &OVector<f64, D>) -> Result<OVector<f64, D>, Error>,
 {
-    let f = eval_unchecked(rhs, nfev, t, y)?;
+    *nfev += 1;
+    let f = rhs(t, y).map_err(|e| IntegrationError::Rhs {
+        t,
+        source: Box::new(e),
+    })?;
     if let Some(component) = first_non_finite(&f) {
         return Err(IntegrationError::NonFinite {
             t,
@@ -97,82 +88,6 @@ where
         });
     }
     Ok(f)
-}
-
-/// The first value that is not finite among what a step computed, in the order it computed
-/// it: the stages `k[1..]` (the stages `k₁, k₂, …` so far; `k₀` was checked as the step before's
-/// last stage), the new state `y_new` (computed after `k₅`) if given. Returns the error that
-/// checking each of them as soon as it was computed would have raised and the number of
-/// evaluations of the right-hand side made up to that point in the step.
-#[cold]
-#[inline(never)]
-fn first_non_finite_in_step<D: Dim>(
-    t: f64,
-    h: f64,
-    k: &[OVector<f64, D>],
-    y_new: Option<&OVector<f64, D>>,
-) -> Option<(IntegrationError, usize)>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    let derivative = |s: usize| {
-        first_non_finite(&k[s]).map(|component| {
-            let e = IntegrationError::NonFinite {
-                t: if s < Dp::N_STAGES {
-                    t + Dp::C[s] * h
-                } else {
-                    t + h
-                },
-                what: "derivative",
-                component,
-            };
-            (e, s)
-        })
-    };
-    let state = || {
-        let component = first_non_finite(y_new?)?;
-        let e = IntegrationError::NonFinite {
-            t: t + h,
-            what: "state",
-            component,
-        };
-        Some((e, Dp::N_STAGES - 1))
-    };
-    (1..k.len().min(Dp::N_STAGES))
-        .find_map(derivative)
-        .or_else(state)
-        .or_else(|| {
-            (k.len() > Dp::N_STAGES)
-                .then(|| derivative(Dp::N_STAGES))
-                .flatten()
-        })
-}
-
-/// The error to report when the right-hand side failed with `e` at a stage of a step begun with
-/// `nfev_before` evaluations: `e` unless a stage before it (`k`, see
-/// [`first_non_finite_in_step`]) or the new state was not finite, then as that one, as if each
-/// had been checked as soon as it was computed (and with the evaluations counted up to it).
-#[cold]
-#[inline(never)]
-fn stage_error<D: Dim>(
-    e: IntegrationError,
-    t: f64,
-    h: f64,
-    k: &[OVector<f64, D>],
-    y_new: Option<&OVector<f64, D>>,
-    nfev_before: usize,
-    nfev: &mut usize,
-) -> IntegrationError
-where
-    DefaultAllocator: Allocator<D>,
-{
-    match first_non_finite_in_step(t, h, k, y_new) {
-        Some((first, evaluations)) => {
-            *nfev = nfev_before + evaluations;
-            first
-        }
-        None => e,
-    }
 }
 
 /// The adaptive Dormand–Prince 5(4) stepper (scipy's `RK45` solver object).
@@ -374,18 +289,6 @@ where
     /// * [`IntegrationError::MaxSteps`] when `max_steps` steps have already been accepted.
     ///
     /// The state is left at the last accepted step.
-    ///
-    /// The stages of a step are checked together, once the step is computed (a test of its
-    /// error estimate and new state, which every stage enters), not each right after its
-    /// evaluation. So after a stage that is not finite the step's later stages are still
-    /// evaluated, on states that are not finite either, as scipy evaluates them. The error is
-    /// the same as if each stage had been checked at once: the first value that is not
-    /// finite, in the order of computation (then an error the right-hand side returned on
-    /// such a state is not reported), and [`stats`](Self::stats) counts the evaluations up to
-    /// it. Checking each stage read the right-hand side's results as soon as they were
-    /// stored, a branch per component; checked together they cost a few instructions a step
-    /// (5.5 % fewer instructions in book-4.3 and book-4.4; book-4.4 4–11 % faster, book-4.3
-    /// within the noise).
     pub fn step(&mut self) -> Result<StepStatus, IntegrationError> {
         if let Some(e) = &self.failure {
             return Err(e.clone());
@@ -460,7 +363,6 @@ where
             h = t_new - t;
             h_abs = h.abs();
 
-            let nfev = self.stats.nfev;
             let y_new = self.rk_step(t, &y, h)?;
             let k = &self.k[1 - self.accepted];
             let e = &Dp::E;
@@ -473,16 +375,6 @@ where
                 k[5] * e[5],
                 k[6] * e[6]
             );
-            // Every stage enters `err`, k₁ with the coefficient 0 (and 0 · ±∞ and 0 · NaN are
-            // NaN), so a value that is not finite in any stage or in `y_new` makes this probe
-            // not finite (so may an overflow of the sum: then nothing is found below).
-            let probe = &err + &y_new;
-            if probe.iter().fold(0.0, |a, &x| a + x * 0.0) != 0.0
-                && let Some((e, evaluations)) = first_non_finite_in_step(t, h, k, Some(&y_new))
-            {
-                self.stats.nfev = nfev + evaluations;
-                return Err(e);
-            }
             let error_norm = scaled_error_norm(&err, h, &y, &y_new, self.rtol, &self.atol);
 
             let factor = step_factor(error_norm, exponent, step_rejected);
@@ -521,19 +413,13 @@ where
         h: f64,
     ) -> Result<OVector<f64, D>, IntegrationError> {
         let a = &Dp::A;
-        let nfev_before = self.stats.nfev;
         let (rhs, nfev) = (&mut self.rhs, &mut self.stats.nfev);
         let [first, second] = &mut self.k;
         let k = if self.accepted == 0 { second } else { first };
         k[0] = self.f.clone();
         macro_rules! stage {
             ($s:expr, $dy:expr) => {
-                match eval_unchecked(rhs, nfev, t + Dp::C[$s] * h, &(y + $dy * h)) {
-                    Ok(f) => k[$s] = f,
-                    Err(e) => {
-                        return Err(stage_error(e, t, h, &k[..$s], None, nfev_before, nfev));
-                    }
-                }
+                k[$s] = eval(rhs, nfev, t + Dp::C[$s] * h, &(y + $dy * h))?;
             };
         }
         stage!(1, combination!(k[0] * a[1][0]));
@@ -570,13 +456,14 @@ where
             k[4] * b[4],
             k[5] * b[5]
         ) * h;
-        match eval_unchecked(rhs, nfev, t + h, &y_new) {
-            Ok(f) => k[6] = f,
-            Err(e) => {
-                let e = stage_error(e, t, h, &k[..6], Some(&y_new), nfev_before, nfev);
-                return Err(e);
-            }
+        if let Some(component) = first_non_finite(&y_new) {
+            return Err(IntegrationError::NonFinite {
+                t: t + h,
+                what: "state",
+                component,
+            });
         }
+        k[6] = eval(rhs, nfev, t + h, &y_new)?;
         Ok(y_new)
     }
 
@@ -665,10 +552,9 @@ mod tests {
         Fails,
     }
 
-    /// The stages of a step are checked together; what is reported must be what checking
-    /// each stage as soon as it is computed reports: the first one that is not finite, at
-    /// its time, with the evaluations counted up to it, whatever the right-hand side does
-    /// with non-finite states after it.
+    /// A stage that is not finite is reported at once: its time, its component, the
+    /// evaluations counted up to it, whatever the right-hand side would do with non-finite
+    /// states after it (it is not called again).
     #[test]
     fn stages_checked_together_report_the_first_that_is_not_finite() {
         use nalgebra::Vector3;
@@ -727,8 +613,8 @@ mod tests {
     }
 
     /// A new state that overflows while every stage is finite is reported as the state, after
-    /// the five evaluations that precede it (as a check before `k₆` did); an error of the
-    /// right-hand side with every stage finite stays that error.
+    /// the five evaluations that precede it (before `k₆`); an error of the right-hand side is
+    /// reported as such.
     #[test]
     fn an_overflowing_state_and_a_failing_stage() {
         let h = 0.5;
