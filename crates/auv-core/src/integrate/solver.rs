@@ -556,7 +556,7 @@ mod tests {
     /// evaluations counted up to it, whatever the right-hand side would do with non-finite
     /// states after it (it is not called again).
     #[test]
-    fn stages_checked_together_report_the_first_that_is_not_finite() {
+    fn a_stage_that_is_not_finite_is_reported_at_once() {
         use nalgebra::Vector3;
         let h = 0.1;
         let o = SolveOptions::default().first_step(h);
