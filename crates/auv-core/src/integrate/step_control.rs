@@ -64,7 +64,7 @@ where
 /// `norm(err * h / scale)` (the same formula, operation by operation, as [`rms_norm`] of
 /// `err · h ⊘ scale`) by rounding only, a few ulp; the step sequences of the parity tests with
 /// scipy are unchanged.
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn scaled_error_norm<D: Dim>(
     err: &OVector<f64, D>,
@@ -98,6 +98,7 @@ where
 /// `exponent` is `−1/(q+1)`; `after_rejection` caps the factor at 1 for an accepted step that
 /// follows a rejection. For `error_norm ≥ 1` (a rejected step), the factor is at least
 /// [`MIN_FACTOR`] and at most [`SAFETY`]; a non-finite norm also gives [`MIN_FACTOR`].
+#[inline(always)]
 #[must_use]
 pub fn step_factor(error_norm: f64, exponent: f64, after_rejection: bool) -> f64 {
     if error_norm < 1.0 {
