@@ -49,8 +49,14 @@ where
     DefaultAllocator: Allocator<D>,
 {
     OVector::from_fn_generic(y.shape_generic().0, U1, |i, _| {
-        atol[i] + y[i].abs().max(y_new[i].abs()) * rtol
+        scale_of(atol[i], y[i], y_new[i], rtol)
     })
+}
+
+/// One component of [`error_scale`]: `atol + rtol · max(|y|, |y_new|)`.
+#[inline(always)]
+fn scale_of(atol: f64, y: f64, y_new: f64, rtol: f64) -> f64 {
+    atol + y.abs().max(y_new.abs()) * rtol
 }
 
 /// The error norm of a step, `‖h · err / scale‖_rms` with `scale` of [`error_scale`], in an
@@ -79,7 +85,7 @@ where
 {
     let mut sums = [0.0; 2];
     for i in 0..err.len() {
-        let scale = atol[i] + y[i].abs().max(y_new[i].abs()) * rtol;
+        let scale = scale_of(atol[i], y[i], y_new[i], rtol);
         let ratio = h / scale;
         // `h / scale` overflows only for absurd tolerances (a scale near the smallest
         // doubles): then as scipy, the division last.
