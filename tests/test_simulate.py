@@ -280,6 +280,30 @@ def test_python_reference_exception_propagates(book43: auv.Scenario) -> None:
         auv.reference.FlatReference(3)  # type: ignore[arg-type]
 
 
+def test_a_python_reference_that_turns_nan_fails_at_that_time_and_keeps_the_result(
+    book43: auv.Scenario,
+) -> None:
+    def nan_after_2(t: float) -> Any:
+        value, rate, accel = sinusoid_flat(t)
+        if t > 2.0:
+            value[1] = float("nan")
+        return value, rate, accel
+
+    with pytest.raises(auv.IntegrationError, match=r"at t = 2\.") as info:
+        auv.simulate(book43, reference=nan_after_2)
+    e = info.value
+    assert 2.0 < e.time < 2.2
+    assert isinstance(e.__cause__, ValueError) and "flat outputs" in str(e.__cause__)
+    # Every sample of the grid up to the last accepted step, before t = 2.
+    r = e.result
+    assert not r.success and len(r.t) >= 190 and r.t[-1] <= 2.0
+    np.testing.assert_array_equal(r.t, auv.simulate(book43).t[: len(r.t)])
+    assert np.isfinite(r.q).all() and np.isfinite(r.q_ref).all()
+    partial = auv.simulate(book43, reference=nan_after_2, ignore_errors=True)
+    assert not partial.success
+    np.testing.assert_array_equal(partial.q, r.q)
+
+
 def test_simulate_from_objects_equals_the_file(book43: auv.Scenario) -> None:
     r = auv.simulate(
         controller=auv.controllers.ApproximateLinearization(poles=[-2.0] * 6),

@@ -188,7 +188,7 @@ def simulate(
     the reference is a Python callable. On a machine with two or more cores (and without a
     Python reference), the integration may run on a second core while this thread computes
     the recorded samples: for calls that follow one another within a millisecond (a loop over
-    runs), or for 2048 samples or more, when waking the other core costs less than it saves.
+    runs), or for 1000 samples or more, when waking the other core costs less than it saves.
     The results are the same bit for bit either way (docs/benchmarks.md).
 
     Parameters
@@ -233,7 +233,10 @@ def simulate(
         When the run reaches a singularity (e.g. ``ζ₁ → 0`` of the compensator, eq. 4.27);
         ``err.result`` is the partial :class:`Result`.
     auv.IntegrationError
-        When the integrator fails; ``err.result`` is the partial :class:`Result`.
+        When the integrator fails, or the closed loop meets an invalid value part-way (a
+        reference callable returning NaN at some time, say: ``err.time`` is that time and
+        ``err.__cause__`` the ``ValueError`` saying which value); ``err.result`` is the
+        partial :class:`Result`.
     auv.ScenarioError
         For an invalid scenario.
     ValueError

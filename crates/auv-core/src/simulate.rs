@@ -676,7 +676,7 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
                     on_sample(sample);
                 }
             }
-            Err(e) => sample_error = Some(with_time(e, t)),
+            Err(e) => sample_error = Some(during_run(e, t)),
         }
     };
     let integrate = |observer: &mut dyn Observer<Const<N>>| {
@@ -1019,9 +1019,26 @@ pub(crate) fn with_time(e: Error, t: f64) -> Error {
     }
 }
 
+/// An error of the closed loop evaluated at time `t` of a run (its right-hand side, or a
+/// sample): a singularity gets the time; an invalid value, which knows no time (non-finite
+/// flat outputs from a user's reference, say), is reported as the right-hand side's failure at
+/// `t` with that value as its source, so that the run fails there like any integrator failure,
+/// with its time and its partial result, rather than like a bad argument before the start.
+pub(crate) fn during_run(e: Error, t: f64) -> Error {
+    match e {
+        Error::InvalidParameter { .. } => IntegrationError::Rhs {
+            t,
+            source: Box::new(e),
+        }
+        .into(),
+        other => with_time(other, t),
+    }
+}
+
 /// A right-hand-side failure that is a singularity is reported as the singularity itself; a
 /// trial stage that stepped across a singular surface (out of the chained form's domain, θ or ψ
-/// past ±π/2) is reported as that singularity.
+/// past ±π/2) is reported as that singularity; an invalid value stays the right-hand side's
+/// failure at its time ([`during_run`]).
 pub(crate) fn unwrap_rhs(e: Error) -> Error {
     match e {
         Error::Integration(IntegrationError::Rhs { t, source }) => match *source {
@@ -1040,7 +1057,7 @@ pub(crate) fn unwrap_rhs(e: Error) -> Error {
                     .at_time(t)
                     .into()
             }
-            other => with_time(other, t),
+            other => during_run(other, t),
         },
         other => other,
     }

@@ -6,7 +6,7 @@ use auv_core::controllers::{
     ApproxLinearization, ApproxLinearizationGains, DynamicLinearization, PdGains, Saturation,
     StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams,
 };
-use auv_core::integrate::{SolveOptions, Status};
+use auv_core::integrate::{IntegrationError, SolveOptions, Status};
 use auv_core::reference::{FlatFn, FlatOutputs, FlatTrajectory, Sinusoid};
 use auv_core::simulate::{ClosedLoop, SimulationOptions};
 use auv_core::transforms::{from_chained, to_power};
@@ -219,6 +219,96 @@ fn a_stopping_reference_ends_the_run_with_a_typed_error_and_keeps_the_data() {
         samples.len()
     );
     assert_eq!(failed.partial.status, Status::Failed);
+}
+
+/// The book's sinusoid as flat outputs, NaN where `bad(t)` holds (a user's reference that
+/// breaks down part-way).
+fn sinusoid_breaking_where(
+    bad: impl Fn(f64) -> bool + Send + Sync,
+) -> FlatFn<impl Fn(f64) -> FlatOutputs + Send + Sync> {
+    FlatFn::new(move |t: f64| {
+        let (s, c) = (PI * t).sin_cos();
+        let y = if bad(t) { f64::NAN } else { s };
+        FlatOutputs::new(
+            Vector4::new(t, y, 1.0, 0.0),
+            Vector4::new(1.0, PI * c, 0.0, 0.0),
+            Vector4::new(0.0, -PI * PI * s, 0.0, 0.0),
+        )
+    })
+}
+
+/// The time and the source of a right-hand side's failure, or a panic naming what came instead.
+fn rhs_failure(error: &Error) -> (f64, &Error) {
+    match error {
+        Error::Integration(IntegrationError::Rhs { t, source }) => (*t, source),
+        other => panic!("expected the right-hand side's failure, got {other}"),
+    }
+}
+
+#[test]
+fn a_reference_that_turns_nan_ends_the_run_at_that_time_and_keeps_the_data() {
+    // Non-finite flat outputs from t = 2 on: the run fails there with the time and the
+    // invalid value as its source (not as a bad argument without a time), and every sample
+    // before it is kept. With the samples on a second core as on one.
+    let nan_after_2 = sinusoid_breaking_where(|t| t > 2.0);
+    let ctrl =
+        ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
+    let cl = ClosedLoop::<_, 6, 0>::new(&ctrl, Some(&nan_after_2 as &dyn FlatTrajectory)).unwrap();
+    let q0 = book_start();
+    for parallel_samples in [false, true] {
+        let options = SimulationOptions {
+            parallel_samples,
+            ..options(10.0, 100)
+        };
+        let failed = cl.run((0.0, 10.0), &q0, &options).unwrap_err();
+        let (t, source) = rhs_failure(&failed.error);
+        assert!(t > 2.0 && t < 2.2, "failed at t = {t}");
+        assert!(
+            matches!(
+                source,
+                Error::InvalidParameter {
+                    name: "flat outputs",
+                    ..
+                }
+            ),
+            "{source}"
+        );
+        assert!(
+            failed.error.to_string().contains("at t = 2."),
+            "{}",
+            failed.error
+        );
+        // The grid's samples in order up to the last accepted step, which ends before t = 2
+        // (the step across it never is accepted).
+        let samples = &failed.partial.samples;
+        assert!(samples.len() >= 19, "{} samples", samples.len());
+        let grid = grid(0.0, 10.0, 100);
+        assert!(samples.iter().zip(&grid).all(|(s, &t)| s.t == t));
+        assert!(samples.last().unwrap().t <= 2.0);
+        assert!(samples.iter().all(|s| s.q.iter().all(|c| c.is_finite())));
+        assert_eq!(failed.partial.status, Status::Failed);
+    }
+}
+
+#[test]
+fn a_reference_that_fails_only_at_a_sample_time_ends_the_run_there() {
+    // NaN at t = 5 exactly, which no stage of the integrator evaluates: the sample there
+    // fails, with its time, and the samples before it are kept.
+    let nan_at_5 = sinusoid_breaking_where(|t| t == 5.0);
+    let ctrl =
+        ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
+    let cl = ClosedLoop::<_, 6, 0>::new(&ctrl, Some(&nan_at_5 as &dyn FlatTrajectory)).unwrap();
+    for parallel_samples in [false, true] {
+        let options = SimulationOptions {
+            parallel_samples,
+            ..options(10.0, 100)
+        };
+        let failed = cl.run((0.0, 10.0), &book_start(), &options).unwrap_err();
+        let (t, source) = rhs_failure(&failed.error);
+        assert_eq!(t, 5.0);
+        assert!(matches!(source, Error::InvalidParameter { .. }), "{source}");
+        assert_eq!(failed.partial.samples.len(), 50, "the samples before t = 5");
+    }
 }
 
 #[test]
