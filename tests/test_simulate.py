@@ -270,8 +270,12 @@ def test_python_reference_exception_propagates(book43: auv.Scenario) -> None:
             raise Boom("t > 1")
         return sinusoid_flat(t)
 
-    with pytest.raises(Boom, match="t > 1"):
+    with pytest.raises(Boom, match="t > 1") as info:
         auv.simulate(book43, reference=bad)
+    # Unchanged but for the samples computed before it.
+    r = info.value.result
+    assert not r.success and 90 <= len(r.t) and r.t[-1] <= 1.0
+    np.testing.assert_array_equal(r.t, auv.simulate(book43).t[: len(r.t)])
     with pytest.raises(ValueError, match="reference"):
         auv.simulate(book43, reference=lambda t: ([0.0] * 3, [1.0] * 4, [0.0] * 4))
     with pytest.raises(TypeError):

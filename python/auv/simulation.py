@@ -205,7 +205,8 @@ def simulate(
         A reference that replaces the scenario's: a callable ``f(t) -> (value, rate, accel)``
         returning the flat outputs ``(x, y, z, x6)`` and their first two derivatives (eq. 4.1),
         e.g. :class:`auv.reference.FlatReference`, called with the GIL (an exception it raises
-        propagates unchanged); or a built-in reference object.
+        propagates unchanged, with the partial :class:`Result` as ``err.result`` when the
+        exception takes attributes); or a built-in reference object.
     ignore_errors : bool, optional
         Return the partial :class:`Result` (``success=False``) instead of raising when the run
         ends early (as python-control).

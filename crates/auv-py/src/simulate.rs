@@ -697,6 +697,19 @@ fn expected_samples(scenario: &Scenario, overrides: &RunOverrides<'_>) -> usize 
     }
 }
 
+/// The `Result` of one outcome, whether or not the run reached its end.
+fn result_object(
+    py: Python<'_>,
+    scenario: &Scenario,
+    columns: Columns,
+    summary: &RunSummary,
+    recording: Recording,
+) -> PyResult<Py<PyAny>> {
+    let mut result = columns.into_result(py, scenario.inner.name(), summary)?;
+    result.recording = Some(recording);
+    Ok(Py::new(py, result)?.into_any())
+}
+
 /// The Python value of one outcome: the `Result`, or the exception (with `.result`).
 fn finish(
     py: Python<'_>,
@@ -705,12 +718,13 @@ fn finish(
     recording: Recording,
     ignore_errors: bool,
 ) -> PyResult<Py<PyAny>> {
-    let mut result = outcome
-        .columns
-        .into_result(py, scenario.inner.name(), &outcome.summary)?;
-    result.recording = Some(recording);
-    let result = Py::new(py, result)?.into_any();
-    match outcome.error {
+    let Outcome {
+        columns,
+        summary,
+        error,
+    } = outcome;
+    let result = result_object(py, scenario, columns, &summary, recording)?;
+    match error {
         None => Ok(result),
         Some(Error::InvalidParameter {
             name,
@@ -761,7 +775,7 @@ pub fn simulate(
     let scenario = scenario.get();
     let o = overrides(rtol, atol, t_eval)?;
     let reference = reference.filter(|r| !r.is_none());
-    let outcome = match reference {
+    let (outcome, callable_error) = match reference {
         None => py.detach(|| {
             let mut core = o.as_core(None);
             core.parallel_samples = parallel_samples_pay(expected_samples(scenario, &core));
@@ -772,7 +786,7 @@ pub fn simulate(
             if let Ok(mut last) = LAST_RUN_END.lock() {
                 *last = Some(end);
             }
-            outcome
+            (outcome, None)
         }),
         Some(r) => {
             if !r.is_callable() {
@@ -782,10 +796,7 @@ pub fn simulate(
             }
             let pyref = PyReference::new(r.clone().unbind());
             let outcome = run_one(scenario, &o.as_core(Some(&pyref)));
-            if let Some(e) = pyref.take_error() {
-                return Err(e);
-            }
-            outcome
+            (outcome, pyref.take_error())
         }
     };
     let recording = Recording {
@@ -793,6 +804,13 @@ pub fn simulate(
         overrides: o,
         reference: reference.map(|r| r.clone().unbind()),
     };
+    if let Some(e) = callable_error {
+        // The callable's own exception, unchanged but for `.result`: the samples before it.
+        // (One whose class takes no attributes goes without.)
+        let result = result_object(py, scenario, outcome.columns, &outcome.summary, recording)?;
+        let _ = e.value(py).setattr("result", result);
+        return Err(e);
+    }
     finish(py, scenario, outcome, recording, ignore_errors)
 }
 
