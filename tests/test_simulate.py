@@ -554,3 +554,27 @@ def test_simulate_is_the_same_on_one_core_and_two(book43: auv.Scenario) -> None:
             for name in arrays:
                 np.testing.assert_array_equal(getattr(r, name), getattr(first, name))
             assert r.stats == first.stats
+
+
+@pytest.mark.parametrize("t_eval", [None, [0.0, 10.0]], ids=["samples beside", "one thread"])
+def test_ctrl_c_stops_a_run_whose_step_size_collapsed(t_eval: list[float] | None) -> None:
+    # 10⁶ m from its reference the 6-DOF vehicle is commanded absurd speeds: the step size
+    # collapses and the run would take minutes to fail, with the GIL released all along.
+    # Ctrl-C (here `interrupt_main`, what the signal handler does) stops it within
+    # milliseconds as a KeyboardInterrupt carrying what was computed.
+    d = auv.Scenario.builtin("remus100-4.3").to_dict()
+    d["reference"]["origin"] = [-1e6, 0.0, 1.0]
+    stalled = auv.Scenario.from_dict(d)
+    import _thread
+
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as info:
+            auv.simulate(stalled, t_eval=t_eval)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - start < 5.0
+    r = info.value.result
+    assert not r.success and len(r.t) <= 1 and "interrupted" in r.message

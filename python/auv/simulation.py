@@ -242,6 +242,10 @@ def simulate(
         For an invalid scenario.
     ValueError
         For an invalid override (``rtol <= 0``, `t_eval` outside the time span, ...).
+    KeyboardInterrupt
+        On Ctrl-C, which stops the run within milliseconds even while the GIL is released
+        (and a run whose step size has collapsed delivers no sample); ``err.result`` is the
+        partial :class:`Result`.
 
     See Also
     --------

@@ -258,6 +258,58 @@ fn sigterm_mid_run_leaves_a_valid_file() {
     interrupt_with("-TERM", "sigterm");
 }
 
+#[test]
+fn sigint_while_no_sample_is_due_still_stops_the_run_and_leaves_a_valid_file() {
+    // 10⁶ m from its reference, the 6-DOF vehicle is commanded absurd speeds and its step
+    // size collapses: after a second the run is still short of its first output time after
+    // t = 0, and would take minutes to fail. Ctrl-C must stop it there, not at a next sample.
+    let dir = scratch("sigint-stalled");
+    let path = dir.join("stalled.mcap");
+    let mut child = auv()
+        .args([
+            "run",
+            "remus100-4.3",
+            "-o",
+            "stalled.mcap",
+            "--set",
+            "reference.origin=[-1e6,0,1]",
+        ])
+        .current_dir(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run ended before the signal"
+    );
+    let signalled = Instant::now();
+    let pid = child.id().to_string();
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    while child.try_wait().unwrap().is_none() {
+        if signalled.elapsed() > Duration::from_secs(10) {
+            let _ = child.kill();
+            panic!("still running 10 s after the signal");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+    assert!(stderr(&out).contains("interrupted"), "{}", stderr(&out));
+    let rec = read(&path);
+    check_channels(&rec);
+    check_messages(&rec);
+    let states = rec.on("/auv/state");
+    assert!(states.len() <= 1, "{} samples", states.len());
+    assert_eq!(rec.metadata["result"]["status"], "interrupted");
+    assert_eq!(rec.metadata["result"]["samples"], states.len().to_string());
+}
+
 /// Runs a built-in scenario with `from` replaced by `to`: the output, the scenario file and its
 /// scratch directory (which holds the file while the caller reads it).
 fn bad_scenario(name: &str, from: &str, to: &str) -> (std::process::Output, PathBuf, Scratch) {

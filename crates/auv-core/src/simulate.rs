@@ -31,8 +31,8 @@ use crate::transforms::to_chained;
 use crate::trig::cos;
 use crate::{Error, Failed, Result};
 use std::ops::Range;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc::{SyncSender, TryRecvError};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::{RecvTimeoutError, SyncSender, TryRecvError};
 
 /// The reference of the last right-hand side of a run ([`ClosedLoop::rhs_reusing`]) and the
 /// time it is at (`None` before the first).
@@ -59,6 +59,13 @@ pub struct SimulationOptions {
     /// `simulate_many` run one sequential run per core), and on a rayon worker thread whose
     /// pool has no other thread to run the integration.
     pub parallel_samples: bool,
+    /// Asked now and then whether to stop the run (default: never): every
+    /// [`KEEP_GOING_EVERY`](crate::integrate::KEEP_GOING_EVERY) accepted steps, and with
+    /// [`parallel_samples`](Self::parallel_samples) also by the sampling thread while it
+    /// waits. When it says yes the run ends with [`IntegrationError::Interrupted`] and the
+    /// samples computed so far, even if its step size has collapsed and no sample is due for
+    /// hours: how the command-line tool and the Python module honour Ctrl-C.
+    pub interrupt: Option<Interrupt>,
 }
 
 impl Default for SimulationOptions {
@@ -67,7 +74,51 @@ impl Default for SimulationOptions {
             solve: SolveOptions::default(),
             singularity_margin: 1e-6,
             parallel_samples: false,
+            interrupt: None,
         }
+    }
+}
+
+/// A caller's request to stop a run, [`SimulationOptions::interrupt`]: a function saying
+/// whether to stop (a Ctrl-C flag, say), shared by the threads of the run.
+///
+/// ```
+/// use auv_core::simulate::Interrupt;
+/// use std::sync::Arc;
+/// use std::sync::atomic::{AtomicBool, Ordering};
+/// let stop = Arc::new(AtomicBool::new(false));
+/// let flag = Arc::clone(&stop);
+/// let interrupt = Interrupt::new(move || flag.load(Ordering::Relaxed));
+/// assert!(!interrupt.requested());
+/// stop.store(true, Ordering::Relaxed);
+/// assert!(interrupt.requested());
+/// ```
+#[derive(Clone)]
+pub struct Interrupt(std::sync::Arc<dyn Fn() -> bool + Send + Sync>);
+
+impl Interrupt {
+    /// The request that `requested` makes.
+    pub fn new(requested: impl Fn() -> bool + Send + Sync + 'static) -> Self {
+        Self(std::sync::Arc::new(requested))
+    }
+
+    /// Whether the run is to stop now.
+    #[must_use]
+    pub fn requested(&self) -> bool {
+        (self.0)()
+    }
+}
+
+impl std::fmt::Debug for Interrupt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Interrupt(..)")
+    }
+}
+
+/// The same request (one function, shared), as options compare.
+impl PartialEq for Interrupt {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
     }
 }
 
@@ -683,17 +734,20 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
         let mut events = terminal.events(t_span.0, &s0, margin);
         solve_ivp_observe(rhs, t_span, s0, &options.solve, &mut events, observer)
     };
+    let interrupt = options.interrupt.as_ref();
     let result = if options.parallel_samples {
         integrate_beside(
             integrate,
             options.solve.t_eval.as_ref(),
             prepare,
+            interrupt,
             &mut deliver,
         )
     } else {
-        integrate(&mut PointFn(|t: f64, s: &SVector<f64, N>| {
-            deliver(t, s, None)
-        }))
+        integrate(&mut Interruptible {
+            points: PointFn(|t: f64, s: &SVector<f64, N>| deliver(t, s, None)),
+            interrupt,
+        })
     };
     summary.samples = count;
     match result {
@@ -727,8 +781,41 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     }
 }
 
+/// An observer that also asks the run's [`Interrupt`] whether to go on.
+struct Interruptible<'a, O> {
+    points: O,
+    interrupt: Option<&'a Interrupt>,
+}
+
+impl<const N: usize, O: Observer<Const<N>>> Observer<Const<N>> for Interruptible<'_, O> {
+    fn point(&mut self, t: f64, y: &SVector<f64, N>) {
+        self.points.point(t, y);
+    }
+
+    fn segment(&mut self, segment: &DenseSegment<Const<N>>, t_end: f64) {
+        self.points.segment(segment, t_end);
+    }
+
+    fn points_in_step(
+        &mut self,
+        interpolant: &StepInterpolant<'_, Const<N>>,
+        t_eval: &OutputTimes,
+        indices: Range<usize>,
+    ) {
+        self.points.points_in_step(interpolant, t_eval, indices);
+    }
+
+    fn keep_going(&mut self, _t: f64) -> bool {
+        !self.interrupt.is_some_and(Interrupt::requested)
+    }
+}
+
 /// Output points handed from the integrating thread to the sampling one per message.
 const STATES_PER_BATCH: usize = 32;
+/// Batches the sampling thread takes between two questions to the run's [`Interrupt`].
+const INTERRUPT_EVERY_BATCHES: usize = 32;
+/// How long the sleeping sampling thread waits for a batch before it asks the [`Interrupt`].
+const INTERRUPT_POLL: std::time::Duration = std::time::Duration::from_millis(20);
 /// Polls of an empty channel before the sampling thread sleeps (a few ms).
 const SPINS_BEFORE_SLEEP: u32 = 200_000;
 /// Polls between two yields of the spinning sampling thread to the scheduler.
@@ -799,6 +886,9 @@ struct Handing<'a, const N: usize, R> {
     ahead: usize,
     t_eval: Option<&'a OutputTimes>,
     prepare: Option<Prepare<'a>>,
+    /// Set by the sampling thread when the run's [`Interrupt`] asked it to stop.
+    stop: &'a AtomicBool,
+    interrupt: Option<&'a Interrupt>,
 }
 
 impl<const N: usize, R> Handing<'_, N, R> {
@@ -873,6 +963,10 @@ impl<const N: usize, R> Observer<Const<N>> for Handing<'_, N, R> {
         });
         self.added(points);
     }
+
+    fn keep_going(&mut self, _t: f64) -> bool {
+        !self.stop.load(Ordering::Relaxed) && !self.interrupt.is_some_and(Interrupt::requested)
+    }
 }
 
 /// Runs `integrate` on a rayon worker and hands its output, in batches through a bounded
@@ -906,14 +1000,25 @@ fn integrate_beside<const N: usize, R: Send>(
     integrate: impl FnOnce(&mut dyn Observer<Const<N>>) -> R + Send,
     t_eval: Option<&OutputTimes>,
     prepare: Option<Prepare<'_>>,
+    interrupt: Option<&Interrupt>,
     deliver: &mut Deliver<'_, N>,
 ) -> R {
     let (to_sampler, handoffs) = std::sync::mpsc::sync_channel::<Handoff<N, R>>(8);
     let pending = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
     let ahead = ahead();
     let mut done = None;
+    // Asked by this thread between batches and while it sleeps (where a request that only
+    // this thread can see, Python's Ctrl-C, is seen), and by the integrating thread itself.
+    let mut batches = 0usize;
+    let check_interrupt = || {
+        if interrupt.is_some_and(Interrupt::requested) {
+            stop.store(true, Ordering::Relaxed);
+        }
+    };
     rayon::in_place_scope(|scope| {
         let pending = &pending;
+        let stop = &stop;
         scope.spawn(move |_| {
             let mut handing = Handing {
                 batch: Vec::with_capacity(STATES_PER_BATCH),
@@ -923,6 +1028,8 @@ fn integrate_beside<const N: usize, R: Send>(
                 ahead,
                 t_eval,
                 prepare,
+                stop,
+                interrupt,
             };
             // The sampler receives until `Done`.
             let r = integrate(&mut handing);
@@ -942,9 +1049,12 @@ fn integrate_beside<const N: usize, R: Send>(
             }
             let handoff = match next {
                 Ok(h) => h,
-                Err(TryRecvError::Empty) => match handoffs.recv() {
-                    Ok(h) => h,
-                    Err(_) => break,
+                Err(TryRecvError::Empty) => loop {
+                    match handoffs.recv_timeout(INTERRUPT_POLL) {
+                        Ok(h) => break h,
+                        Err(RecvTimeoutError::Timeout) => check_interrupt(),
+                        Err(RecvTimeoutError::Disconnected) => return,
+                    }
                 },
                 // The integration ended without `Done`: it panicked, and the scope re-raises
                 // that panic here when it closes.
@@ -953,6 +1063,10 @@ fn integrate_beside<const N: usize, R: Send>(
             match handoff {
                 Handoff::Output(batch, prepared) => {
                     pending.fetch_sub(1, Ordering::Relaxed);
+                    batches += 1;
+                    if batches.is_multiple_of(INTERRUPT_EVERY_BATCHES) {
+                        check_interrupt();
+                    }
                     // The points of a step as the integrator's default observer would give
                     // them (`Observer::points_in_step`), here on this thread, each with its
                     // reference point if the integrating thread computed it (at that time).

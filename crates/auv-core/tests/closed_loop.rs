@@ -6,13 +6,15 @@ use auv_core::controllers::{
     ApproxLinearization, ApproxLinearizationGains, DynamicLinearization, PdGains, Saturation,
     StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams,
 };
-use auv_core::integrate::{IntegrationError, SolveOptions, Status};
+use auv_core::integrate::{IntegrationError, KEEP_GOING_EVERY, SolveOptions, Status};
 use auv_core::reference::{FlatFn, FlatOutputs, FlatTrajectory, Sinusoid};
-use auv_core::simulate::{ClosedLoop, SimulationOptions};
+use auv_core::simulate::{ClosedLoop, Interrupt, SimulationOptions};
 use auv_core::transforms::{from_chained, to_power};
 use auv_core::{Error, SingularityKind};
 use nalgebra::{Vector4, Vector6};
 use std::f64::consts::PI;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn grid(t0: f64, t1: f64, n: usize) -> Vec<f64> {
     (0..=n)
@@ -309,6 +311,59 @@ fn a_reference_that_fails_only_at_a_sample_time_ends_the_run_there() {
         assert!(matches!(source, Error::InvalidParameter { .. }), "{source}");
         assert_eq!(failed.partial.samples.len(), 50, "the samples before t = 5");
     }
+}
+
+#[test]
+fn an_interrupt_ends_the_run_where_it_asked_and_keeps_the_samples_up_to_there() {
+    // The interrupt is asked every `KEEP_GOING_EVERY` accepted steps; this one says yes on
+    // its second question. The samples delivered are those of the uninterrupted run up to
+    // that time, with the samples on a second core as on one.
+    let reference = Sinusoid::book();
+    let ctrl =
+        ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
+    let cl = ClosedLoop::<_, 6, 0>::new(&ctrl, Some(&reference as &dyn FlatTrajectory)).unwrap();
+    let whole = cl
+        .run((0.0, 60.0), &book_start(), &options(60.0, 600))
+        .unwrap();
+    assert!(
+        whole.stats.naccept > 2 * KEEP_GOING_EVERY,
+        "{} steps",
+        whole.stats.naccept
+    );
+    for parallel_samples in [false, true] {
+        let asked = Arc::new(AtomicUsize::new(0));
+        let count = Arc::clone(&asked);
+        let options = SimulationOptions {
+            parallel_samples,
+            interrupt: Some(Interrupt::new(move || {
+                count.fetch_add(1, Ordering::Relaxed) >= 1
+            })),
+            ..options(60.0, 600)
+        };
+        let failed = cl.run((0.0, 60.0), &book_start(), &options).unwrap_err();
+        let t = match failed.error {
+            Error::Integration(IntegrationError::Interrupted { t }) => t,
+            other => panic!("expected an interruption, got {other}"),
+        };
+        assert!(t > 0.0 && t < 60.0, "interrupted at {t}");
+        assert!(failed.error.to_string().contains("interrupted at t = "));
+        if !parallel_samples {
+            // Asked after step 1024 (no), after step 2048 (yes).
+            assert_eq!(asked.load(Ordering::Relaxed), 2);
+            assert_eq!(failed.partial.stats.naccept, 2 * KEEP_GOING_EVERY);
+        }
+        let samples = &failed.partial.samples;
+        assert!(!samples.is_empty() && samples.len() < whole.samples.len());
+        assert!(samples.last().unwrap().t <= t);
+        assert_eq!(samples[..], whole.samples[..samples.len()]);
+        assert_eq!(failed.partial.status, Status::Failed);
+    }
+    // One that never asks to stop changes nothing.
+    let options = SimulationOptions {
+        interrupt: Some(Interrupt::new(|| false)),
+        ..options(60.0, 600)
+    };
+    assert_eq!(cl.run((0.0, 60.0), &book_start(), &options).unwrap(), whole);
 }
 
 #[test]

@@ -165,7 +165,8 @@ pub(crate) fn to_pyerr(py: Python<'_>, error: Error, index: Option<usize>) -> Py
             let (time, cause) = match i {
                 CoreIntegrationError::StepSizeTooSmall { t, .. }
                 | CoreIntegrationError::NonFinite { t, .. }
-                | CoreIntegrationError::MaxSteps { t, .. } => (t, None),
+                | CoreIntegrationError::MaxSteps { t, .. }
+                | CoreIntegrationError::Interrupted { t } => (t, None),
                 CoreIntegrationError::Rhs { t, source } => (t, Some(*source)),
             };
             let err = raise(&py.get_type::<IntegrationError>(), msg, index, |exc| {

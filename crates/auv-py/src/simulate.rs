@@ -6,15 +6,15 @@
 //! the run.
 
 use std::path::PathBuf;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 use auv_core::Error;
 use auv_core::integrate::Status;
 use auv_core::reference::{FlatOutputs, FlatTrajectory, ReferencePoint};
 use auv_core::scenario::schema::ModelSpec;
 use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioSample};
-use auv_core::simulate::RunSummary;
+use auv_core::simulate::{Interrupt, RunSummary};
 use nalgebra::{Vector4, Vector6};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
@@ -588,7 +588,38 @@ impl Overrides {
             t_eval: self.t_eval.as_deref(),
             reference,
             parallel_samples: false,
+            interrupt: None,
         }
+    }
+}
+
+/// Ctrl-C during a run whose GIL is released: Python's signal handler only sets a flag, which
+/// [`requested`](Self::interrupt) reads now and then (through `check_signals`, which sees it
+/// on the main thread) and which stops the run; the `KeyboardInterrupt` it raises is kept to
+/// be raised when the run has returned, with the partial `Result`.
+#[derive(Default)]
+struct KeyboardInterrupt {
+    raised: Arc<Mutex<Option<PyErr>>>,
+}
+
+impl KeyboardInterrupt {
+    fn interrupt(&self) -> Interrupt {
+        let raised = Arc::clone(&self.raised);
+        Interrupt::new(move || {
+            Python::attach(|py| match py.check_signals() {
+                Ok(()) => false,
+                Err(e) => {
+                    if let Ok(mut slot) = raised.lock() {
+                        slot.get_or_insert(e);
+                    }
+                    true
+                }
+            })
+        })
+    }
+
+    fn take(&self) -> Option<PyErr> {
+        self.raised.lock().ok().and_then(|mut e| e.take())
     }
 }
 
@@ -775,9 +806,12 @@ pub fn simulate(
     let scenario = scenario.get();
     let o = overrides(rtol, atol, t_eval)?;
     let reference = reference.filter(|r| !r.is_none());
+    let keyboard = KeyboardInterrupt::default();
     let (outcome, callable_error) = match reference {
         None => py.detach(|| {
+            let interrupt = keyboard.interrupt();
             let mut core = o.as_core(None);
+            core.interrupt = Some(&interrupt);
             core.parallel_samples = parallel_samples_pay(expected_samples(scenario, &core));
             let start = std::time::Instant::now();
             let outcome = run_one(scenario, &core);
@@ -786,7 +820,7 @@ pub fn simulate(
             if let Ok(mut last) = LAST_RUN_END.lock() {
                 *last = Some(end);
             }
-            (outcome, None)
+            (outcome, keyboard.take())
         }),
         Some(r) => {
             if !r.is_callable() {
@@ -805,8 +839,9 @@ pub fn simulate(
         reference: reference.map(|r| r.clone().unbind()),
     };
     if let Some(e) = callable_error {
-        // The callable's own exception, unchanged but for `.result`: the samples before it.
-        // (One whose class takes no attributes goes without.)
+        // The callable's own exception (or Ctrl-C's `KeyboardInterrupt`), unchanged but for
+        // `.result`: the samples before it. (One whose class takes no attributes goes
+        // without.)
         let result = result_object(py, scenario, outcome.columns, &outcome.summary, recording)?;
         let _ = e.value(py).setattr("result", result);
         return Err(e);

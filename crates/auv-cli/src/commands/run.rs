@@ -1,10 +1,12 @@
 //! `auv run SCENARIO`: run a scenario and record it.
 //!
 //! The samples stream from the core to the recorder: memory stays flat however long the run.
-//! SIGINT/SIGTERM set a flag; the next sample sees it, finalizes the recording (its summary
-//! section is written, so the file is valid), prints the summary and exits with 130. The
-//! core's `run_streaming` cannot be stopped from its callback, so the process exits from
-//! there, after the file is closed.
+//! SIGINT/SIGTERM set a flag. The next sample sees it, finalizes the recording (its summary
+//! section is written, so the file is valid), prints the summary and exits with 130: the
+//! callback cannot stop the core's run, so the process exits from there, after the file is
+//! closed. The run itself also reads the flag every thousand steps (its `interrupt`) and ends
+//! with `Interrupted`, so a run whose step size has collapsed, which delivers no sample any
+//! more, stops the same way.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -13,8 +15,10 @@ use std::time::Instant;
 
 use auv_core::Error;
 use auv_core::controllers::VelocityLoop;
+use auv_core::integrate::IntegrationError;
 use auv_core::record::{Outcome, RecordSettings, RecordSummary, Recorder};
-use auv_core::scenario::ScenarioSample;
+use auv_core::scenario::{RunOverrides, ScenarioSample};
+use auv_core::simulate::Interrupt;
 
 use crate::args::RunArgs;
 use crate::error::{CliError, report};
@@ -54,7 +58,13 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     let mut recorder = Some(recorder);
     let mut write_error = None;
     let mut count = 0u64;
-    let result = scenario.run_streaming(|s| {
+    let flag = Arc::clone(&stop);
+    let interrupt = Interrupt::new(move || flag.load(Ordering::Relaxed));
+    let overrides = RunOverrides {
+        interrupt: Some(&interrupt),
+        ..RunOverrides::default()
+    };
+    let result = scenario.run_streaming_with(&overrides, |s| {
         if stop.load(Ordering::Relaxed) {
             if let Some(bar) = &bar {
                 bar.finish_and_clear();
@@ -82,6 +92,14 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     });
     if let Some(bar) = &bar {
         bar.finish_and_clear();
+    }
+    if let Err(f) = &result
+        && matches!(
+            f.error,
+            Error::Integration(IntegrationError::Interrupted { .. })
+        )
+    {
+        interrupted(recorder, &settings, printer, wall);
     }
     let Some(recorder) = recorder else {
         return Err(CliError::new("internal error: the recorder was lost"));

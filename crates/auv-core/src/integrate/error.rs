@@ -33,6 +33,13 @@ pub enum IntegrationError {
         /// The limit.
         steps: usize,
     },
+    /// The caller asked the integration to stop (an [`Observer`](super::Observer) whose
+    /// `keep_going` said no: Ctrl-C in the command-line tool or in Python).
+    #[error("interrupted at t = {t}")]
+    Interrupted {
+        /// Time reached (the last accepted step).
+        t: f64,
+    },
     /// The right-hand side returned an error.
     #[error("right-hand side failed at t = {t}: {source}")]
     Rhs {

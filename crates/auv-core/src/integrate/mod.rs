@@ -74,8 +74,8 @@ pub use events::{Direction, Event};
 pub use failed::Failed;
 pub use options::{Atol, DEFAULT_MAX_STEPS, OutputTimes, SolveOptions};
 pub use solve_ivp::{
-    Observer, Solution, Status, Summary, infallible, solve_ivp, solve_ivp_observe,
-    solve_ivp_streaming,
+    KEEP_GOING_EVERY, Observer, Solution, Status, Summary, infallible, solve_ivp,
+    solve_ivp_observe, solve_ivp_streaming,
 };
 pub use solver::{Rk45, Stats, StepStatus};
 pub use tableau::{DormandPrince54, Tableau};

@@ -66,7 +66,21 @@ where
             self.point(t, &segment.evaluate(t));
         }
     }
+
+    /// Whether the integration is to go on, asked every [`KEEP_GOING_EVERY`] accepted steps
+    /// with the time reached (default: always). Saying no ends it with
+    /// [`IntegrationError::Interrupted`] at the last accepted step, every point up to it
+    /// delivered: how a caller stops a run that takes too long (Ctrl-C), even one whose step
+    /// size has collapsed and that delivers no output points any more.
+    fn keep_going(&mut self, t: f64) -> bool {
+        let _ = t;
+        true
+    }
 }
+
+/// Accepted steps between two calls of [`Observer::keep_going`]: rare enough to cost nothing
+/// on the book's runs (a few hundred steps), often enough to stop within milliseconds.
+pub const KEEP_GOING_EVERY: usize = 1024;
 
 /// Outcome of a streaming integration: everything but the output points.
 #[derive(Debug, Clone, PartialEq)]
@@ -523,6 +537,13 @@ where
             summary.t = t;
             summary.y = y;
             break Status::Finished;
+        }
+        let stats = solver.stats();
+        if stats.naccept.is_multiple_of(KEEP_GOING_EVERY) && !observer.keep_going(t) {
+            summary.t = t;
+            summary.y = y;
+            summary.stats = stats;
+            return fail(summary, IntegrationError::Interrupted { t }.into());
         }
     };
     summary.stats = solver.stats();

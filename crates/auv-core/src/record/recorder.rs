@@ -640,6 +640,7 @@ pub fn failure_time(error: &Error) -> Option<f64> {
             E::StepSizeTooSmall { t, .. }
             | E::NonFinite { t, .. }
             | E::MaxSteps { t, .. }
+            | E::Interrupted { t }
             | E::Rhs { t, .. },
         ) => Some(*t),
         _ => None,

@@ -272,6 +272,7 @@ impl Scenario {
                 solve,
                 singularity_margin: margin,
                 parallel_samples: false,
+                interrupt: None,
             },
             disturbance,
             input_uncertainty,

@@ -11,7 +11,7 @@ use crate::controllers::Controller;
 use crate::disturbance::UncertainInputs;
 use crate::integrate::{Stats, Status};
 use crate::reference::FlatTrajectory;
-use crate::simulate::{ClosedLoop, RunSummary, Sample};
+use crate::simulate::{ClosedLoop, Interrupt, RunSummary, Sample};
 use crate::simulate_dynamic::{
     CommandFeedforward, DynamicClosedLoop, DynamicSample, DynamicSimulationOptions,
 };
@@ -119,6 +119,8 @@ pub struct RunOverrides<'a> {
     /// ([`SimulationOptions::parallel_samples`](crate::simulate::SimulationOptions); the
     /// results are the same bit for bit).
     pub parallel_samples: bool,
+    /// A request to stop the run ([`SimulationOptions::interrupt`](crate::simulate::SimulationOptions)).
+    pub interrupt: Option<&'a Interrupt>,
 }
 
 impl std::fmt::Debug for RunOverrides<'_> {
@@ -129,6 +131,7 @@ impl std::fmt::Debug for RunOverrides<'_> {
             .field("t_eval", &self.t_eval)
             .field("reference", &self.reference.map(|_| "dyn FlatTrajectory"))
             .field("parallel_samples", &self.parallel_samples)
+            .field("interrupt", &self.interrupt)
             .finish()
     }
 }
@@ -234,6 +237,9 @@ impl Scenario {
             solve.t_eval = Some(t_eval.into());
         }
         built.options.parallel_samples |= overrides.parallel_samples;
+        if let Some(interrupt) = overrides.interrupt {
+            built.options.interrupt = Some(interrupt.clone());
+        }
         let reference = match (overrides.reference, built.reference.as_deref()) {
             (Some(r), Some(_)) => Some(r),
             (_, own) => own,
@@ -424,6 +430,7 @@ mod tests {
             t_eval: Some(&grid),
             reference: None,
             parallel_samples: false,
+            interrupt: None,
         };
         let (samples, summary) = collect(&s, &o);
         assert_eq!(samples.iter().map(|x| x.t).collect::<Vec<_>>(), grid);
