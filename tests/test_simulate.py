@@ -578,3 +578,26 @@ def test_ctrl_c_stops_a_run_whose_step_size_collapsed(t_eval: list[float] | None
     assert time.perf_counter() - start < 5.0
     r = info.value.result
     assert not r.success and len(r.t) <= 1 and "interrupted" in r.message
+
+
+def test_ctrl_c_stops_simulate_many_and_keeps_what_it_computed() -> None:
+    d = auv.Scenario.builtin("remus100-4.3").to_dict()
+    d["reference"]["origin"] = [-1e6, 0.0, 1.0]
+    stalled = auv.Scenario.from_dict(d)
+    fine = auv.Scenario.builtin("book-4.3")
+    import _thread
+
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as info:
+            auv.simulate_many([stalled, stalled, fine, fine], threads=2)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - start < 5.0
+    first, second, *rest = info.value.results
+    for e in (first, second):
+        assert isinstance(e, auv.IntegrationError) and "interrupted" in str(e)
+        assert len(e.result.t) <= 1
+    assert rest == [None, None]

@@ -339,6 +339,10 @@ def simulate_many(
         For ``threads < 1``.
     TypeError
         When `scenarios` is not iterable.
+    KeyboardInterrupt
+        On Ctrl-C, within milliseconds (in Rust; with an executor, as the executor does):
+        the runs in progress end as interrupted and no other starts; ``err.results`` is the
+        list so far, ``None`` for the runs not started.
 
     See Also
     --------

@@ -6,7 +6,7 @@
 //! the run.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use auv_core::Error;
@@ -879,15 +879,26 @@ pub fn simulate_many<'py>(
     }
     .min(list.len().max(1));
     let o = overrides(rtol, atol, t_eval)?;
-    let outcomes: Vec<Outcome> = py.detach(|| {
-        let core = o.as_core(None);
+    let keyboard = KeyboardInterrupt::default();
+    let stop = Arc::new(AtomicBool::new(false));
+    let outcomes: Vec<Option<Outcome>> = py.detach(|| {
+        let interrupt = {
+            let stop = Arc::clone(&stop);
+            Interrupt::new(move || stop.load(Ordering::Relaxed))
+        };
+        let mut core = o.as_core(None);
+        core.interrupt = Some(&interrupt);
         let next = std::sync::atomic::AtomicUsize::new(0);
         let slots: Vec<Mutex<Option<Outcome>>> = list.iter().map(|_| Mutex::new(None)).collect();
+        let working = AtomicUsize::new(threads);
+        let this = std::thread::current();
         std::thread::scope(|scope| {
             for _ in 0..threads {
                 scope.spawn(|| {
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    // Counted out however the worker ends, and this thread woken.
+                    let _done = Done(&working, &this);
+                    while !stop.load(Ordering::Relaxed) {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
                         let Some(s) = list.get(i) else { break };
                         let outcome = run_one(s, &core);
                         if let Ok(mut slot) = slots[i].lock() {
@@ -896,30 +907,47 @@ pub fn simulate_many<'py>(
                     }
                 });
             }
+            // This thread watches for Ctrl-C (which only it can see) until the workers end;
+            // then the runs in progress end as interrupted, and no other starts.
+            let watch = keyboard.interrupt();
+            while working.load(Ordering::Acquire) > 0 {
+                std::thread::park_timeout(std::time::Duration::from_millis(20));
+                if working.load(Ordering::Acquire) > 0 && watch.requested() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
         });
         slots
             .into_iter()
-            .map(|m| {
-                m.into_inner().ok().flatten().unwrap_or_else(|| Outcome {
-                    columns: Columns::new(0, 0, false),
-                    summary: RunSummary {
-                        t: f64::NAN,
-                        samples: 0,
-                        stats: auv_core::integrate::Stats::default(),
-                        status: Status::Failed,
-                        message: "the worker thread failed".to_owned(),
-                    },
-                    error: Some(Error::InvalidParameter {
-                        name: "threads",
-                        value: f64::NAN,
-                        reason: "a worker thread failed",
-                    }),
-                })
-            })
+            .map(|m| m.into_inner().ok().flatten())
             .collect()
     });
+    let interrupted = keyboard.take();
     let out = PyList::empty(py);
     for (s, outcome) in list.iter().zip(outcomes) {
+        let outcome = match outcome {
+            Some(outcome) => outcome,
+            // Not run: interrupted before it started.
+            None if interrupted.is_some() => {
+                out.append(py.None())?;
+                continue;
+            }
+            None => Outcome {
+                columns: Columns::new(0, 0, false),
+                summary: RunSummary {
+                    t: f64::NAN,
+                    samples: 0,
+                    stats: auv_core::integrate::Stats::default(),
+                    status: Status::Failed,
+                    message: "the worker thread failed".to_owned(),
+                },
+                error: Some(Error::InvalidParameter {
+                    name: "threads",
+                    value: f64::NAN,
+                    reason: "a worker thread failed",
+                }),
+            },
+        };
         let recording = Recording {
             scenario: s.inner.clone(),
             overrides: o.clone(),
@@ -930,5 +958,21 @@ pub fn simulate_many<'py>(
             Err(e) => out.append(e.into_value(py))?,
         }
     }
+    if let Some(e) = interrupted {
+        // Ctrl-C: raised, with what the batch computed (None for the runs not started).
+        let _ = e.value(py).setattr("results", &out);
+        return Err(e);
+    }
     Ok(out)
+}
+
+/// Counts a worker of [`simulate_many`] out when it ends (even by a panic) and wakes the
+/// thread that waits for them.
+struct Done<'a>(&'a AtomicUsize, &'a std::thread::Thread);
+
+impl Drop for Done<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::Release);
+        self.1.unpark();
+    }
 }
