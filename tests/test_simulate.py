@@ -601,3 +601,23 @@ def test_ctrl_c_stops_simulate_many_and_keeps_what_it_computed() -> None:
         assert isinstance(e, auv.IntegrationError) and "interrupted" in str(e)
         assert len(e.result.t) <= 1
     assert rest == [None, None]
+
+
+def test_ctrl_c_stops_a_monte_carlo_study_and_keeps_what_it_computed() -> None:
+    d = auv.Scenario.builtin("remus100-4.3").to_dict()
+    d["reference"]["origin"] = [-1e6, 0.0, 1.0]
+    stalled = auv.Scenario.from_dict(d)
+    import _thread
+
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as info:
+            auv.monte_carlo(stalled, runs=6, threads=2)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - start < 5.0
+    r = info.value.result
+    assert len(r) == 6 and r.failed.all()
+    assert all("interrupted" in str(e) for e in r.errors)

@@ -436,6 +436,9 @@ def monte_carlo(
         For invalid study parameters (a nonzero `hydrodynamics_spread` on a scenario that is
         not on the REMUS 100 model included). A failing run never raises: its exception is in
         ``errors``.
+    KeyboardInterrupt
+        On Ctrl-C, within milliseconds: ``err.result`` is the study so far (the runs cut short
+        or not started have the interruption in ``errors``).
 
     Examples
     --------

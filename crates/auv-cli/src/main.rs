@@ -11,6 +11,7 @@ mod overrides;
 mod printer;
 mod reader;
 mod settings;
+mod signals;
 
 use std::process::ExitCode;
 

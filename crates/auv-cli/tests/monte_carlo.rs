@@ -103,3 +103,63 @@ fn failed_runs_exit_1_and_are_counted() {
     assert!(failed > 0 && failed < 8, "{table}{}", stderr(&out));
     assert_eq!(out.status.code(), Some(1));
 }
+
+#[test]
+fn sigint_stops_the_study_and_keeps_its_table_and_csv() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    // Runs whose step size collapses (10⁶ m from the reference on the 6-DOF model): without
+    // Ctrl-C reaching them, the study would take many minutes.
+    let dir = scratch("mc-sigint");
+    let mut child = common::auv()
+        .args([
+            "monte-carlo",
+            "remus100-4.3",
+            "--runs",
+            "4",
+            "--threads",
+            "2",
+            "--set",
+            "reference.origin=[-1e6,0,1]",
+            "--csv",
+            "runs.csv",
+            "-q",
+        ])
+        .current_dir(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "ended before the signal"
+    );
+    let signalled = Instant::now();
+    let pid = child.id().to_string();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    while child.try_wait().unwrap().is_none() {
+        if signalled.elapsed() > Duration::from_secs(10) {
+            let _ = child.kill();
+            panic!("still running 10 s after the signal");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("interrupted; 0 of 4 runs completed"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stdout(&out).contains("median |e|"));
+    let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    assert!(csv.contains("interrupted"), "{csv}");
+}

@@ -22,8 +22,10 @@ use rayon::prelude::*;
 
 use crate::disturbance::splitmix64;
 use crate::geometry::so2::wrap_angle;
+use crate::integrate::IntegrationError;
 use crate::scenario::schema::{DisturbanceSpec, InitialSpec, ModelSpec, ScenarioSpec};
-use crate::scenario::{Scenario, ScenarioSample};
+use crate::scenario::{RunOverrides, Scenario, ScenarioSample};
+use crate::simulate::Interrupt;
 use crate::{Error, Result};
 
 /// What a Monte Carlo study varies from run to run.
@@ -268,6 +270,22 @@ impl MonteCarlo {
         base: &Scenario,
         on_done: impl Fn(&RunMetrics) + Sync,
     ) -> Result<Vec<RunMetrics>> {
+        self.run_interruptible(base, None, on_done)
+    }
+
+    /// [`run_with_progress`](Self::run_with_progress) that `interrupt` can stop (Ctrl-C): once
+    /// it asks to, the runs in progress end as [`IntegrationError::Interrupted`] and those not
+    /// started yet fail with it at their start time, so the metrics of the finished runs are
+    /// kept and every run says what became of it.
+    ///
+    /// # Errors
+    /// As [`run`](Self::run).
+    pub fn run_interruptible(
+        &self,
+        base: &Scenario,
+        interrupt: Option<&Interrupt>,
+        on_done: impl Fn(&RunMetrics) + Sync,
+    ) -> Result<Vec<RunMetrics>> {
         if self.perturbation.hydrodynamics_spread > 0.0
             && !matches!(base.spec().model, ModelSpec::Remus100 { .. })
         {
@@ -291,7 +309,7 @@ impl MonteCarlo {
             (0..self.runs)
                 .into_par_iter()
                 .map(|i| {
-                    let m = self.run_one(base, i);
+                    let m = self.run_one(base, i, interrupt);
                     on_done(&m);
                     m
                 })
@@ -299,7 +317,7 @@ impl MonteCarlo {
         }))
     }
 
-    fn run_one(&self, base: &Scenario, index: usize) -> RunMetrics {
+    fn run_one(&self, base: &Scenario, index: usize, interrupt: Option<&Interrupt>) -> RunMetrics {
         let mut m = RunMetrics {
             index,
             q0: Vector6::from_element(f64::NAN),
@@ -312,6 +330,10 @@ impl MonteCarlo {
             model: base.spec().model,
             failure: None,
         };
+        if interrupt.is_some_and(Interrupt::requested) {
+            m.failure = Some(IntegrationError::Interrupted { t: m.t_end }.into());
+            return m;
+        }
         let scenario = match self
             .perturbed_spec(base, index)
             .and_then(|spec| Scenario::from_spec(spec).map_err(Error::Scenario))
@@ -327,7 +349,11 @@ impl MonteCarlo {
         }
         m.model = scenario.spec().model;
         let mut acc = Accumulator::default();
-        let result = scenario.run_streaming(|s| acc.push(s));
+        let overrides = RunOverrides {
+            interrupt,
+            ..RunOverrides::default()
+        };
+        let result = scenario.run_streaming_with(&overrides, |s| acc.push(s));
         let summary = match result {
             Ok(s) => s,
             Err(f) => {

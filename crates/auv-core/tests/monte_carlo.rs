@@ -180,3 +180,32 @@ fn invalid_studies_are_rejected() {
     };
     assert!(MonteCarlo::new(1, 0, bad, None).is_err());
 }
+
+#[test]
+fn an_interrupted_study_says_for_every_run_what_became_of_it() {
+    use auv_core::integrate::IntegrationError;
+    use auv_core::simulate::Interrupt;
+    let base = short("book-4.3", 2.0);
+    let s = study(8, 3, Some(2), 0.1);
+    // Never asked to stop: the study of `run`.
+    let never = Interrupt::new(|| false);
+    assert_eq!(
+        s.run_interruptible(&base, Some(&never), |_| {}).unwrap(),
+        s.run(&base).unwrap()
+    );
+    // Asked to stop before anything ran: every run fails with the interruption at its start.
+    let at_once = Interrupt::new(|| true);
+    let metrics = s.run_interruptible(&base, Some(&at_once), |_| {}).unwrap();
+    assert_eq!(metrics.len(), 8);
+    for m in &metrics {
+        assert!(
+            matches!(
+                m.failure,
+                Some(Error::Integration(IntegrationError::Interrupted { t })) if t == 0.0
+            ),
+            "{:?}",
+            m.failure
+        );
+    }
+    assert_eq!(summarize(&metrics).failures, 8);
+}

@@ -1,5 +1,6 @@
 //! `auv.monte_carlo`: the core's parallel Monte Carlo study (`auv_core::monte_carlo`), GIL
-//! released; per-run metrics as numpy arrays, a failed run's exception in its slot.
+//! released and Ctrl-C honoured; per-run metrics as numpy arrays, a failed run's exception in
+//! its slot.
 
 use auv_core::monte_carlo::{MonteCarlo, Perturbation, RunMetrics, summarize};
 use numpy::{PyArray1, PyArrayMethods};
@@ -178,11 +179,29 @@ pub fn monte_carlo(
     )
     .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let inner = &scenario.inner;
-    let metrics = py
-        .detach(|| study.run(inner))
+    // One worker that runs the study on its pool; this thread watches for Ctrl-C.
+    let done = std::sync::Mutex::new(None);
+    let interrupted = crate::simulate::with_ctrl_c(py, 1, |interrupt, _| {
+        let metrics = study.run_interruptible(inner, Some(interrupt), |_| {});
+        if let Ok(mut d) = done.lock() {
+            *d = Some(metrics);
+        }
+    });
+    let metrics = done
+        .into_inner()
+        .ok()
+        .flatten()
+        .ok_or_else(|| PyValueError::new_err("internal: the Monte Carlo worker failed"))?
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    Ok(MonteCarloResult {
+    let result = MonteCarloResult {
         metrics,
         scenario: inner.name().to_owned(),
-    })
+    };
+    if let Some(e) = interrupted {
+        // Ctrl-C: raised with the study so far (the runs cut short or not started have the
+        // interruption as their failure).
+        let _ = e.value(py).setattr("result", Py::new(py, result)?);
+        return Err(e);
+    }
+    Ok(result)
 }

@@ -879,50 +879,21 @@ pub fn simulate_many<'py>(
     }
     .min(list.len().max(1));
     let o = overrides(rtol, atol, t_eval)?;
-    let keyboard = KeyboardInterrupt::default();
-    let stop = Arc::new(AtomicBool::new(false));
-    let outcomes: Vec<Option<Outcome>> = py.detach(|| {
-        let interrupt = {
-            let stop = Arc::clone(&stop);
-            Interrupt::new(move || stop.load(Ordering::Relaxed))
-        };
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Outcome>>> = list.iter().map(|_| Mutex::new(None)).collect();
+    let interrupted = with_ctrl_c(py, threads, |interrupt, stop| {
         let mut core = o.as_core(None);
-        core.interrupt = Some(&interrupt);
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let slots: Vec<Mutex<Option<Outcome>>> = list.iter().map(|_| Mutex::new(None)).collect();
-        let working = AtomicUsize::new(threads);
-        let this = std::thread::current();
-        std::thread::scope(|scope| {
-            for _ in 0..threads {
-                scope.spawn(|| {
-                    // Counted out however the worker ends, and this thread woken.
-                    let _done = Done(&working, &this);
-                    while !stop.load(Ordering::Relaxed) {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(s) = list.get(i) else { break };
-                        let outcome = run_one(s, &core);
-                        if let Ok(mut slot) = slots[i].lock() {
-                            *slot = Some(outcome);
-                        }
-                    }
-                });
+        core.interrupt = Some(interrupt);
+        while !stop.load(Ordering::Relaxed) {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(s) = list.get(i) else { break };
+            let outcome = run_one(s, &core);
+            if let Ok(mut slot) = slots[i].lock() {
+                *slot = Some(outcome);
             }
-            // This thread watches for Ctrl-C (which only it can see) until the workers end;
-            // then the runs in progress end as interrupted, and no other starts.
-            let watch = keyboard.interrupt();
-            while working.load(Ordering::Acquire) > 0 {
-                std::thread::park_timeout(std::time::Duration::from_millis(20));
-                if working.load(Ordering::Acquire) > 0 && watch.requested() {
-                    stop.store(true, Ordering::Relaxed);
-                }
-            }
-        });
-        slots
-            .into_iter()
-            .map(|m| m.into_inner().ok().flatten())
-            .collect()
+        }
     });
-    let interrupted = keyboard.take();
+    let outcomes = slots.into_iter().map(|m| m.into_inner().ok().flatten());
     let out = PyList::empty(py);
     for (s, outcome) in list.iter().zip(outcomes) {
         let outcome = match outcome {
@@ -966,7 +937,45 @@ pub fn simulate_many<'py>(
     Ok(out)
 }
 
-/// Counts a worker of [`simulate_many`] out when it ends (even by a panic) and wakes the
+/// Runs `work(interrupt, stop)` on `threads` scoped threads with the GIL released, while this
+/// thread, the one that sees Python's signals, watches for Ctrl-C (every 20 ms, and when a
+/// worker ends). On Ctrl-C `stop` is set and `interrupt` says yes, so the runs in progress
+/// end as interrupted and the workers start no other; the `KeyboardInterrupt` is returned.
+pub(crate) fn with_ctrl_c(
+    py: Python<'_>,
+    threads: usize,
+    work: impl Fn(&Interrupt, &AtomicBool) + Sync,
+) -> Option<PyErr> {
+    let keyboard = KeyboardInterrupt::default();
+    let stop = Arc::new(AtomicBool::new(false));
+    py.detach(|| {
+        let interrupt = {
+            let stop = Arc::clone(&stop);
+            Interrupt::new(move || stop.load(Ordering::Relaxed))
+        };
+        let working = AtomicUsize::new(threads);
+        let this = std::thread::current();
+        std::thread::scope(|scope| {
+            for _ in 0..threads {
+                scope.spawn(|| {
+                    // Counted out however the worker ends, and this thread woken.
+                    let _done = Done(&working, &this);
+                    work(&interrupt, &stop);
+                });
+            }
+            let watch = keyboard.interrupt();
+            while working.load(Ordering::Acquire) > 0 {
+                std::thread::park_timeout(std::time::Duration::from_millis(20));
+                if working.load(Ordering::Acquire) > 0 && watch.requested() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+        });
+    });
+    keyboard.take()
+}
+
+/// Counts a worker of [`with_ctrl_c`] out when it ends (even by a panic) and wakes the
 /// thread that waits for them.
 struct Done<'a>(&'a AtomicUsize, &'a std::thread::Thread);
 

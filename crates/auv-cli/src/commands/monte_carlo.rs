@@ -2,9 +2,13 @@
 
 use std::fmt::Write as _;
 use std::io::Write as _;
+use std::sync::atomic::Ordering;
 
+use auv_core::Error;
+use auv_core::integrate::IntegrationError;
 use auv_core::monte_carlo::{MonteCarlo, Perturbation, RunMetrics, Summary, summarize};
 use auv_core::scenario::Scenario;
+use auv_core::simulate::Interrupt;
 
 use crate::args::MonteCarloArgs;
 use crate::error::CliError;
@@ -47,9 +51,16 @@ pub fn monte_carlo(args: &MonteCarloArgs) -> Result<ExitStatus, CliError> {
         }
         studies.push((nominal.name().to_owned(), nominal));
     }
+    // Ctrl-C ends the runs in progress and starts no other; the table and the CSV then show
+    // the runs so far (the others as failed by the interruption), and the exit code is 130.
+    let stop = crate::signals::stop_flag("the results");
+    let interrupt = crate::signals::interrupt(&stop);
     let mut results = Vec::new();
     for (name, s) in &studies {
-        results.push((name.clone(), run_study(&study, s, &printer)?));
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
+        results.push((name.clone(), run_study(&study, s, &interrupt, &printer)?));
     }
     let mut table = String::new();
     let _ = writeln!(
@@ -84,6 +95,24 @@ pub fn monte_carlo(args: &MonteCarloArgs) -> Result<ExitStatus, CliError> {
     if let Some(path) = &args.csv {
         write_csv(path, &results)?;
     }
+    if stop.load(Ordering::Relaxed) {
+        let completed = results
+            .iter()
+            .flat_map(|(_, m)| m)
+            .filter(|r| !is_interrupted(r))
+            .count();
+        eprintln!(
+            "auv: interrupted; {completed} of {} runs completed (the others are failed as \
+             interrupted above{})",
+            study.runs * studies.len(),
+            if args.csv.is_some() {
+                " and in the CSV"
+            } else {
+                ""
+            }
+        );
+        return Ok(ExitStatus::Interrupted);
+    }
     let failed = results
         .iter()
         .any(|(_, m)| m.iter().any(|r| r.failure.is_some()));
@@ -94,14 +123,23 @@ pub fn monte_carlo(args: &MonteCarloArgs) -> Result<ExitStatus, CliError> {
     })
 }
 
+/// Whether a run was cut short or never started because of Ctrl-C.
+fn is_interrupted(r: &RunMetrics) -> bool {
+    matches!(
+        r.failure,
+        Some(Error::Integration(IntegrationError::Interrupted { .. }))
+    )
+}
+
 fn run_study(
     study: &MonteCarlo,
     scenario: &Scenario,
+    interrupt: &Interrupt,
     printer: &Printer,
 ) -> Result<Vec<RunMetrics>, CliError> {
     let bar = printer.counter(study.runs as u64, scenario.name());
     let metrics = study
-        .run_with_progress(scenario, |_| {
+        .run_interruptible(scenario, Some(interrupt), |_| {
             if let Some(b) = &bar {
                 b.inc(1);
             }

@@ -9,8 +9,7 @@
 //! more, stops the same way.
 
 use std::path::Path;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use auv_core::Error;
@@ -18,7 +17,6 @@ use auv_core::controllers::VelocityLoop;
 use auv_core::integrate::IntegrationError;
 use auv_core::record::{Outcome, RecordSettings, RecordSummary, Recorder};
 use auv_core::scenario::{RunOverrides, ScenarioSample};
-use auv_core::simulate::Interrupt;
 
 use crate::args::RunArgs;
 use crate::error::{CliError, report};
@@ -49,7 +47,7 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
         .metadata
         .insert("overrides".to_owned(), settings.overrides.join(" "));
     let recorder = Recorder::create(&settings.output, scenario, record)?;
-    let stop = install_signal_handler();
+    let stop = crate::signals::stop_flag("finalizing the recording");
 
     let time = scenario.spec().time;
     let millis = |t: f64| ((t - time.start).max(0.0) * 1e3) as u64;
@@ -58,8 +56,7 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     let mut recorder = Some(recorder);
     let mut write_error = None;
     let mut count = 0u64;
-    let flag = Arc::clone(&stop);
-    let interrupt = Interrupt::new(move || flag.load(Ordering::Relaxed));
+    let interrupt = crate::signals::interrupt(&stop);
     let overrides = RunOverrides {
         interrupt: Some(&interrupt),
         ..RunOverrides::default()
@@ -190,22 +187,6 @@ fn interrupted(
             std::process::exit(ExitStatus::Error as i32);
         }
     }
-}
-
-/// SIGINT, SIGTERM (and SIGHUP) set the returned flag; a second signal exits at once.
-fn install_signal_handler() -> Arc<AtomicBool> {
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&stop);
-    let installed = ctrlc::set_handler(move || {
-        if flag.swap(true, Ordering::SeqCst) {
-            eprintln!("auv: interrupted twice; exiting without finalizing the recording");
-            std::process::exit(ExitStatus::Interrupted as i32);
-        }
-    });
-    if let Err(e) = installed {
-        eprintln!("auv: warning: Ctrl-C will not finalize the recording: {e}");
-    }
-    stop
 }
 
 fn fmt_t(t: f64) -> String {
