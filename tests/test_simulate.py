@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import _thread
+import contextlib
 import pickle
 import threading
 import time
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -556,46 +559,41 @@ def test_simulate_is_the_same_on_one_core_and_two(book43: auv.Scenario) -> None:
             assert r.stats == first.stats
 
 
-@pytest.mark.parametrize("t_eval", [None, [0.0, 10.0]], ids=["samples beside", "one thread"])
-def test_ctrl_c_stops_a_run_whose_step_size_collapsed(t_eval: list[float] | None) -> None:
-    # 10⁶ m from its reference the 6-DOF vehicle is commanded absurd speeds: the step size
-    # collapses and the run would take minutes to fail, with the GIL released all along.
-    # Ctrl-C (here `interrupt_main`, what the signal handler does) stops it within
-    # milliseconds as a KeyboardInterrupt carrying what was computed.
+def stalled_remus() -> auv.Scenario:
+    """10⁶ m from its reference the 6-DOF vehicle is commanded absurd speeds: the step size
+    collapses and a run would take minutes to fail, with the GIL released all along."""
     d = auv.Scenario.builtin("remus100-4.3").to_dict()
     d["reference"]["origin"] = [-1e6, 0.0, 1.0]
-    stalled = auv.Scenario.from_dict(d)
-    import _thread
+    return auv.Scenario.from_dict(d)
 
-    timer = threading.Timer(0.5, _thread.interrupt_main)
+
+@contextlib.contextmanager
+def ctrl_c_after(seconds: float) -> Iterator[None]:
+    """Ctrl-C (``interrupt_main``, what the signal handler does) after `seconds`; the block
+    must have ended, by the KeyboardInterrupt, within 5 s."""
+    timer = threading.Timer(seconds, _thread.interrupt_main)
     start = time.perf_counter()
     timer.start()
     try:
-        with pytest.raises(KeyboardInterrupt) as info:
-            auv.simulate(stalled, t_eval=t_eval)
+        yield
     finally:
         timer.cancel()
     assert time.perf_counter() - start < 5.0
+
+
+@pytest.mark.parametrize("t_eval", [None, [0.0, 10.0]], ids=["samples beside", "one thread"])
+def test_ctrl_c_stops_a_run_whose_step_size_collapsed(t_eval: list[float] | None) -> None:
+    # Stopped within milliseconds, as a KeyboardInterrupt carrying what was computed.
+    with ctrl_c_after(0.5), pytest.raises(KeyboardInterrupt) as info:
+        auv.simulate(stalled_remus(), t_eval=t_eval)
     r = info.value.result
     assert not r.success and len(r.t) <= 1 and "interrupted" in r.message
 
 
 def test_ctrl_c_stops_simulate_many_and_keeps_what_it_computed() -> None:
-    d = auv.Scenario.builtin("remus100-4.3").to_dict()
-    d["reference"]["origin"] = [-1e6, 0.0, 1.0]
-    stalled = auv.Scenario.from_dict(d)
-    fine = auv.Scenario.builtin("book-4.3")
-    import _thread
-
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    start = time.perf_counter()
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt) as info:
-            auv.simulate_many([stalled, stalled, fine, fine], threads=2)
-    finally:
-        timer.cancel()
-    assert time.perf_counter() - start < 5.0
+    stalled, fine = stalled_remus(), auv.Scenario.builtin("book-4.3")
+    with ctrl_c_after(0.5), pytest.raises(KeyboardInterrupt) as info:
+        auv.simulate_many([stalled, stalled, fine, fine], threads=2)
     first, second, *rest = info.value.results
     for e in (first, second):
         assert isinstance(e, auv.IntegrationError) and "interrupted" in str(e)
@@ -604,20 +602,8 @@ def test_ctrl_c_stops_simulate_many_and_keeps_what_it_computed() -> None:
 
 
 def test_ctrl_c_stops_a_monte_carlo_study_and_keeps_what_it_computed() -> None:
-    d = auv.Scenario.builtin("remus100-4.3").to_dict()
-    d["reference"]["origin"] = [-1e6, 0.0, 1.0]
-    stalled = auv.Scenario.from_dict(d)
-    import _thread
-
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    start = time.perf_counter()
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt) as info:
-            auv.monte_carlo(stalled, runs=6, threads=2)
-    finally:
-        timer.cancel()
-    assert time.perf_counter() - start < 5.0
+    with ctrl_c_after(0.5), pytest.raises(KeyboardInterrupt) as info:
+        auv.monte_carlo(stalled_remus(), runs=6, threads=2)
     r = info.value.result
     assert len(r) == 6 and r.failed.all()
     assert all("interrupted" in str(e) for e in r.errors)

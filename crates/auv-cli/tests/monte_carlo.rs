@@ -106,13 +106,12 @@ fn failed_runs_exit_1_and_are_counted() {
 
 #[test]
 fn sigint_stops_the_study_and_keeps_its_table_and_csv() {
-    use std::process::Stdio;
-    use std::time::{Duration, Instant};
     // Runs whose step size collapses (10⁶ m from the reference on the 6-DOF model): without
     // Ctrl-C reaching them, the study would take many minutes.
     let dir = scratch("mc-sigint");
-    let mut child = common::auv()
-        .args([
+    let out = common::interrupted_after_a_while(
+        &dir,
+        &[
             "monte-carlo",
             "remus100-4.3",
             "--runs",
@@ -124,34 +123,8 @@ fn sigint_stops_the_study_and_keeps_its_table_and_csv() {
             "--csv",
             "runs.csv",
             "-q",
-        ])
-        .current_dir(&dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "ended before the signal"
+        ],
     );
-    let signalled = Instant::now();
-    let pid = child.id().to_string();
-    assert!(
-        std::process::Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    while child.try_wait().unwrap().is_none() {
-        if signalled.elapsed() > Duration::from_secs(10) {
-            let _ = child.kill();
-            panic!("still running 10 s after the signal");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("interrupted; 0 of 4 runs completed"),

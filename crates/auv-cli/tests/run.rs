@@ -265,40 +265,17 @@ fn sigint_while_no_sample_is_due_still_stops_the_run_and_leaves_a_valid_file() {
     // t = 0, and would take minutes to fail. Ctrl-C must stop it there, not at a next sample.
     let dir = scratch("sigint-stalled");
     let path = dir.join("stalled.mcap");
-    let mut child = auv()
-        .args([
+    let out = common::interrupted_after_a_while(
+        &dir,
+        &[
             "run",
             "remus100-4.3",
             "-o",
             "stalled.mcap",
             "--set",
             "reference.origin=[-1e6,0,1]",
-        ])
-        .current_dir(&dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "the run ended before the signal"
+        ],
     );
-    let signalled = Instant::now();
-    let pid = child.id().to_string();
-    let status = std::process::Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    while child.try_wait().unwrap().is_none() {
-        if signalled.elapsed() > Duration::from_secs(10) {
-            let _ = child.kill();
-            panic!("still running 10 s after the signal");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
     assert!(stderr(&out).contains("interrupted"), "{}", stderr(&out));
     let rec = read(&path);

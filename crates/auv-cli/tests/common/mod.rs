@@ -17,6 +17,38 @@ pub fn auv() -> Command {
     Command::new(env!("CARGO_BIN_EXE_auv"))
 }
 
+/// `auv args` started in `dir`, sent SIGINT after 1.5 s (it must still be running then), and
+/// waited for: its output, or a panic (after killing it) if it is still running 10 s after
+/// the signal.
+pub fn interrupted_after_a_while(dir: &Path, args: &[&str]) -> Output {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let mut child = auv()
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "ended before the signal"
+    );
+    let signalled = Instant::now();
+    let pid = child.id().to_string();
+    let kill = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+    assert!(kill.success());
+    while child.try_wait().unwrap().is_none() {
+        if signalled.elapsed() > Duration::from_secs(10) {
+            let _ = child.kill();
+            panic!("still running 10 s after the signal");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
 /// A fresh scratch directory for one test, removed when the test passes (kept for a look when
 /// it fails).
 pub fn scratch(name: &str) -> Scratch {
