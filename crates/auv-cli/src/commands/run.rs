@@ -1,15 +1,12 @@
 //! `auv run SCENARIO`: run a scenario and record it.
 //!
 //! The samples stream from the core to the recorder: memory stays flat however long the run.
-//! SIGINT/SIGTERM set a flag. The next sample sees it, finalizes the recording (its summary
-//! section is written, so the file is valid), prints the summary and exits with 130: the
-//! callback cannot stop the core's run, so the process exits from there, after the file is
-//! closed. The run itself also reads the flag every thousand steps (its `interrupt`) and ends
-//! with `Interrupted`, so a run whose step size has collapsed, which delivers no sample any
-//! more, stops the same way.
+//! SIGINT/SIGTERM set a flag, which the run reads every thousand steps (its `interrupt`), so
+//! it ends with `Interrupted` even when its step size has collapsed and no sample is due;
+//! then the recording is finalized (its summary section is written, so the file is valid),
+//! the summary printed, and the process exits with 130.
 
 use std::path::Path;
-use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use auv_core::Error;
@@ -46,14 +43,13 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     record
         .metadata
         .insert("overrides".to_owned(), settings.overrides.join(" "));
-    let recorder = Recorder::create(&settings.output, scenario, record)?;
+    let mut recorder = Recorder::create(&settings.output, scenario, record)?;
     let stop = crate::signals::stop_flag("finalizing the recording");
 
     let time = scenario.spec().time;
     let millis = |t: f64| ((t - time.start).max(0.0) * 1e3) as u64;
     let bar = printer.progress(millis(time.end));
     let wall = Instant::now();
-    let mut recorder = Some(recorder);
     let mut write_error = None;
     let mut count = 0u64;
     let interrupt = crate::signals::interrupt(&stop);
@@ -62,19 +58,10 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
         ..RunOverrides::default()
     };
     let result = scenario.run_streaming_with(&overrides, |s| {
-        if stop.load(Ordering::Relaxed) {
-            if let Some(bar) = &bar {
-                bar.finish_and_clear();
-            }
-            interrupted(recorder.take(), &settings, printer, wall);
-        }
-        let Some(rec) = recorder.as_mut() else {
-            return;
-        };
         if write_error.is_some() {
             return;
         }
-        if let Err(e) = rec.sample(s) {
+        if let Err(e) = recorder.sample(s) {
             write_error = Some(e);
             return;
         }
@@ -98,9 +85,6 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     {
         interrupted(recorder, &settings, printer, wall);
     }
-    let Some(recorder) = recorder else {
-        return Err(CliError::new("internal error: the recorder was lost"));
-    };
     if let Some(e) = write_error {
         // Dropping the writer finalizes what it can.
         drop(recorder);
@@ -156,15 +140,7 @@ fn describe(error: &Error) -> String {
 }
 
 /// Finalizes the recording after SIGINT/SIGTERM and exits with 130.
-fn interrupted(
-    recorder: Option<Recorder>,
-    settings: &RunSettings,
-    printer: Printer,
-    wall: Instant,
-) -> ! {
-    let Some(recorder) = recorder else {
-        std::process::exit(ExitStatus::Interrupted as i32);
-    };
+fn interrupted(recorder: Recorder, settings: &RunSettings, printer: Printer, wall: Instant) -> ! {
     match recorder.finish(&Outcome::Interrupted) {
         Ok(summary) => {
             let t = summary.last.as_ref().map_or(f64::NAN, |s| s.t);
