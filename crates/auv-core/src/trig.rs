@@ -26,7 +26,7 @@
 //! identical on every platform.
 //!
 //! [`atan`] is fdlibm's as well (the same licence), about as fast as glibc's: it is here so
-//! that [`atan_slice`] can equal it bit for bit (the inverse chained map takes four).
+//! that [`atan_slice`] can equal it bit for bit (the inverse chained map takes three).
 //!
 //! # Four at a time
 //! [`sin_cos_slice`] and [`atan_slice`] evaluate many arguments at once. On

@@ -310,7 +310,9 @@ impl HalfAngles {
 /// The exact inverse `q = T⁻¹(x)` of the chained form, with φ ∈ (−π, π], θ, ψ ∈ (−π/2, π/2).
 ///
 /// Defined for every finite `x`:
-/// `ψ = atan x₂`, `θ = atan(−x₄ cos ψ)`, `φ = 2 atan x₆ + 2 atan(tan(ψ/2) tan(θ/2))`.
+/// `ψ = atan x₂`, `θ = atan(−x₄ cos ψ)`, `φ = 2 atan x₆ + 2 atan(tan(ψ/2) tan(θ/2))`, the last
+/// evaluated as one arctangent, `φ = 2 atan((x₆ + p)/(1 − x₆p))` with `p = tan(ψ/2) tan(θ/2)`
+/// (the addition formula; φ/2 ∈ (−π/2, π/2] needs no quadrant).
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] for a non-finite component.
@@ -341,11 +343,16 @@ const MODERATE: f64 = 1e100;
 /// r = √(1 + x₂²) = 1/cos ψ and tan(ψ/2) = x₂/(1 + r); then tan θ = m = −x₄/r and, with
 /// R = √(1 + x₂² + x₄²) = r√(1 + m²), tan(θ/2) = m/(1 + √(1 + m²)) = −x₄/(r + R) (the two
 /// square roots wait neither for each other nor for a division); and φ/2 = atan x₆ + atan p
-/// with p = tan(ψ/2)·tan(θ/2).
-/// Returns the four tangents `[x₂, m, x₆, p]` whose arctangents give ψ, θ and φ/2 (see
+/// with p = tan(ψ/2)·tan(θ/2) = N/D, N = −x₂x₄, D = (1 + r)(r + R). By the addition formula
+/// φ/2 = atan t with t = (x₆ + p)/(1 − x₆p) = (x₆D + N)/(D − x₆N), modulo π: and since
+/// φ ∈ (−π, π], φ/2 ∈ (−π/2, π/2] is atan t itself (t = ±∞ where x₆p = 1, φ = π). One
+/// arctangent and one division instead of two arctangents and two divisions (the batch
+/// `from_chained` is bound by them); the error stays a few ulp of π (tested against the
+/// angle form).
+/// Returns the three tangents `[x₂, m, t]` whose arctangents give ψ, θ and φ/2 (see
 /// [`from_atans`]), or `None` when a coordinate is too large for the algebra (or not finite).
 #[inline(always)]
-pub(crate) fn moderate_tangents(x: &Vector6<f64>) -> Option<[f64; 4]> {
+pub(crate) fn moderate_tangents(x: &Vector6<f64>) -> Option<[f64; 3]> {
     is_moderate(x[1], x[3], x[5]).then(|| tangents(x[1], x[3], x[5]))
 }
 
@@ -355,25 +362,21 @@ pub(crate) fn is_moderate(x2: f64, x4: f64, x6: f64) -> bool {
     (x2.abs() < MODERATE) & (x4.abs() < MODERATE) & (x6.abs() < MODERATE)
 }
 
-/// The four tangents of [`moderate_tangents`] from `x₂, x₄, x₆`, without the size check.
+/// The three tangents of [`moderate_tangents`] from `x₂, x₄, x₆`, without the size check.
 #[inline(always)]
-pub(crate) fn tangents(x2: f64, x4: f64, x6: f64) -> [f64; 4] {
-    tangents_halves_and_cosines(x2, x4, x6).0
+pub(crate) fn tangents(x2: f64, x4: f64, x6: f64) -> [f64; 3] {
+    tangents_and_cosines(x2, x4, x6).0
 }
 
-/// [`tangents`], the two half-angle tangents `tan(ψ/2)`, `tan(θ/2)` whose product is the
-/// fourth, and `(r, R) = (1/cos ψ, r/cos θ)`.
+/// [`tangents`] and `(r, R) = (1/cos ψ, r/cos θ)`.
 #[inline(always)]
-fn tangents_halves_and_cosines(x2: f64, x4: f64, x6: f64) -> ([f64; 4], (f64, f64), (f64, f64)) {
+fn tangents_and_cosines(x2: f64, x4: f64, x6: f64) -> ([f64; 3], (f64, f64)) {
     let r2 = 1.0 + x2 * x2;
     let (r, big_r) = (r2.sqrt(), (r2 + x4 * x4).sqrt());
     let m = -x4 / r;
-    let (half_psi, half_th) = (x2 / (1.0 + r), -x4 / (r + big_r));
-    (
-        [x2, m, x6, half_psi * half_th],
-        (half_psi, half_th),
-        (r, big_r),
-    )
+    let (n, d) = (-x2 * x4, (1.0 + r) * (r + big_r));
+    let t = (x6 * d + n) / (d - x6 * n);
+    ([x2, m, t], (r, big_r))
 }
 
 /// [`from_chained`], and the half angles of the `q` it returns, for the input map at `q`
@@ -398,8 +401,9 @@ pub(crate) fn from_chained_with_half_angles(
         let q = check_result("x", from_chained_unchecked(x))?;
         return Ok((q, HalfAngles::new(&q)));
     }
-    let (t, (half_psi, half_th), (r, big_r)) = tangents_halves_and_cosines(x[1], x[3], x[5]);
+    let (t, (r, big_r)) = tangents_and_cosines(x[1], x[3], x[5]);
     let q = check_result("x", from_atans(x, t.map(atan)))?;
+    let (half_psi, half_th) = (x[1] / (1.0 + r), -x[3] / (r + big_r));
     // cos(α/2) = √((1 + cos α)/2) with cos ψ = 1/r and cos θ = r/R, both positive.
     let psi = {
         let c = ((r + 1.0) / (2.0 * r)).sqrt();
@@ -409,7 +413,7 @@ pub(crate) fn from_chained_with_half_angles(
         let c = ((big_r + r) / (2.0 * big_r)).sqrt();
         (half_th * c, c)
     };
-    let (a, b) = (x[5], t[3]);
+    let (a, b) = (x[5], half_psi * half_th);
     let n = 1.0 / ((1.0 + a * a) * (1.0 + b * b)).sqrt();
     let (s, c) = ((a + b) * n, (1.0 - a * b) * n);
     let phi = if c < 0.0 { (-s, -c) } else { (s, c) };
@@ -417,10 +421,10 @@ pub(crate) fn from_chained_with_half_angles(
 }
 
 /// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: ψ = a₀, θ = a₁,
-/// φ = 2(a₂ + a₃) wrapped to (−π, π].
+/// φ = 2a₂ (−π, at t = −∞, wrapped to π).
 #[inline(always)]
-pub(crate) fn from_atans(x: &Vector6<f64>, a: [f64; 4]) -> Vector6<f64> {
-    let phi = wrap_angle(2.0 * (a[2] + a[3]));
+pub(crate) fn from_atans(x: &Vector6<f64>, a: [f64; 3]) -> Vector6<f64> {
+    let phi = wrap_angle(2.0 * a[2]);
     Vector6::new(x[0], x[2], x[4], phi, a[1], a[0])
 }
 
@@ -457,6 +461,7 @@ pub fn chained_dynamics(x: &SVector<f64, 6>, u: &SVector<f64, 4>) -> SVector<f64
 mod tests {
     use super::*;
     use proptest::prelude::*;
+    use std::f64::consts::PI;
 
     /// The inverse in its angle form (the fallback of [`from_chained_unchecked`]).
     fn angle_form(x: &Vector6<f64>) -> Vector6<f64> {
@@ -545,6 +550,42 @@ mod tests {
         let (q, h) = from_chained_with_half_angles(&x).unwrap();
         assert_eq!(q, from_chained(&x).unwrap());
         assert_eq!(h.phi, HalfAngles::new(&q).phi);
+    }
+
+    /// Where `x₆p = 1` the tangent `t` of φ/2 is infinite (or huge, or of either sign by its
+    /// rounding): φ is ±π there, still equal to the angle form's (modulo 2π) and in (−π, π].
+    #[test]
+    fn the_inverse_at_phi_equal_to_pi() {
+        let mut cases = 0;
+        for (x2, x4) in [
+            (0.3, -0.7),
+            (-2.0, 5.0),
+            (1e-3, -1e-4),
+            (40.0, 0.02),
+            (-1.0, 1.0),
+        ] {
+            let r = f64::hypot(1.0, x2);
+            let big_r = (1.0 + x2 * x2 + x4 * x4).sqrt();
+            let (n, d) = (-x2 * x4, (1.0 + r) * (r + big_r));
+            let mut x6 = d / n;
+            for _ in 0..8 {
+                x6 = x6.next_down();
+            }
+            for _ in 0..16 {
+                let x = Vector6::new(0.0, x2, 0.0, x4, 0.0, x6);
+                let (a, b) = (from_chained(&x).unwrap(), angle_form(&x));
+                assert!(a[3] > -PI && a[3] <= PI, "x = {x:?}: φ = {}", a[3]);
+                assert!((a[3].abs() - PI).abs() < 1e-6, "x = {x:?}: φ = {}", a[3]);
+                let tol = 1e-15 * r * (x4 / r).hypot(1.0) + 1e-15;
+                for i in 3..6 {
+                    let e = wrap_angle(a[i] - b[i]).abs();
+                    assert!(e <= tol, "x = {x:?}: q[{i}] {} vs {}", a[i], b[i]);
+                }
+                cases += 1;
+                x6 = x6.next_up();
+            }
+        }
+        assert_eq!(cases, 80);
     }
 
     #[test]

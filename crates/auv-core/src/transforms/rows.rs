@@ -8,7 +8,7 @@
 //! A block of [`BLOCK`] rows is taken in three passes over arrays of one quantity each
 //! (structure of arrays):
 //!
-//! 1. the trigonometry: the half angles of all its rows by [`sin_cos_slice`], or the four
+//! 1. the trigonometry: the half angles of all its rows by [`sin_cos_slice`], or the three
 //!    arctangents of the inverse by [`atan_slice`] (four lanes at a time on CPUs with AVX2);
 //! 2. the rest of the map for every row, in a loop without branches that the compiler
 //!    vectorizes (compiled for AVX2 where the CPU has it, by the crate's `simd` module): the
@@ -270,8 +270,8 @@ fn from_chained_blocks<E>(
     mut f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
 ) -> core::result::Result<(), E> {
     let mut angular = [[0.0; BLOCK]; 3];
-    let mut tangent = [[0.0; BLOCK]; 4];
-    let mut atans = [[0.0; BLOCK]; 4];
+    let mut tangent = [[0.0; BLOCK]; 3];
+    let mut atans = [[0.0; BLOCK]; 3];
     let mut moderate = [false; BLOCK];
     for (b, block) in x.chunks(6 * BLOCK).enumerate() {
         let n = block.len() / 6;
@@ -284,7 +284,7 @@ fn from_chained_blocks<E>(
             let (x2, x4, x6) = (angular[0][k], angular[1][k], angular[2][k]);
             moderate[k] = is_moderate(x2, x4, x6);
             let t = tangents(x2, x4, x6);
-            (tangent[0][k], tangent[1][k], tangent[2][k], tangent[3][k]) = (t[0], t[1], t[2], t[3]);
+            (tangent[0][k], tangent[1][k], tangent[2][k]) = (t[0], t[1], t[2]);
         }
         for (t, a) in tangent.iter().zip(&mut atans) {
             atan_slice(&t[..n], a);
@@ -293,7 +293,7 @@ fn from_chained_blocks<E>(
             let x = Vector6::from_column_slice(r);
             let q = if moderate[k] {
                 // `from_chained`: the finiteness check, then the map and its result check.
-                let a = [atans[0][k], atans[1][k], atans[2][k], atans[3][k]];
+                let a = [atans[0][k], atans[1][k], atans[2][k]];
                 check_finite("x", x.as_slice()).and_then(|()| check_result("x", from_atans(&x, a)))
             } else {
                 from_chained(&x)
