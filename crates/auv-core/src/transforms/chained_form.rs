@@ -420,12 +420,24 @@ pub(crate) fn from_chained_with_half_angles(
     Ok((q, HalfAngles { phi, th, psi }))
 }
 
-/// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: ψ = a₀, θ = a₁,
-/// φ = 2a₂ (−π, at t = −∞, wrapped to π).
+/// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: see
+/// [`angles_from_atans`].
 #[inline(always)]
 pub(crate) fn from_atans(x: &Vector6<f64>, a: [f64; 3]) -> Vector6<f64> {
-    let phi = wrap_angle(2.0 * a[2]);
-    Vector6::new(x[0], x[2], x[4], phi, a[1], a[0])
+    let [phi, th, psi] = angles_from_atans(a);
+    Vector6::new(x[0], x[2], x[4], phi, th, psi)
+}
+
+/// `[φ, θ, ψ]` from the arctangents `a` of [`moderate_tangents`]: ψ = a₀, θ = a₁, φ = 2a₂.
+/// An arctangent lies within ±fl(π/2), so 2a₂ ∈ [−π, π] and the wrap to (−π, π] only takes
+/// −π (at t = −∞) to π: [`wrap_angle`] on this range, without its branch (so that the batch
+/// vectorizes).
+#[inline(always)]
+pub(crate) fn angles_from_atans(a: [f64; 3]) -> [f64; 3] {
+    use std::f64::consts::{PI, TAU};
+    let phi = 2.0 * a[2];
+    let phi = if phi <= -PI { phi + TAU } else { phi };
+    [phi, a[1], a[0]]
 }
 
 /// The chained system (3.24) with one generator and three chains:

@@ -13,7 +13,8 @@
 //! 2. the rest of the map for every row, in a loop without branches that the compiler
 //!    vectorizes (compiled for AVX2 where the CPU has it, by the crate's `simd` module): the
 //!    same inlined code as the one-state map, so the same operations in the same order, and a
-//!    flag for each row saying whether the one-state map's checks would all pass;
+//!    flag for each row saying whether the one-state map's checks would all pass (for the
+//!    inverse, the tangents come before the arctangents, the angles and the flag after them);
 //! 3. the results in row order: a flagged row's value as computed, any other row (outside the
 //!    domain, at a singularity, not finite) through the one-state map, which gives its error.
 //!
@@ -24,12 +25,11 @@ use nalgebra::{Vector4, Vector6};
 
 use super::from_chained;
 
-use super::chained_form::{HalfAngles, from_atans, is_moderate, tangents, to_chained_given};
+use super::chained_form::{HalfAngles, angles_from_atans, is_moderate, tangents, to_chained_given};
 use super::chained_input::{
     body_inputs_given, body_inputs_with, chained_inputs_given, input_matrix_with,
 };
 use crate::Result;
-use crate::models::{check_finite, check_result};
 use crate::simd::with_avx2;
 use crate::trig::{atan_slice, sin_cos_slice};
 
@@ -272,33 +272,46 @@ fn from_chained_blocks<E>(
     let mut angular = [[0.0; BLOCK]; 3];
     let mut tangent = [[0.0; BLOCK]; 3];
     let mut atans = [[0.0; BLOCK]; 3];
-    let mut moderate = [false; BLOCK];
+    let mut q = [[0.0; BLOCK]; 3];
+    let mut positions_finite = [false; BLOCK];
+    let mut regular = [false; BLOCK];
     for (b, block) in x.chunks(6 * BLOCK).enumerate() {
         let n = block.len() / 6;
         for (k, r) in block.chunks_exact(6).enumerate() {
             (angular[0][k], angular[1][k], angular[2][k]) = (r[1], r[3], r[5]);
+            positions_finite[k] = r[0].is_finite() & r[2].is_finite() & r[4].is_finite();
         }
         // Without branches (vectorized); entries beyond the block's rows are computed and
         // ignored, and so are the tangents of rows that are not moderate.
         for k in 0..BLOCK {
             let (x2, x4, x6) = (angular[0][k], angular[1][k], angular[2][k]);
-            moderate[k] = is_moderate(x2, x4, x6);
             let t = tangents(x2, x4, x6);
             (tangent[0][k], tangent[1][k], tangent[2][k]) = (t[0], t[1], t[2]);
         }
         for (t, a) in tangent.iter().zip(&mut atans) {
             atan_slice(&t[..n], a);
         }
+        // The angles of `from_atans`, and whether `from_chained` returns them (a finite,
+        // moderate row whose result is finite), again without branches.
+        for k in 0..BLOCK {
+            let (x2, x4, x6) = (angular[0][k], angular[1][k], angular[2][k]);
+            let a = [atans[0][k], atans[1][k], atans[2][k]];
+            let [phi, th, psi] = angles_from_atans(a);
+            (q[0][k], q[1][k], q[2][k]) = (phi, th, psi);
+            regular[k] = is_moderate(x2, x4, x6)
+                & positions_finite[k]
+                & phi.is_finite()
+                & th.is_finite()
+                & psi.is_finite();
+        }
         for (k, r) in block.chunks_exact(6).enumerate() {
-            let x = Vector6::from_column_slice(r);
-            let q = if moderate[k] {
-                // `from_chained`: the finiteness check, then the map and its result check.
-                let a = [atans[0][k], atans[1][k], atans[2][k]];
-                check_finite("x", x.as_slice()).and_then(|()| check_result("x", from_atans(&x, a)))
+            let y = if regular[k] {
+                // What `from_chained` returns for a row that passes its checks.
+                Ok(Vector6::new(r[0], r[2], r[4], q[0][k], q[1][k], q[2][k]))
             } else {
-                from_chained(&x)
+                from_chained(&Vector6::from_column_slice(r))
             };
-            f(b * BLOCK + k, q)?;
+            f(b * BLOCK + k, y)?;
         }
     }
     Ok(())
