@@ -346,9 +346,9 @@ const MODERATE: f64 = 1e100;
 /// with p = tan(ψ/2)·tan(θ/2) = N/D, N = −x₂x₄, D = (1 + r)(r + R). By the addition formula
 /// φ/2 = atan t with t = (x₆ + p)/(1 − x₆p) = (x₆D + N)/(D − x₆N), modulo π: and since
 /// φ ∈ (−π, π], φ/2 ∈ (−π/2, π/2] is atan t itself (t = ±∞ where x₆p = 1, φ = π). One
-/// arctangent and one division instead of two arctangents and two divisions (the batch
-/// `from_chained` is bound by them); the error stays a few ulp of π (tested against the
-/// angle form).
+/// arctangent and one division instead of two of each (the batch `from_chained` spends
+/// about half its time in the arctangents); the error stays a few ulp of π (tested against
+/// the angle form).
 /// Returns the three tangents `[x₂, m, t]` whose arctangents give ψ, θ and φ/2 (see
 /// [`from_atans`]), or `None` when a coordinate is too large for the algebra (or not finite).
 #[inline(always)]
