@@ -28,13 +28,17 @@
 //! [`atan`] is fdlibm's as well (the same licence), about as fast as glibc's: it is here so
 //! that [`atan_slice`] can equal it bit for bit (the inverse chained map takes three).
 //!
-//! # Four at a time
+//! # Four or eight at a time
 //! [`sin_cos_slice`] and [`atan_slice`] evaluate many arguments at once. On
 //! x86-64 CPUs with AVX2 (detected at run time) they run the same operations on four lanes of
-//! a 256-bit register, branch free, so every lane is bit for bit the scalar result (tested on
-//! every boundary of the scalar code and on random doubles). This pays where many independent
+//! a 256-bit register, and on CPUs with AVX-512 on eight lanes of a 512-bit register, branch
+//! free, so every lane is bit for bit the scalar result (tested on every boundary of the
+//! scalar code and on random doubles, for each kernel). This pays where many independent
 //! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
-//! per angle (`cargo bench --bench kinematics -- sin_cos_x64`). Inside one right-hand side the
+//! per angle on four lanes (`cargo bench --bench kinematics -- sin_cos_x64`), and eight lanes
+//! halve that again for arguments below π/4; the batch inverse chained map is 18 % faster a
+//! row with the eight-lane arctangent than with the four-lane one (docs/benchmarks.md).
+//! Inside one right-hand side the
 //! three half angles of a state in one four-lane call gain little over three scalar calls,
 //! which the processor already overlaps: no gain while the four-lane kernel always reduced its
 //! arguments, 1.5–2 % of a book-4.3 integration since it skips the reduction for small lanes
@@ -43,6 +47,8 @@
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 
 /// `2/π`
 const INV_PIO2: f64 = f64::from_bits(0x3FE4_5F30_6DC9_C883);
@@ -198,9 +204,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `(sin xᵢ, cos xᵢ)` of every element of `x`, into `s` and `c`, each bit for bit
 /// [`sin_cos`] of it.
 ///
-/// On x86-64 CPUs with AVX2 (detected at run time) four elements at a time are evaluated
-/// together in 256-bit registers, at about half the cost per element of the scalar loop;
-/// elsewhere it is that loop. Either way the results are the same.
+/// On x86-64 CPUs with AVX-512 (detected at run time) eight elements at a time are evaluated
+/// together in 512-bit registers, on CPUs with AVX2 four in 256-bit registers, at about a
+/// quarter and half the cost per element of the scalar loop; elsewhere it is that loop.
+/// Either way the results are the same.
 ///
 /// ```
 /// let x = [0.1, -2.0, 3e5, f64::NAN, 7.0];
@@ -213,15 +220,42 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// # Panics
 /// If `s` or `c` is shorter than `x`.
 pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    sin_cos_slice_up_to(Lanes::Eight, x, s, c);
+}
+
+/// How many lanes a batch kernel may take at once (the slices take the widest the CPU has).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Lanes {
+    /// One element at a time: the scalar function.
+    #[cfg_attr(not(test), allow(dead_code))]
+    One,
+    /// Four, on AVX2.
+    Four,
+    /// Eight, on AVX-512 (its foundation, `avx512f`).
+    Eight,
+}
+
+/// [`sin_cos_slice`] by the widest kernel of at most `widest` lanes that the CPU has (the
+/// tests run each).
+fn sin_cos_slice_up_to(widest: Lanes, x: &[f64], s: &mut [f64], c: &mut [f64]) {
     let (s, c) = (&mut s[..x.len()], &mut c[..x.len()]);
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: `avx2::sin_cos_slice` needs AVX2 and nothing else; the CPU has it (checked
-        // just above). One of the workspace's four `unsafe` blocks (see `unsafe_code` in the
-        // workspace's Cargo.toml).
-        #[allow(unsafe_code)]
-        return unsafe { avx2::sin_cos_slice(x, s, c) };
+    {
+        if widest >= Lanes::Eight && std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: `avx512::sin_cos_slice` needs AVX-512F (and AVX2, which it implies) and
+            // nothing else; the CPU has it (checked just above). One of the workspace's six
+            // `unsafe` blocks (see `unsafe_code` in the workspace's Cargo.toml).
+            #[allow(unsafe_code)]
+            return unsafe { avx512::sin_cos_slice(x, s, c) };
+        }
+        if widest >= Lanes::Four && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `avx2::sin_cos_slice` needs AVX2 and nothing else; the CPU has it
+            // (checked just above).
+            #[allow(unsafe_code)]
+            return unsafe { avx2::sin_cos_slice(x, s, c) };
+        }
     }
+    let _ = widest;
     for ((&x, s), c) in x.iter().zip(s).zip(c) {
         (*s, *c) = sin_cos(x);
     }
@@ -363,19 +397,32 @@ pub fn sin_cos4(a: f64, b: f64, c: f64, d: f64) -> ([f64; 4], [f64; 4]) {
 }
 
 /// `atan xᵢ` of every element of `x`, into `out`: the batch form of [`atan`], each element
-/// bit for bit equal to it (four lanes of AVX2 at a time where the CPU has it, as
-/// [`sin_cos_slice`]).
+/// bit for bit equal to it (eight lanes of AVX-512 or four of AVX2 at a time where the CPU
+/// has them, as [`sin_cos_slice`]).
 ///
 /// # Panics
 /// If `out` is shorter than `x`.
 pub fn atan_slice(x: &[f64], out: &mut [f64]) {
+    atan_slice_up_to(Lanes::Eight, x, out);
+}
+
+/// [`atan_slice`] by the widest kernel of at most `widest` lanes that the CPU has.
+fn atan_slice_up_to(widest: Lanes, x: &[f64], out: &mut [f64]) {
     let out = &mut out[..x.len()];
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: as in `sin_cos_slice`.
-        #[allow(unsafe_code)]
-        return unsafe { avx2::atan_slice(x, out) };
+    {
+        if widest >= Lanes::Eight && std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: as in `sin_cos_slice_up_to`.
+            #[allow(unsafe_code)]
+            return unsafe { avx512::atan_slice(x, out) };
+        }
+        if widest >= Lanes::Four && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as in `sin_cos_slice_up_to`.
+            #[allow(unsafe_code)]
+            return unsafe { avx2::atan_slice(x, out) };
+        }
     }
+    let _ = widest;
     for (&x, y) in x.iter().zip(out) {
         *y = atan(x);
     }
@@ -493,18 +540,26 @@ mod tests {
         -f64::MAX,
     ];
 
-    /// Every lane of [`sin_cos_slice`] and of [`sin_cos4`] of four values is bit for bit
-    /// [`sin_cos`] of it (NaN: both NaN).
-    fn check4(x: [f64; 4]) {
-        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-        sin_cos_slice(&x, &mut s, &mut c);
-        check4_lanes(x, s, c);
-        let (s, c) = sin_cos4(x[0], x[1], x[2], x[3]);
-        check4_lanes(x, s, c);
+    /// Every kernel of the slices, narrowest first (on a CPU without a kernel's instructions
+    /// that entry runs the next narrower one).
+    const KERNELS: [Lanes; 3] = [Lanes::One, Lanes::Four, Lanes::Eight];
+
+    /// Every element of [`sin_cos_slice`] by each kernel, and of [`sin_cos4`] of each group of
+    /// four, is bit for bit [`sin_cos`] of it (NaN: both NaN).
+    fn check_lanes(x: &[f64]) {
+        for kernel in KERNELS {
+            let (mut s, mut c) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+            sin_cos_slice_up_to(kernel, x, &mut s, &mut c);
+            check_each(x, &s, &c);
+        }
+        for x in x.chunks_exact(4) {
+            let (s, c) = sin_cos4(x[0], x[1], x[2], x[3]);
+            check_each(x, &s, &c);
+        }
     }
 
-    fn check4_lanes(x: [f64; 4], s: [f64; 4], c: [f64; 4]) {
-        for i in 0..4 {
+    fn check_each(x: &[f64], s: &[f64], c: &[f64]) {
+        for i in 0..x.len() {
             let (s0, c0) = sin_cos(x[i]);
             let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
             assert!(
@@ -521,7 +576,7 @@ mod tests {
     }
 
     #[test]
-    fn four_lanes_equal_the_scalar_at_every_boundary() {
+    fn the_lanes_equal_the_scalar_at_every_boundary() {
         use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
         let mut special = SPECIAL.to_vec();
         for high in [PIO4_HIGH, TINY_HIGH, MEDIUM_HIGH] {
@@ -543,22 +598,31 @@ mod tests {
         for k in [1e5, 3e5, 6e5, 1e6] {
             special.push((k / FRAC_PI_2).round() * FRAC_PI_2);
         }
-        // Each value in each lane, beside values of the other paths, and beside values below
-        // π/4 only (four of them take the path without reduction).
-        for others in [[0.3, 1e-10, 2.5e5, f64::NAN], [0.3, 1e-10, -0.7, -0.0]] {
+        // Each value in each lane of four and of eight, beside values of the other paths, and
+        // beside values below π/4 only (four or eight of them take the path without
+        // reduction).
+        let others = [
+            [0.3, 1e-10, 2.5e5, f64::NAN, -3.0, 1e-300, 7e5, -0.0],
+            [0.3, 1e-10, -0.7, -0.0, 0.5, -1e-9, 0.78, 1e-300],
+        ];
+        for others in others {
             for &x in &special {
-                for lane in 0..4 {
+                for lane in 0..8 {
                     let mut v = others;
                     v[lane] = x;
-                    check4(v);
+                    check_lanes(&v);
                 }
             }
         }
-        // Where the cancellation is worst, four multiples of π/2 at a time.
+        // Where the cancellation is worst, eight multiples of π/2 at a time.
         let mut k = 1.0f64;
         while k < 1.0e6 {
-            check4([k, k + 1.0, -(k + 2.0), k + 3.0].map(|k| k * FRAC_PI_2));
-            k += 4.0;
+            let v: [f64; 8] = core::array::from_fn(|i| {
+                let m = k + i as f64;
+                if i % 3 == 2 { -m } else { m }
+            });
+            check_lanes(&v.map(|k| k * FRAC_PI_2));
+            k += 8.0;
         }
     }
 
@@ -573,16 +637,19 @@ mod tests {
         }
     }
 
-    /// Every element of [`atan_slice`] is bit for bit [`atan`] of it (NaN: both NaN).
+    /// Every element of [`atan_slice`] by each kernel is bit for bit [`atan`] of it (NaN: both
+    /// NaN).
     fn check_atan_slice(x: &[f64]) {
-        let mut y = vec![0.0; x.len()];
-        atan_slice(x, &mut y);
-        for (&x, &y) in x.iter().zip(&y) {
-            let a = atan(x);
-            assert!(
-                a.to_bits() == y.to_bits() || (a.is_nan() && y.is_nan()),
-                "atan_slice at {x:e}: {y:e} against {a:e}"
-            );
+        for kernel in KERNELS {
+            let mut y = vec![0.0; x.len()];
+            atan_slice_up_to(kernel, x, &mut y);
+            for (&x, &y) in x.iter().zip(&y) {
+                let a = atan(x);
+                assert!(
+                    a.to_bits() == y.to_bits() || (a.is_nan() && y.is_nan()),
+                    "atan_slice ({kernel:?}) at {x:e}: {y:e} against {a:e}"
+                );
+            }
         }
     }
 
@@ -607,17 +674,18 @@ mod tests {
         for &x in &xs {
             check_atan(x);
         }
-        // Each value in each lane of a group of four, and a tail of one to three.
-        let others = [0.3, 1e-10, 2.0, f64::NAN];
+        // Each value in each lane of a group of eight (two of four), and tails of one to
+        // seven.
+        let others = [0.3, 1e-10, 2.0, f64::NAN, -0.6, 1.3, -1e300, 0.45];
         for &x in &xs {
-            for lane in 0..4 {
+            for lane in 0..8 {
                 let mut v = others;
                 v[lane] = x;
                 check_atan_slice(&v);
             }
         }
         check_atan_slice(&xs);
-        for n in 0..4 {
+        for n in 0..8 {
             check_atan_slice(&xs[..n]);
         }
     }
@@ -644,19 +712,19 @@ mod tests {
         }
 
         #[test]
-        fn four_lanes_equal_the_scalar_on_any_doubles(bits in any::<[u64; 4]>()) {
-            check4(bits.map(f64::from_bits));
+        fn the_lanes_equal_the_scalar_on_any_doubles(bits in any::<[u64; 8]>()) {
+            check_lanes(&bits.map(f64::from_bits));
         }
 
         #[test]
-        fn four_lanes_equal_the_scalar_on_angles(
-            x in proptest::array::uniform4(-20.0f64..20.0),
-            y in proptest::array::uniform4(-2.0e6f64..2.0e6),
-            small in proptest::array::uniform4(-0.8f64..0.8),
+        fn the_lanes_equal_the_scalar_on_angles(
+            x in proptest::array::uniform8(-20.0f64..20.0),
+            y in proptest::array::uniform8(-2.0e6f64..2.0e6),
+            small in proptest::array::uniform8(-0.8f64..0.8),
         ) {
-            check4(x);
-            check4(y);
-            check4(small);
+            check_lanes(&x);
+            check_lanes(&y);
+            check_lanes(&small);
         }
 
         #[test]
@@ -667,8 +735,8 @@ mod tests {
 
         #[test]
         fn atan_slice_equals_atan(
-            bits in proptest::collection::vec(any::<u64>(), 0..11),
-            x in proptest::collection::vec(-40.0f64..40.0, 0..11),
+            bits in proptest::collection::vec(any::<u64>(), 0..19),
+            x in proptest::collection::vec(-40.0f64..40.0, 0..19),
         ) {
             check_atan_slice(&bits.into_iter().map(f64::from_bits).collect::<Vec<_>>());
             check_atan_slice(&x);

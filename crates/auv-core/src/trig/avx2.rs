@@ -93,7 +93,7 @@ fn exponent(x: __m256d) -> __m256i {
 
 /// The lanes of `v`.
 #[target_feature(enable = "avx2")]
-fn lanes(v: __m256d) -> [f64; 4] {
+pub(super) fn lanes(v: __m256d) -> [f64; 4] {
     let lo = _mm256_castpd256_pd128(v);
     let hi = _mm256_extractf128_pd::<1>(v);
     [
