@@ -673,8 +673,23 @@ def transforms(n: int, reps: int) -> None:
     }
     times = alternate(cases, reps)
     assert np.allclose(numpy_to_chained(q), x, rtol=0, atol=1e-9)
-    rows = [[name, spread(ts), f"{median(ts) / n * 1e9:.1f} ns"] for name, ts in times.items()]
-    print(table(["call", "time (median, min–max)", "per state"], rows))
+    # Each call against the copy of the same round: the host's phase moves both together.
+    copy = times["numpy: q.copy() (memory floor)"]
+    rows = [
+        [
+            name,
+            spread(ts),
+            f"{median(ts) / n * 1e9:.1f} ns",
+            f"{median([t / c for t, c in zip(ts, copy, strict=True)]):.2f}×",
+        ]
+        for name, ts in times.items()
+    ]
+    print(
+        table(
+            ["call", "time (median, min–max)", "per state", "against the copy (per round, median)"],
+            rows,
+        )
+    )
 
 
 def main() -> None:

@@ -36,14 +36,13 @@
 //! scalar code and on random doubles, for each kernel). This pays where many independent
 //! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
 //! per angle on four lanes (`cargo bench --bench kinematics -- sin_cos_x64`), and eight lanes
-//! halve that again for arguments below π/4; the batch inverse chained map is 18 % faster a
-//! row with the eight-lane arctangent than with the four-lane one (docs/benchmarks.md).
-//! Inside one right-hand side the
-//! three half angles of a state in one four-lane call gain little over three scalar calls,
-//! which the processor already overlaps: no gain while the four-lane kernel always reduced its
-//! arguments, 1.5–2 % of a book-4.3 integration since it skips the reduction for small lanes
-//! (docs/benchmarks.md), and 2–3 % more since [`sin_cos4`] takes them in registers instead of
-//! an array that was just stored.
+//! a third less again (760 → 510 ns for that bench's 64 angles on an AVX-512 Skylake; the
+//! arctangent 853 → 456 ns, and the batch inverse chained map 18 % less a row;
+//! docs/benchmarks.md). Inside one right-hand side the three half angles of a state in one
+//! four-lane call gain little over three scalar calls, which the processor already overlaps:
+//! no gain while the four-lane kernel always reduced its arguments, 1.5–2 % of a book-4.3
+//! integration since it skips the reduction for small lanes (docs/benchmarks.md), and 2–3 %
+//! more since [`sin_cos4`] takes them in registers instead of an array that was just stored.
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -225,6 +224,7 @@ pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
 
 /// How many lanes a batch kernel may take at once (the slices take the widest the CPU has).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 enum Lanes {
     /// One element at a time: the scalar function.
     #[cfg_attr(not(test), allow(dead_code))]
