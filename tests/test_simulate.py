@@ -5,6 +5,7 @@ from __future__ import annotations
 import _thread
 import contextlib
 import pickle
+import signal
 import threading
 import time
 from collections.abc import Iterator
@@ -570,7 +571,12 @@ def stalled_remus() -> auv.Scenario:
 @contextlib.contextmanager
 def ctrl_c_after(seconds: float) -> Iterator[None]:
     """Ctrl-C (``interrupt_main``, what the signal handler does) after `seconds`; the block
-    must have ended, by the KeyboardInterrupt, within 5 s."""
+    must have ended, by the KeyboardInterrupt, within 5 s.
+
+    Python's own SIGINT handler is installed for the block: where the test run started with
+    SIGINT ignored (a background job of a shell without job control, or ``nohup``), Python
+    leaves it ignored and ``interrupt_main`` does nothing."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(seconds, _thread.interrupt_main)
     start = time.perf_counter()
     timer.start()
@@ -578,6 +584,7 @@ def ctrl_c_after(seconds: float) -> Iterator[None]:
         yield
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert time.perf_counter() - start < 5.0
 
 
