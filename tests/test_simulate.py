@@ -288,6 +288,25 @@ def test_python_reference_exception_propagates(book43: auv.Scenario) -> None:
         auv.reference.FlatReference(3)  # type: ignore[arg-type]
 
 
+def test_a_python_reference_is_called_only_where_the_run_needs_it(book43: auv.Scenario) -> None:
+    # The built-in references are evaluated 16 output times ahead of the samples; a Python
+    # callable is not: past the time where it raises, it is called once, by the step that
+    # raised, and not at the output times beyond (up to 6.3 s from the sample at 4.8 s).
+    calls: list[float] = []
+
+    def bad(t: float) -> Any:
+        calls.append(t)
+        if t > 5.0:
+            raise Boom("t > 5")
+        return sinusoid_flat(t)
+
+    with pytest.raises(Boom) as info:
+        auv.simulate(book43, reference=bad, t_eval=np.linspace(0.0, 10.0, 101))
+    assert info.value.result.t[-1] >= 4.8
+    assert sum(t > 5.0 for t in calls) == 1
+    assert calls[-1] > 5.0
+
+
 def test_a_python_reference_that_turns_nan_fails_at_that_time_and_keeps_the_result(
     book43: auv.Scenario,
 ) -> None:

@@ -22,7 +22,7 @@ use crate::integrate::{
     DenseSegment, Direction, Event, IntegrationError, Observer, OutputTimes, SolveOptions, Stats,
     Status, StepInterpolant, solve_ivp_observe,
 };
-use crate::reference::{FlatTrajectory, ReferencePoint};
+use crate::reference::{FlatTrajectory, POINTS_AHEAD, ReferencePoint, reference_points_into};
 use crate::transforms::chained_form::{
     HalfAngles, rotation_by_pi_indicator, to_chained_with_half_angles,
 };
@@ -31,7 +31,7 @@ use crate::transforms::to_chained;
 use crate::trig::cos;
 use crate::{Error, Failed, Result};
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{RecvTimeoutError, SyncSender, TryRecvError};
 
 /// The reference of the last right-hand side of a run ([`ClosedLoop::rhs_reusing`]) and the
@@ -313,20 +313,11 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         Ok(sample)
     }
 
-    /// The reference point at `t` as [`sample`](Self::sample) computes it, into `point`, for
-    /// the integrating thread to compute ahead of the sampling one ([`Prepare`]); `false` (and
-    /// `point` partly overwritten) where it fails or there is no reference: the sampling thread
-    /// then computes it again and meets the error in its place.
-    fn prepare_reference(&self, t: f64, point: &mut ReferencePoint) -> bool {
-        self.reference
-            .is_some_and(|r| reference_point_at(r, t, point).is_ok())
-    }
-
     /// [`sample`](Self::sample) written into `out` (a run reuses one for all its samples):
     /// built and returned, the 592 bytes of a sample, its reference point among them, were
     /// copied once more a sample. On an error `out` is partly overwritten. `prepared` is the
-    /// reference point at `t` when the integrating thread computed it already
-    /// ([`prepare_reference`](Self::prepare_reference)).
+    /// reference point at `t` when the run computed it already, with those of the next few
+    /// output times ([`PointsAhead`]).
     fn sample_into(
         &self,
         t: f64,
@@ -446,14 +437,13 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             Ok(s0) => s0,
             Err(e) => return failed(summary, with_time(e, t_span.0)),
         };
-        let prepare = |t: f64, point: &mut ReferencePoint| self.prepare_reference(t, point);
         drive(
             &self.terminal(),
             self.rhs_fn(),
             |t, s, prepared: Option<&ReferencePoint>, out: &mut Option<Sample<NC>>| {
                 self.sample_into(t, s, prepared, out.get_or_insert_with(Sample::blank))
             },
-            self.reference.map(|_| &prepare as Prepare<'_>),
+            self.reference,
             (t_span, s0),
             options,
             summary,
@@ -703,7 +693,7 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     terminal: &TerminalEvents<'_, C, NC>,
     rhs: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>> + Send,
     sample: impl Fn(f64, &SVector<f64, N>, Option<&ReferencePoint>, &mut Option<S>) -> Result<()>,
-    prepare: Option<Prepare<'_>>,
+    reference: Option<&dyn FlatTrajectory>,
     (t_span, s0): ((f64, f64), SVector<f64, N>),
     options: &SimulationOptions,
     mut summary: RunSummary,
@@ -713,13 +703,18 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
     let kinds = terminal.kinds();
     let mut sample_error: Option<Error> = None;
     let mut count = 0usize;
+    let mut ahead = reference
+        .filter(|r| r.evaluate_ahead())
+        .zip(options.solve.t_eval.as_ref())
+        .map(|(r, t_eval)| PointsAhead::new(r, t_eval));
     // Evaluates the samples in order into one slot, in place, and delivers them; after the
     // first that fails, none (the run then ends with that error).
     let mut slot: Option<S> = None;
-    let mut deliver = |t: f64, s: &SVector<f64, N>, prepared: Option<&ReferencePoint>| {
+    let mut deliver = |t: f64, s: &SVector<f64, N>| {
         if sample_error.is_some() {
             return;
         }
+        let prepared = ahead.as_mut().and_then(|a| a.at(t));
         match sample(t, s, prepared, &mut slot) {
             Ok(()) => {
                 if let Some(sample) = &slot {
@@ -739,13 +734,12 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
         integrate_beside(
             integrate,
             options.solve.t_eval.as_ref(),
-            prepare,
             interrupt,
             &mut deliver,
         )
     } else {
         integrate(&mut Interruptible {
-            points: PointFn(|t: f64, s: &SVector<f64, N>| deliver(t, s, None)),
+            points: PointFn(&mut deliver),
             interrupt,
         })
     };
@@ -778,6 +772,58 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
             summary.stats = integration.partial.stats;
             failed(summary, unwrap_rhs(integration.error))
         }
+    }
+}
+
+/// The reference points of a run's next output times, computed a few at a time
+/// ([`reference_points_into`]) for the samples at those times, which then need not compute
+/// their own: the samples come in the order of the output times, and a reference point
+/// depends on its time only.
+struct PointsAhead<'a> {
+    reference: &'a dyn FlatTrajectory,
+    t_eval: &'a OutputTimes,
+    /// The index in `t_eval` of the next sample's time.
+    next: usize,
+    /// The index in `t_eval` of `points[0]`, and how many points there are.
+    start: usize,
+    len: usize,
+    points: [ReferencePoint; POINTS_AHEAD],
+    ok: [bool; POINTS_AHEAD],
+}
+
+impl<'a> PointsAhead<'a> {
+    fn new(reference: &'a dyn FlatTrajectory, t_eval: &'a OutputTimes) -> Self {
+        Self {
+            reference,
+            t_eval,
+            next: 0,
+            start: 0,
+            len: 0,
+            points: [ReferencePoint::blank(); POINTS_AHEAD],
+            ok: [false; POINTS_AHEAD],
+        }
+    }
+
+    /// The reference point at the time `t` of the next sample, if it is the next output time
+    /// and its point could be computed ahead (else the sample computes its own).
+    fn at(&mut self, t: f64) -> Option<&ReferencePoint> {
+        let i = self.next;
+        if self.t_eval.get(i) != Some(t) {
+            return None;
+        }
+        self.next = i + 1;
+        if !(self.start..self.start + self.len).contains(&i) {
+            let mut times = [0.0; POINTS_AHEAD];
+            let n = POINTS_AHEAD.min(self.t_eval.len() - i);
+            for (k, time) in times[..n].iter_mut().enumerate() {
+                *time = self.t_eval.get(i + k).unwrap_or(f64::NAN);
+            }
+            self.start = i;
+            self.len =
+                reference_points_into(self.reference, &times[..n], &mut self.points, &mut self.ok);
+        }
+        let k = i - self.start;
+        self.ok[k].then_some(&self.points[k])
     }
 }
 
@@ -836,42 +882,15 @@ enum Output<const N: usize> {
 /// An accepted step's `(t_old, t, y_old, k)` ([`StepInterpolant::Stages`], owned).
 type Stages<const N: usize> = (f64, f64, SVector<f64, N>, [SVector<f64, N>; 7]);
 
-/// The reference point at an output time, as the sampling thread would compute it, computed
-/// instead by the integrating thread when that one is ahead ([`Handing::send`]); `false` where
-/// it fails (the sampling thread computes it again and meets the error in its place).
-pub(crate) type Prepare<'a> = &'a (dyn Fn(f64, &mut ReferencePoint) -> bool + Sync);
-
-/// The sampling thread's delivery of an output point `(t, s)`, with its prepared reference
-/// point if there is one.
-type Deliver<'a, const N: usize> = dyn FnMut(f64, &SVector<f64, N>, Option<&ReferencePoint>) + 'a;
+/// The sampling thread's delivery of an output point `(t, s)`.
+type Deliver<'a, const N: usize> = dyn FnMut(f64, &SVector<f64, N>) + 'a;
 
 /// What the integrating thread sends to the sampling one.
 enum Handoff<const N: usize, R> {
-    /// Output, in order, with the reference points of its output points when the integrating
-    /// thread computed them ([`Prepared`]).
-    Output(Vec<Output<N>>, Option<Prepared>),
+    /// Output, in order.
+    Output(Vec<Output<N>>),
     /// The integration's end.
     Done(R),
-}
-
-/// The reference points of a batch's output points, in their order: `(t, point)`, `None`
-/// where [`Prepare`] failed.
-type Prepared = Vec<Option<(f64, ReferencePoint)>>;
-
-/// Batches sent and not yet taken from which the integrating thread counts as ahead of the
-/// sampling thread, and computes the reference points of the next batch itself.
-/// (Measured in Python on book-4.3, where the sampling thread also fills the `Result`'s
-/// columns: 2, 3 and 4 alike, 1 less good, 0 — every batch — much slower, the integrating
-/// thread then being the longer one.)
-const AHEAD: usize = 2;
-
-/// [`AHEAD`], or the unit tests' override on this thread.
-fn ahead() -> usize {
-    #[cfg(test)]
-    if let Some(a) = tests::AHEAD_OVERRIDE.with(std::cell::Cell::get) {
-        return a;
-    }
-    AHEAD
 }
 
 /// The integrating thread's [`Observer`]: collects the output into batches of about
@@ -880,12 +899,6 @@ struct Handing<'a, const N: usize, R> {
     batch: Vec<Output<N>>,
     points: usize,
     to_sampler: SyncSender<Handoff<N, R>>,
-    /// Batches sent and not yet taken by the sampling thread.
-    pending: &'a AtomicUsize,
-    /// From how many pending batches on this thread prepares the reference points ([`AHEAD`]).
-    ahead: usize,
-    t_eval: Option<&'a OutputTimes>,
-    prepare: Option<Prepare<'a>>,
     /// Set by the sampling thread when the run's [`Interrupt`] asked it to stop.
     stop: &'a AtomicBool,
     interrupt: Option<&'a Interrupt>,
@@ -899,46 +912,13 @@ impl<const N: usize, R> Handing<'_, N, R> {
         }
     }
 
-    /// Sends the batch; when the sampling thread lags ([`AHEAD`] batches pending), with the
-    /// reference points of its output points, which are a third of a sample's work and
-    /// depend on the time only.
+    /// Sends the batch.
     fn send(&mut self) {
         if !self.batch.is_empty() {
             let full = std::mem::replace(&mut self.batch, Vec::with_capacity(STATES_PER_BATCH));
-            let prepared = match self.prepare {
-                Some(prepare) if self.pending.load(Ordering::Relaxed) >= self.ahead => {
-                    Some(self.prepared(&full, prepare))
-                }
-                _ => None,
-            };
-            self.pending.fetch_add(1, Ordering::Relaxed);
-            let _ = self.to_sampler.send(Handoff::Output(full, prepared));
+            let _ = self.to_sampler.send(Handoff::Output(full));
         }
         self.points = 0;
-    }
-
-    /// The reference points at the output points of `batch`, in the order the sampling
-    /// thread delivers them.
-    fn prepared(&self, batch: &[Output<N>], prepare: Prepare<'_>) -> Prepared {
-        let mut out = Vec::with_capacity(self.points);
-        let mut at = |t: f64| {
-            let mut point = ReferencePoint::blank();
-            out.push(prepare(t, &mut point).then_some((t, point)));
-        };
-        for output in batch {
-            match output {
-                Output::Point(t, _) => at(*t),
-                Output::Segment(_, indices) | Output::Stages(_, indices) => {
-                    if let Some(t_eval) = self.t_eval {
-                        indices
-                            .clone()
-                            .filter_map(|i| t_eval.get(i))
-                            .for_each(&mut at);
-                    }
-                }
-            }
-        }
-        out
     }
 }
 
@@ -985,28 +965,23 @@ impl<const N: usize, R> Observer<Const<N>> for Handing<'_, N, R> {
 /// CPU, and a thread that only spins there keeps it off until the next timer tick (without
 /// the yield, 6–16 % of back-to-back runs of book-4.3 with two output points took 4 ms, one
 /// tick, instead of 0.23 ms; with it, 0–3 in 3000). The end comes through the channel too, so
-/// the scope closes without another wake-up. (Letting the integrating thread evaluate some of
-/// the samples itself when the sampling thread lags was measured: no faster on book-4.3, and
-/// slower when it took every other batch.)
+/// the scope closes without another wake-up.
 ///
-/// What the integrating thread does take on when it is ahead ([`AHEAD`] batches waiting) is
-/// the reference points of the next batch's output times, through `prepare`: they depend on
-/// the time only and are a third of a sample's work, and a point (264 bytes) is cheaper to
-/// read than to compute. The sampling thread uses a prepared point at its own time only, and
-/// computes the others (those `prepare` failed on too: the error then arises here, in order),
-/// so the samples are the same bit for bit. `auv.simulate` of book-4.3 took 0.83–0.99× the
-/// time in four paired series, book-4.4 0.92–0.99× (docs/benchmarks.md).
+/// Measured and not kept (docs/benchmarks.md): the integrating thread evaluating some of the
+/// samples itself when the sampling thread lags (no faster on book-4.3, slower when it took
+/// every other batch); the integrating thread computing the reference points of the next
+/// batch when the sampling thread lags (no faster since this thread computes them a few at a
+/// time itself, [`PointsAhead`]); and the calling thread integrating while it and the worker
+/// share the samples (slower: every sample then crosses to the calling thread's cache to be
+/// handed over, 592 bytes each).
 fn integrate_beside<const N: usize, R: Send>(
     integrate: impl FnOnce(&mut dyn Observer<Const<N>>) -> R + Send,
     t_eval: Option<&OutputTimes>,
-    prepare: Option<Prepare<'_>>,
     interrupt: Option<&Interrupt>,
     deliver: &mut Deliver<'_, N>,
 ) -> R {
     let (to_sampler, handoffs) = std::sync::mpsc::sync_channel::<Handoff<N, R>>(8);
-    let pending = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
-    let ahead = ahead();
     let mut done = None;
     // Asked by this thread between batches and while it sleeps (where a request that only
     // this thread can see, Python's Ctrl-C, is seen), and by the integrating thread itself.
@@ -1017,17 +992,12 @@ fn integrate_beside<const N: usize, R: Send>(
         }
     };
     rayon::in_place_scope(|scope| {
-        let pending = &pending;
         let stop = &stop;
         scope.spawn(move |_| {
             let mut handing = Handing {
                 batch: Vec::with_capacity(STATES_PER_BATCH),
                 points: 0,
                 to_sampler,
-                pending,
-                ahead,
-                t_eval,
-                prepare,
                 stop,
                 interrupt,
             };
@@ -1061,20 +1031,14 @@ fn integrate_beside<const N: usize, R: Send>(
                 Err(TryRecvError::Disconnected) => break,
             };
             match handoff {
-                Handoff::Output(batch, prepared) => {
-                    pending.fetch_sub(1, Ordering::Relaxed);
+                Handoff::Output(batch) => {
                     batches += 1;
                     if batches.is_multiple_of(INTERRUPT_EVERY_BATCHES) {
                         check_interrupt();
                     }
                     // The points of a step as the integrator's default observer would give
-                    // them (`Observer::points_in_step`), here on this thread, each with its
-                    // reference point if the integrating thread computed it (at that time).
-                    let mut prepared = prepared.iter().flatten();
-                    let mut points = PointFn(|t: f64, s: &SVector<f64, N>| {
-                        let point = prepared.next().and_then(Option::as_ref);
-                        deliver(t, s, point.filter(|(at, _)| *at == t).map(|(_, p)| p));
-                    });
+                    // them (`Observer::points_in_step`), here on this thread.
+                    let mut points = PointFn(&mut *deliver);
                     for output in &batch {
                         let (interpolant, indices) = match output {
                             Output::Point(t, s) => {
@@ -1181,12 +1145,7 @@ pub(crate) fn unwrap_rhs(e: Error) -> Error {
 mod tests {
     use super::*;
     use crate::models::{AuvKinematic, DriftlessSystem};
-
-    thread_local! {
-        /// Overrides [`AHEAD`] for the parallel runs started on this test thread.
-        pub(super) static AHEAD_OVERRIDE: std::cell::Cell<Option<usize>> =
-            const { std::cell::Cell::new(None) };
-    }
+    use nalgebra::Vector3;
 
     /// The `i`-th of a deterministic spread of configurations and inputs: positions in
     /// [−5, 5), the angles `(φ, θ, ψ)` in [−a, a) for `a = half_widths`, inputs in
@@ -1294,40 +1253,50 @@ mod tests {
         }
     }
 
-    /// The integrating thread preparing the reference points of every batch (override 0) or
-    /// of none gives the sequential samples and end bit for bit: for the book's tracking
-    /// scenarios, and for a reference that fails at one output time only (not prepared there:
-    /// the sampling thread meets the error in its place, after the same samples).
+    /// A trajectory as `inner`, but not to be evaluated ahead of the samples.
+    struct NotAhead<'a>(&'a dyn FlatTrajectory);
+
+    impl FlatTrajectory for NotAhead<'_> {
+        fn flat_outputs(&self, t: f64) -> Result<crate::reference::FlatOutputs> {
+            self.0.flat_outputs(t)
+        }
+
+        fn evaluate_ahead(&self) -> bool {
+            false
+        }
+    }
+
+    /// The samples and end of a run, as text (bit for bit, NaN included).
+    type Outcome = (Vec<String>, String);
+
+    /// The reference points computed a few output times ahead ([`PointsAhead`]) give the
+    /// samples and end of the run that computes each in its sample, bit for bit, on one thread
+    /// and with parallel samples: for the built-in trajectories, and for a reference that
+    /// fails at one output time only (the same samples before it, then the same error, which
+    /// the run meets in the sample at that time). The book's tracking scenarios give the same
+    /// with and without parallel samples.
     #[test]
-    fn prepared_reference_points_change_nothing() {
+    fn reference_points_ahead_change_nothing() {
         use crate::controllers::{ApproxLinearization, ApproxLinearizationGains};
-        use crate::reference::{FlatFn, FlatOutputs};
+        use crate::reference::{FlatFn, FlatOutputs, Helix, Sinusoid};
         use crate::scenario::{RunOverrides, Scenario};
-        let text = |samples: &[Sample<0>]| samples.iter().map(|s| format!("{s:?}")).collect();
         for name in [
             "book-4.3-approximate-linearization",
             "book-4.4-dynamic-feedback",
         ] {
             let scenario = Scenario::builtin(name).unwrap();
-            let run = |parallel: bool, ahead: Option<usize>| {
-                AHEAD_OVERRIDE.with(|a| a.set(ahead));
+            let run = |parallel: bool| {
                 let o = RunOverrides {
                     parallel_samples: parallel,
                     ..RunOverrides::default()
                 };
                 let mut samples = Vec::new();
                 let end = scenario.run_streaming_with(&o, |s| samples.push(format!("{s:?}")));
-                AHEAD_OVERRIDE.with(|a| a.set(None));
                 (samples, format!("{end:?}"))
             };
-            let sequential = run(false, None);
+            let sequential = run(false);
             assert!(sequential.0.len() > 1000, "{name}");
-            for ahead in [0, usize::MAX] {
-                assert!(
-                    run(true, Some(ahead)) == sequential,
-                    "{name}, ahead {ahead}"
-                );
-            }
+            assert!(run(true) == sequential, "{name}");
         }
         let gains = ApproxLinearizationGains::new([2.0, 4.0, 4.0, 4.0, 4.0, 2.0]).unwrap();
         let controller = ApproxLinearization::new(gains);
@@ -1340,34 +1309,50 @@ mod tests {
                 Vector4::new(0.0, -0.2 * t.sin(), 0.0, 0.0),
             )
         });
-        let lp = ClosedLoop::<_, 6, 0>::new(&controller, Some(&fails)).unwrap();
-        let q0 = Vector6::new(0.0, 0.1, 0.0, 0.0, 0.0, 0.0);
+        let sinusoid = Sinusoid::new(0.5, 1.3, 1.0, Vector3::new(0.0, 0.2, 1.0)).unwrap();
+        let helix = Helix::new(0.8, 0.7, 1.2, Vector3::new(0.0, 0.1, -0.5)).unwrap();
+        let q0 = Vector6::new(0.0, 0.1, 0.0, 0.1, -0.05, 0.2);
+        // 401 output times: the last batch ahead holds one point.
         let t_eval: Vec<f64> = (0..=400).map(|i| f64::from(i) / 40.0).collect();
-        let run = |parallel: bool, ahead: Option<usize>| {
-            AHEAD_OVERRIDE.with(|a| a.set(ahead));
-            let options = SimulationOptions {
-                solve: SolveOptions::default()
-                    .rtol(1e-6)
-                    .atol(1e-9)
-                    .t_eval(t_eval.clone()),
-                parallel_samples: parallel,
-                ..SimulationOptions::default()
+        for (name, reference) in [
+            ("fails at t = 5", &fails as &dyn FlatTrajectory),
+            ("sinusoid", &sinusoid),
+            ("helix", &helix),
+        ] {
+            let run = |reference: &dyn FlatTrajectory, parallel: bool| -> Outcome {
+                let lp = ClosedLoop::<_, 6, 0>::new(&controller, Some(reference)).unwrap();
+                let options = SimulationOptions {
+                    solve: SolveOptions::default()
+                        .rtol(1e-6)
+                        .atol(1e-9)
+                        .t_eval(t_eval.clone()),
+                    parallel_samples: parallel,
+                    ..SimulationOptions::default()
+                };
+                let mut samples = Vec::new();
+                let end = lp.run_streaming((0.0, 10.0), &q0, &options, |s| {
+                    samples.push(format!("{s:?}"));
+                });
+                let end = end.map_err(|f| (f.error.to_string(), format!("{:?}", f.partial)));
+                (samples, format!("{end:?}"))
             };
-            let mut samples = Vec::new();
-            let end = lp.run_streaming((0.0, 10.0), &q0, &options, |s| samples.push(*s));
-            AHEAD_OVERRIDE.with(|a| a.set(None));
-            let end = end.map_err(|f| (f.error.to_string(), format!("{:?}", f.partial)));
-            (text(&samples), format!("{end:?}"))
-        };
-        let sequential: (Vec<String>, String) = run(false, None);
-        assert_eq!(sequential.0.len(), 200, "the samples before t = 5");
-        assert!(
-            sequential.1.contains("`flat outputs` = NaN"),
-            "{}",
-            sequential.1
-        );
-        for ahead in [0, usize::MAX] {
-            assert!(run(true, Some(ahead)) == sequential, "ahead {ahead}");
+            let each = run(&NotAhead(reference), false);
+            if name == "fails at t = 5" {
+                assert_eq!(each.0.len(), 200, "the samples before t = 5");
+                assert!(each.1.contains("`flat outputs` = NaN"), "{}", each.1);
+            } else {
+                assert_eq!(each.0.len(), 401, "{name}: {}", each.1);
+            }
+            for parallel in [false, true] {
+                assert!(
+                    run(reference, parallel) == each,
+                    "{name}, parallel {parallel}"
+                );
+                assert!(
+                    run(&NotAhead(reference), parallel) == each,
+                    "{name}, parallel {parallel}, not ahead"
+                );
+            }
         }
     }
 

@@ -88,6 +88,13 @@ impl FlatTrajectory for PyReference {
             }
         })
     }
+
+    /// Called only where and when the run needs it: a user's function may count or log its
+    /// calls, and an exception raised ahead of time, at a time the run never reached, would
+    /// be reported as the run's.
+    fn evaluate_ahead(&self) -> bool {
+        false
+    }
 }
 
 /// The response of a closed-loop run (`auv.simulate`).
@@ -667,13 +674,11 @@ const WARM: std::time::Duration = std::time::Duration::from_millis(1);
 
 /// From this many output points a run goes parallel even with the pool's worker asleep.
 ///
-/// Since the integrating thread prepares reference points when it is ahead (`auv_core`'s
-/// `integrate_beside`), a cold parallel call of book-4.3 (1001 points) costs what the call on
-/// one thread does (523–563 against 527–538 µs as the first call after a scipy run, three
-/// runs), and it leaves the worker awake for the next call: the second call after the scipy
-/// run took 299–339 µs instead of 443–515 (woken then), and calls 1 ms apart 0.67–0.75× the
-/// time (paired, wheels in alternating processes; 20 ms apart, even: 0.88–1.02). The rule was
-/// 2048 points before, when a cold start was worth it from about there.
+/// A cold parallel call of book-4.3 (1001 points) costs no more than the call on one thread:
+/// after 45 ms of other work (as `bench/bench.py` runs the scipy loop before it), 372–405 µs
+/// against 380–443 µs (medians of 25 calls, three processes each, 2026-12-23); back to back,
+/// 199–253 µs against 332–334 µs. It leaves the worker awake for the next call. The rule was
+/// 2048 points before, when a cold start was worth it from about there (docs/benchmarks.md).
 const ALWAYS_SAMPLES: usize = 1000;
 
 /// What one run produced, before it meets Python.

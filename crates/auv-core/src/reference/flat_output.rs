@@ -20,8 +20,13 @@ use crate::Result;
 use crate::error::{SINGULARITY_TOL, SingularityError, SingularityKind};
 use crate::geometry::so2::wrap_angle;
 use crate::models::check_finite;
-use crate::transforms::chained_form::from_chained_with_half_angles;
-use crate::transforms::chained_input::body_inputs_given;
+use crate::simd::with_avx2;
+use crate::transforms::chained_form::{
+    from_atans, from_chained_with_half_angles, is_moderate, moderate_half_angles,
+    tangents_and_cosines,
+};
+use crate::transforms::chained_input::{body_inputs_given, body_inputs_with};
+use crate::trig::atan_slice;
 
 /// The flat outputs `(x, y, z, x₆)` of a reference and their first two time derivatives at one
 /// instant.
@@ -55,11 +60,18 @@ impl FlatOutputs {
         check_finite("flat outputs", self.value.as_slice())?;
         check_finite("flat output rates", self.rate.as_slice())?;
         check_finite("flat output accelerations", self.accel.as_slice())?;
-        let (p, d, dd) = (&self.value, &self.rate, &self.accel);
-        let xdot = d[0];
-        if xdot.abs() < SINGULARITY_TOL {
+        if self.rate[0].abs() < SINGULARITY_TOL {
             return Err(self.stopped());
         }
+        Ok(self.chained_unchecked())
+    }
+
+    /// [`chained`](Self::chained) without its checks (without branches, for the batches of
+    /// reference points).
+    #[inline(always)]
+    fn chained_unchecked(&self) -> (Vector6<f64>, Vector4<f64>) {
+        let (p, d, dd) = (&self.value, &self.rate, &self.accel);
+        let xdot = d[0];
         let x = Vector6::new(p[0], d[1] / xdot, p[1], d[2] / xdot, p[2], p[3]);
         let xdot2 = xdot * xdot;
         let u = Vector4::new(
@@ -68,7 +80,18 @@ impl FlatOutputs {
             (xdot * dd[2] - d[2] * dd[0]) / xdot2,
             d[3],
         );
-        Ok((x, u))
+        (x, u)
+    }
+
+    /// Whether [`chained`](Self::chained) passes its checks (all finite, `|ẋ| ≥ tol`; false
+    /// for NaN), without branches.
+    #[inline(always)]
+    fn chained_regular(&self) -> bool {
+        let finite = |v: &Vector4<f64>| v.iter().fold(true, |ok, c| ok & c.is_finite());
+        finite(&self.value)
+            & finite(&self.rate)
+            & finite(&self.accel)
+            & (self.rate[0].abs() >= SINGULARITY_TOL)
     }
 
     /// The error of [`chained`](Self::chained) for a stopped reference (out of line: `chained`
@@ -170,6 +193,137 @@ pub trait FlatTrajectory: Send + Sync {
     fn reference_point(&self, t: f64) -> Result<ReferencePoint> {
         self.flat_outputs(t)?.reference_point(t)
     }
+
+    /// Whether a closed-loop run may evaluate this trajectory at output times it has not
+    /// reached yet, 16 at a time through [`flat_outputs_into`](Self::flat_outputs_into), for
+    /// the reference points of its recorded samples (default `true`; about twice as fast a
+    /// point). A run then calls [`flat_outputs`](Self::flat_outputs) up to 15 times past its
+    /// last sample, and a second time at a time where it failed (the sample there meets the
+    /// error in its place). A trajectory whose evaluation has effects a caller watches (a
+    /// Python callable, in the Python module) says `false`, and is called only where and when
+    /// a run needs it.
+    fn evaluate_ahead(&self) -> bool {
+        true
+    }
+
+    /// The flat outputs at each of `times`, into `out`, with `ok[i]` telling whether the one
+    /// at `times[i]` was computed (`false` where [`flat_outputs`](Self::flat_outputs) fails);
+    /// entries beyond the times are left alone. By default `flat_outputs` at each time; the
+    /// built-in trajectories take the sines and cosines of all the times at once, with the
+    /// same values bit for bit.
+    ///
+    /// # Panics
+    /// If `out` or `ok` is shorter than `times`.
+    fn flat_outputs_into(&self, times: &[f64], out: &mut [FlatOutputs], ok: &mut [bool]) {
+        let (out, ok) = (&mut out[..times.len()], &mut ok[..times.len()]);
+        for ((&t, out), ok) in times.iter().zip(out).zip(ok) {
+            match self.flat_outputs(t) {
+                Ok(flat) => (*out, *ok) = (flat, true),
+                Err(_) => *ok = false,
+            }
+        }
+    }
+}
+
+/// The most reference points that [`reference_points_into`] computes in one call.
+pub(crate) const POINTS_AHEAD: usize = 16;
+
+/// The reference points of `r` at the first [`POINTS_AHEAD`] (at most) of `times`, into `out`,
+/// with `ok[i]` telling whether the point at `times[i]` was computed: `false` where
+/// [`FlatTrajectory::reference_point`] fails (the caller then computes that point alone and
+/// meets the error). Returns how many times it took.
+///
+/// Each point is [`FlatOutputs::reference_point_into`]'s bit for bit, at less than half the
+/// cost (113 → 49–58 ns a point of the book's sinusoid on one core; docs/benchmarks.md):
+/// after the flat outputs, the points are taken in passes over arrays of one quantity each, as
+/// the batch transforms take their rows ([`crate::transforms::rows`]): the chained reference,
+/// the tangents of the inverse map and its half angles, the body inputs and whether every
+/// check of the one-point computation passes, in loops without branches that the compiler
+/// vectorizes (for AVX2 where the CPU has it), and the arctangents by [`atan_slice`]. A point
+/// whose checks do not all pass is computed by the one-point code.
+///
+/// # Panics
+/// If `out` or `ok` is shorter than the times taken.
+pub(crate) fn reference_points_into(
+    r: &dyn FlatTrajectory,
+    times: &[f64],
+    out: &mut [ReferencePoint],
+    ok: &mut [bool],
+) -> usize {
+    let n = times.len().min(POINTS_AHEAD);
+    let (out, ok) = (&mut out[..n], &mut ok[..n]);
+    let mut flat_ok = [false; POINTS_AHEAD];
+    let mut flat =
+        [FlatOutputs::new(Vector4::zeros(), Vector4::zeros(), Vector4::zeros()); POINTS_AHEAD];
+    r.flat_outputs_into(&times[..n], &mut flat, &mut flat_ok);
+    for ((point, flat), &t) in out.iter_mut().zip(&flat).zip(times) {
+        (point.t, point.flat) = (t, *flat);
+    }
+    with_avx2(
+        #[inline(always)]
+        || points_in_lanes(out, &flat_ok, ok),
+    );
+    for ((point, ok), &flat_ok) in out.iter_mut().zip(ok.iter_mut()).zip(&flat_ok) {
+        if flat_ok && !*ok {
+            let flat = point.flat;
+            *ok = flat.reference_point_into(point.t, point).is_ok();
+        }
+    }
+    n
+}
+
+/// The passes of [`reference_points_into`] after the flat outputs (of the points where
+/// `flat_ok`), compiled in the caller's target features: fills each point's `x`, `u`, `q`, `v`
+/// and `ok` where every check passes, and sets `ok` false elsewhere.
+#[inline(always)]
+fn points_in_lanes(out: &mut [ReferencePoint], flat_ok: &[bool], ok: &mut [bool]) {
+    const N: usize = POINTS_AHEAD;
+    let n = out.len();
+    // A blank point's flat outputs beyond `n`: computed and ignored.
+    let mut flat = [FlatOutputs::new(Vector4::zeros(), Vector4::zeros(), Vector4::zeros()); N];
+    for (f, p) in flat.iter_mut().zip(out.iter()) {
+        *f = p.flat;
+    }
+    let mut x = [Vector6::zeros(); N];
+    let mut u = [Vector4::zeros(); N];
+    let mut tangent = [[0.0; N]; 3];
+    let mut cosines = [(1.0, 1.0); N];
+    let mut regular = [false; N];
+    for k in 0..N {
+        (x[k], u[k]) = flat[k].chained_unchecked();
+        let xk = &x[k];
+        let t = tangents_and_cosines(xk[1], xk[3], xk[5]);
+        (tangent[0][k], tangent[1][k], tangent[2][k]) = (t.0[0], t.0[1], t.0[2]);
+        cosines[k] = t.1;
+        // (A point that is not moderate is singular anyway, with ψ or θ within 1e-100 of ±π/2
+        // or x₆ = q₁/q₀ past 1e100, a rotation by π, and fails below too: the check only keeps
+        // to the one-point code's path.)
+        regular[k] = flat[k].chained_regular()
+            & xk.iter().fold(true, |ok, c| ok & c.is_finite())
+            & is_moderate(xk[1], xk[3], xk[5]);
+    }
+    let mut atans = [[0.0; N]; 3];
+    for (t, a) in tangent.iter().zip(&mut atans) {
+        atan_slice(&t[..n], &mut a[..n]);
+    }
+    let mut q = [Vector6::zeros(); N];
+    let mut v = [Vector4::zeros(); N];
+    for k in 0..N {
+        q[k] = from_atans(&x[k], [atans[0][k], atans[1][k], atans[2][k]]);
+        let h = moderate_half_angles(&x[k], cosines[k]);
+        v[k] = body_inputs_with(&h, &u[k]);
+        let finite = |c: &[f64]| c.iter().fold(true, |ok, c| ok & c.is_finite());
+        regular[k] &= finite(q[k].as_slice())
+            & h.regular()
+            & finite(u[k].as_slice())
+            & finite(v[k].as_slice());
+    }
+    for (k, (p, ok)) in out.iter_mut().zip(ok.iter_mut()).enumerate() {
+        *ok = flat_ok[k] & regular[k];
+        if *ok {
+            (p.x, p.u, p.q, p.v) = (x[k], u[k], q[k], v[k]);
+        }
+    }
 }
 
 /// The reference at one instant, in chained and in original coordinates.
@@ -258,5 +412,110 @@ impl<F: Fn(f64) -> FlatOutputs + Send + Sync> FlatTrajectory for FlatFn<F> {
 impl<F> std::fmt::Debug for FlatFn<F> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str("FlatFn(..)")
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{Helix, Sinusoid, StraightLine};
+    use nalgebra::Vector3;
+    use proptest::prelude::*;
+
+    /// The outcome of `reference_points_into` and of `reference_point` at each time, as text
+    /// (bit for bit, NaN included); the batch's entry is `None` where it says not `ok`.
+    fn both(r: &dyn FlatTrajectory, times: &[f64]) -> (Vec<Option<String>>, Vec<Option<String>>) {
+        let mut out = [ReferencePoint::blank(); POINTS_AHEAD];
+        let mut ok = [true; POINTS_AHEAD];
+        let n = reference_points_into(r, times, &mut out, &mut ok);
+        assert_eq!(n, times.len().min(POINTS_AHEAD));
+        let batch = (0..n)
+            .map(|i| ok[i].then(|| format!("{:?}", out[i])))
+            .collect();
+        let each = times[..n]
+            .iter()
+            .map(|&t| r.reference_point(t).ok().map(|p| format!("{p:?}")))
+            .collect();
+        (batch, each)
+    }
+
+    /// Flat outputs from eight numbers spread over many orders of magnitude (signed), some of
+    /// them zero, huge or not finite: the forward speed, the lateral and vertical rates and
+    /// accelerations, the roll coordinate and its rate.
+    fn wild(c: [f64; 8]) -> FlatOutputs {
+        FlatOutputs::new(
+            Vector4::new(1.0, -2.0, 3.0, c[6]),
+            Vector4::new(c[0], c[1], c[2], c[7]),
+            Vector4::new(c[5], c[3], c[4], 0.0),
+        )
+    }
+
+    fn magnitude() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            4 => (-12.0f64..12.0, any::<bool>())
+                .prop_map(|(e, neg)| if neg { -(10f64.powf(e)) } else { 10f64.powf(e) }),
+            1 => Just(0.0),
+            1 => prop_oneof![Just(1e-300), Just(1e120), Just(-3e130), Just(1e200), Just(f64::INFINITY), Just(f64::NAN)],
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(1_000))]
+
+        /// The batch of reference points is `reference_point` at each time bit for bit, and
+        /// fails at the same times, for the built-in trajectories (whose flat outputs come
+        /// from one `sin_cos_slice`) at any times, and for flat outputs anywhere: moderate and
+        /// huge chained coordinates (the inverse map's two paths, and sizes from 1e100, where it switches, to where the squares overflow), a stopped reference (ẋ = 0
+        /// or below the tolerance), a pitch reference at ±π/2, NaN and infinities.
+        #[test]
+        fn reference_points_are_reference_point_bit_for_bit(
+            t0 in -1e4f64..1e4,
+            dt in prop_oneof![Just(0.0), 1e-6f64..10.0],
+            len in 0usize..=20,
+            points in prop::collection::vec(prop::array::uniform8(magnitude()), POINTS_AHEAD),
+        ) {
+            let times: Vec<f64> = (0..len).map(|i| t0 + dt * i as f64).collect();
+            let origin = Vector3::new(0.5, -1.0, 2.0);
+            let builtin: [&dyn FlatTrajectory; 4] = [
+                &Sinusoid::book(),
+                &Sinusoid::new(2.0, 0.3, -1.5, origin).unwrap(),
+                &Helix::new(1.5, 2.0, 0.7, origin).unwrap(),
+                &StraightLine::new(origin, Vector3::new(1.2, -0.3, 0.4)).unwrap(),
+            ];
+            for r in builtin {
+                let (batch, each) = both(r, &times);
+                prop_assert_eq!(batch, each);
+            }
+            // The i-th time gives the i-th of the wild flat outputs (by the time's index).
+            let steps: Vec<f64> = (0..POINTS_AHEAD).map(|i| i as f64).collect();
+            let wild_ref = FlatFn::new(|t: f64| wild(points[(t as usize).min(POINTS_AHEAD - 1)]));
+            let (batch, each) = both(&wild_ref, &steps);
+            prop_assert_eq!(batch, each);
+        }
+    }
+
+    /// A trajectory that fails (a user callback's error) at some times: the batch says not
+    /// `ok` there and computes the others.
+    #[test]
+    fn a_failing_time_is_not_ok_and_the_others_are() {
+        struct FailsAtTwo;
+        impl FlatTrajectory for FailsAtTwo {
+            fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
+                if t == 2.0 {
+                    return Err(crate::Error::InvalidParameter {
+                        name: "t",
+                        value: t,
+                        reason: "test",
+                    });
+                }
+                Sinusoid::book().flat_outputs(t)
+            }
+        }
+        let times = [0.0, 1.0, 2.0, 3.0];
+        let (batch, each) = both(&FailsAtTwo, &times);
+        assert_eq!(batch, each);
+        assert_eq!(
+            batch.iter().map(Option::is_some).collect::<Vec<_>>(),
+            [true, true, false, true]
+        );
     }
 }

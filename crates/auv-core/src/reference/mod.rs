@@ -5,4 +5,5 @@ mod flat_output;
 mod trajectories;
 
 pub use flat_output::{FlatFn, FlatOutputs, FlatTrajectory, ReferencePoint};
+pub(crate) use flat_output::{POINTS_AHEAD, reference_points_into};
 pub use trajectories::{Helix, Sinusoid, StraightLine};

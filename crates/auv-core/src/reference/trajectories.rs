@@ -3,8 +3,36 @@
 use nalgebra::{Vector3, Vector4};
 
 use super::flat_output::{FlatOutputs, FlatTrajectory};
-use crate::trig::sin_cos;
+use crate::trig::{sin_cos, sin_cos_slice};
 use crate::{Error, Result};
+
+/// `out[i] = at(tᵢ, sin_cos(ω·tᵢ))` for the `times`, all `ok`, with the sines and cosines in
+/// one [`sin_cos_slice`] per block of times (the same bits as [`sin_cos`]).
+fn each_with_sin_cos(
+    omega: f64,
+    times: &[f64],
+    out: &mut [FlatOutputs],
+    ok: &mut [bool],
+    at: impl Fn(f64, (f64, f64)) -> FlatOutputs,
+) {
+    const BLOCK: usize = 16;
+    let (out, ok) = (&mut out[..times.len()], &mut ok[..times.len()]);
+    let (mut arg, mut s, mut c) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+    for ((times, out), ok) in times
+        .chunks(BLOCK)
+        .zip(out.chunks_mut(BLOCK))
+        .zip(ok.chunks_mut(BLOCK))
+    {
+        let n = times.len();
+        for (a, t) in arg.iter_mut().zip(times) {
+            *a = omega * t;
+        }
+        sin_cos_slice(&arg[..n], &mut s, &mut c);
+        for (k, ((o, ok), &t)) in out.iter_mut().zip(ok.iter_mut()).zip(times).enumerate() {
+            (*o, *ok) = (at(t, (s[k], c[k])), true);
+        }
+    }
+}
 
 fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {
@@ -73,15 +101,27 @@ impl Sinusoid {
     }
 }
 
-impl FlatTrajectory for Sinusoid {
-    fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
-        let (s, c) = sin_cos(self.omega * t);
+impl Sinusoid {
+    /// The flat outputs at `t`, given `(sin ωt, cos ωt)`.
+    #[inline(always)]
+    fn at(&self, t: f64, (s, c): (f64, f64)) -> FlatOutputs {
         let (a, w, o) = (self.amplitude, self.omega, &self.origin);
-        Ok(FlatOutputs::new(
+        FlatOutputs::new(
             Vector4::new(o.x + self.speed * t, o.y + a * s, o.z, 0.0),
             Vector4::new(self.speed, a * w * c, 0.0, 0.0),
             Vector4::new(0.0, -a * w * w * s, 0.0, 0.0),
-        ))
+        )
+    }
+}
+
+impl FlatTrajectory for Sinusoid {
+    fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
+        Ok(self.at(t, sin_cos(self.omega * t)))
+    }
+
+    /// The sines and cosines of all the times in one [`sin_cos_slice`].
+    fn flat_outputs_into(&self, times: &[f64], out: &mut [FlatOutputs], ok: &mut [bool]) {
+        each_with_sin_cos(self.omega, times, out, ok, |t, sc| self.at(t, sc));
     }
 
     /// The constant `ẋ_d` (no trigonometry).
@@ -173,15 +213,27 @@ impl Helix {
     }
 }
 
-impl FlatTrajectory for Helix {
-    fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
-        let (s, c) = sin_cos(self.omega * t);
+impl Helix {
+    /// The flat outputs at `t`, given `(sin ωt, cos ωt)`.
+    #[inline(always)]
+    fn at(&self, t: f64, (s, c): (f64, f64)) -> FlatOutputs {
         let (r, w, o) = (self.radius, self.omega, &self.origin);
-        Ok(FlatOutputs::new(
+        FlatOutputs::new(
             Vector4::new(o.x + self.speed * t, o.y + r * s, o.z + r * (1.0 - c), 0.0),
             Vector4::new(self.speed, r * w * c, r * w * s, 0.0),
             Vector4::new(0.0, -r * w * w * s, r * w * w * c, 0.0),
-        ))
+        )
+    }
+}
+
+impl FlatTrajectory for Helix {
+    fn flat_outputs(&self, t: f64) -> Result<FlatOutputs> {
+        Ok(self.at(t, sin_cos(self.omega * t)))
+    }
+
+    /// The sines and cosines of all the times in one [`sin_cos_slice`].
+    fn flat_outputs_into(&self, times: &[f64], out: &mut [FlatOutputs], ok: &mut [bool]) {
+        each_with_sin_cos(self.omega, times, out, ok, |t, sc| self.at(t, sc));
     }
 
     /// The constant `ẋ_d` (no trigonometry).

@@ -370,7 +370,7 @@ pub(crate) fn tangents(x2: f64, x4: f64, x6: f64) -> [f64; 3] {
 
 /// [`tangents`] and `(r, R) = (1/cos ψ, r/cos θ)`.
 #[inline(always)]
-fn tangents_and_cosines(x2: f64, x4: f64, x6: f64) -> ([f64; 3], (f64, f64)) {
+pub(crate) fn tangents_and_cosines(x2: f64, x4: f64, x6: f64) -> ([f64; 3], (f64, f64)) {
     let r2 = 1.0 + x2 * x2;
     let (r, big_r) = (r2.sqrt(), (r2 + x4 * x4).sqrt());
     let m = -x4 / r;
@@ -401,8 +401,31 @@ pub(crate) fn from_chained_with_half_angles(
         let q = check_result("x", from_chained_unchecked(x))?;
         return Ok((q, HalfAngles::new(&q)));
     }
-    let (t, (r, big_r)) = tangents_and_cosines(x[1], x[3], x[5]);
-    let q = check_result("x", from_atans(x, t.map(atan)))?;
+    let (t, cosines) = tangents_and_cosines(x[1], x[3], x[5]);
+    moderate_with_half_angles(x, t.map(atan), cosines)
+}
+
+/// The end of [`from_chained_with_half_angles`] for moderate coordinates (finite, and
+/// [`is_moderate`]), given the arctangents `a` of their [`tangents_and_cosines`] and the
+/// cosines `(r, R)` of that call.
+///
+/// # Errors
+/// As [`from_chained`].
+#[inline(always)]
+fn moderate_with_half_angles(
+    x: &Vector6<f64>,
+    a: [f64; 3],
+    cosines: (f64, f64),
+) -> Result<(Vector6<f64>, HalfAngles)> {
+    let q = check_result("x", from_atans(x, a))?;
+    Ok((q, moderate_half_angles(x, cosines)))
+}
+
+/// The half angles of `T⁻¹(x)` for moderate coordinates `x`, from the cosines `(r, R)` of
+/// their [`tangents_and_cosines`] (see [`from_chained_with_half_angles`]); without branches,
+/// for the batches of reference points.
+#[inline(always)]
+pub(crate) fn moderate_half_angles(x: &Vector6<f64>, (r, big_r): (f64, f64)) -> HalfAngles {
     let (half_psi, half_th) = (x[1] / (1.0 + r), -x[3] / (r + big_r));
     // cos(α/2) = √((1 + cos α)/2) with cos ψ = 1/r and cos θ = r/R, both positive.
     let psi = {
@@ -417,7 +440,7 @@ pub(crate) fn from_chained_with_half_angles(
     let n = 1.0 / ((1.0 + a * a) * (1.0 + b * b)).sqrt();
     let (s, c) = ((a + b) * n, (1.0 - a * b) * n);
     let phi = if c < 0.0 { (-s, -c) } else { (s, c) };
-    Ok((q, HalfAngles { phi, th, psi }))
+    HalfAngles { phi, th, psi }
 }
 
 /// `q = T⁻¹(x)` from the arctangents `a` of [`moderate_tangents`]`(x)`: see
