@@ -26,6 +26,7 @@ use crate::transforms::chained_form::{
     tangents_and_cosines,
 };
 use crate::transforms::chained_input::{body_inputs_given, body_inputs_with};
+use crate::transforms::rows::all_finite;
 use crate::trig::atan_slice;
 
 /// The flat outputs `(x, y, z, x₆)` of a reference and their first two time derivatives at one
@@ -87,10 +88,9 @@ impl FlatOutputs {
     /// for NaN), without branches.
     #[inline(always)]
     fn chained_regular(&self) -> bool {
-        let finite = |v: &Vector4<f64>| v.iter().fold(true, |ok, c| ok & c.is_finite());
-        finite(&self.value)
-            & finite(&self.rate)
-            & finite(&self.accel)
+        all_finite(self.value.as_slice())
+            & all_finite(self.rate.as_slice())
+            & all_finite(self.accel.as_slice())
             & (self.rate[0].abs() >= SINGULARITY_TOL)
     }
 
@@ -261,7 +261,7 @@ pub(crate) fn reference_points_into(
     }
     with_avx2(
         #[inline(always)]
-        || points_in_lanes(out, &flat_ok, ok),
+        || points_in_lanes(&flat, &flat_ok, out, ok),
     );
     for ((point, ok), &flat_ok) in out.iter_mut().zip(ok.iter_mut()).zip(&flat_ok) {
         if flat_ok && !*ok {
@@ -272,18 +272,19 @@ pub(crate) fn reference_points_into(
     n
 }
 
-/// The passes of [`reference_points_into`] after the flat outputs (of the points where
-/// `flat_ok`), compiled in the caller's target features: fills each point's `x`, `u`, `q`, `v`
-/// and `ok` where every check passes, and sets `ok` false elsewhere.
+/// The passes of [`reference_points_into`] after the flat outputs `flat` (computed where
+/// `flat_ok`; the entries beyond the points are zeros, computed and ignored), compiled in the
+/// caller's target features: fills each point's `x`, `u`, `q`, `v` and `ok` where every check
+/// passes, and sets `ok` false elsewhere.
 #[inline(always)]
-fn points_in_lanes(out: &mut [ReferencePoint], flat_ok: &[bool], ok: &mut [bool]) {
+fn points_in_lanes(
+    flat: &[FlatOutputs; POINTS_AHEAD],
+    flat_ok: &[bool],
+    out: &mut [ReferencePoint],
+    ok: &mut [bool],
+) {
     const N: usize = POINTS_AHEAD;
     let n = out.len();
-    // A blank point's flat outputs beyond `n`: computed and ignored.
-    let mut flat = [FlatOutputs::new(Vector4::zeros(), Vector4::zeros(), Vector4::zeros()); N];
-    for (f, p) in flat.iter_mut().zip(out.iter()) {
-        *f = p.flat;
-    }
     let mut x = [Vector6::zeros(); N];
     let mut u = [Vector4::zeros(); N];
     let mut tangent = [[0.0; N]; 3];
@@ -299,7 +300,7 @@ fn points_in_lanes(out: &mut [ReferencePoint], flat_ok: &[bool], ok: &mut [bool]
         // or x₆ = q₁/q₀ past 1e100, a rotation by π, and fails below too: the check only keeps
         // to the one-point code's path.)
         regular[k] = flat[k].chained_regular()
-            & xk.iter().fold(true, |ok, c| ok & c.is_finite())
+            & all_finite(xk.as_slice())
             & is_moderate(xk[1], xk[3], xk[5]);
     }
     let mut atans = [[0.0; N]; 3];
@@ -312,11 +313,10 @@ fn points_in_lanes(out: &mut [ReferencePoint], flat_ok: &[bool], ok: &mut [bool]
         q[k] = from_atans(&x[k], [atans[0][k], atans[1][k], atans[2][k]]);
         let h = moderate_half_angles(&x[k], cosines[k]);
         v[k] = body_inputs_with(&h, &u[k]);
-        let finite = |c: &[f64]| c.iter().fold(true, |ok, c| ok & c.is_finite());
-        regular[k] &= finite(q[k].as_slice())
+        regular[k] &= all_finite(q[k].as_slice())
             & h.regular()
-            & finite(u[k].as_slice())
-            & finite(v[k].as_slice());
+            & all_finite(u[k].as_slice())
+            & all_finite(v[k].as_slice());
     }
     for (k, (p, ok)) in out.iter_mut().zip(ok.iter_mut()).enumerate() {
         *ok = flat_ok[k] & regular[k];

@@ -402,22 +402,7 @@ pub(crate) fn from_chained_with_half_angles(
         return Ok((q, HalfAngles::new(&q)));
     }
     let (t, cosines) = tangents_and_cosines(x[1], x[3], x[5]);
-    moderate_with_half_angles(x, t.map(atan), cosines)
-}
-
-/// The end of [`from_chained_with_half_angles`] for moderate coordinates (finite, and
-/// [`is_moderate`]), given the arctangents `a` of their [`tangents_and_cosines`] and the
-/// cosines `(r, R)` of that call.
-///
-/// # Errors
-/// As [`from_chained`].
-#[inline(always)]
-fn moderate_with_half_angles(
-    x: &Vector6<f64>,
-    a: [f64; 3],
-    cosines: (f64, f64),
-) -> Result<(Vector6<f64>, HalfAngles)> {
-    let q = check_result("x", from_atans(x, a))?;
+    let q = check_result("x", from_atans(x, t.map(atan)))?;
     Ok((q, moderate_half_angles(x, cosines)))
 }
 

@@ -244,7 +244,7 @@ fn body_inputs_lanes(h: &HalfAngles, u: &Vector4<f64>) -> (Vector4<f64>, bool) {
 
 /// Whether every value is finite (without branches).
 #[inline(always)]
-fn all_finite(values: &[f64]) -> bool {
+pub(crate) fn all_finite(values: &[f64]) -> bool {
     values.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
