@@ -377,88 +377,109 @@ fn same<const N: usize>(
     }
 }
 
+/// A value no map returns, in the output rows before a batch map is called: a row still
+/// holding it was not written.
+const UNWRITTEN: f64 = -7.25e-301;
+
+/// Every row's result of a batch map `call(first, out)` over `rows` rows from row `first` on
+/// (writing `M` values a row into `out`): after a failing row the batch is called again from
+/// the next row, so every row gets its result or its error. Checks on the way that a call
+/// writes the rows before its failing row and not the failing row nor any after it.
+fn every_row<const M: usize>(
+    rows: usize,
+    call: impl Fn(usize, &mut [f64]) -> Result<(), rows::RowFailure>,
+) -> Result<Vec<Result<nalgebra::SVector<f64, M>, Error>>, TestCaseError> {
+    let mut results = Vec::new();
+    while results.len() < rows {
+        let first = results.len();
+        let mut out = vec![UNWRITTEN; M * (rows - first)];
+        let outcome = call(first, &mut out);
+        let written = match &outcome {
+            Ok(()) => rows - first,
+            Err(f) => f.row,
+        };
+        prop_assert!(written < rows - first || outcome.is_ok(), "{outcome:?}");
+        let mut out = out.chunks_exact(M);
+        for r in out.by_ref().take(written) {
+            prop_assert!(r.iter().all(|v| v.to_bits() != UNWRITTEN.to_bits()));
+            results.push(Ok(nalgebra::SVector::from_column_slice(r)));
+        }
+        if let Err(f) = outcome {
+            prop_assert!(out.all(|r| r.iter().all(|v| v.to_bits() == UNWRITTEN.to_bits())));
+            results.push(Err(f.error));
+        }
+    }
+    Ok(results)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// The batch forms of `transforms::rows` give every row the one-state map's result, bit for
-    /// bit and errors included, across several blocks of rows; and they stop where the sink
-    /// says so.
+    /// bit and errors included, across several blocks of rows (and blocks starting after each
+    /// failing row); a batch stops at its first failing row.
     #[test]
     fn batch_maps_equal_the_one_state_maps(
         rows in prop::collection::vec((any_row(), any_input()), 0..3 * rows::BLOCK + 5),
-        stop_at in 0..3 * rows::BLOCK + 5,
     ) {
         let q: Vec<f64> = rows.iter().flat_map(|(q, _)| q.iter().copied()).collect();
         let w: Vec<f64> = rows.iter().flat_map(|(_, w)| w.iter().copied()).collect();
+        let n = rows.len();
         // Any six numbers are chained coordinates: the rows of q serve as x too.
-        let mut inverse = Vec::new();
-        rows::from_chained_each(&q, |i, r| {
-            prop_assert_eq!(i, inverse.len());
-            inverse.push(r);
-            Ok(())
-        })?;
-        prop_assert_eq!(inverse.len(), rows.len());
+        let inverse = every_row::<6>(n, |i, out| rows::from_chained_into(&q[6 * i..], out))?;
         for ((x, _), r) in rows.iter().zip(&inverse) {
             prop_assert!(same(r, &from_chained(x)), "from_chained({x:?}): {r:?}");
         }
-        let mut got = Vec::new();
-        rows::to_chained_each(&q, |i, r| {
-            prop_assert_eq!(i, got.len());
-            got.push(r);
-            Ok(())
-        })?;
-        prop_assert_eq!(got.len(), rows.len());
+        let got = every_row::<6>(n, |i, out| rows::to_chained_into(&q[6 * i..], out))?;
         for ((q, _), r) in rows.iter().zip(&got) {
             prop_assert!(same(r, &to_chained(q)), "to_chained({q:?}): {r:?}");
         }
-        let (mut u, mut v) = (Vec::new(), Vec::new());
-        rows::chained_inputs_each(&q, &w, |_, r| {
-            u.push(r);
-            Ok::<(), ()>(())
-        })
-        .unwrap();
-        rows::body_inputs_each(&q, &w, |_, r| {
-            v.push(r);
-            Ok::<(), ()>(())
-        })
-        .unwrap();
-        prop_assert_eq!((u.len(), v.len()), (rows.len(), rows.len()));
+        let u = every_row::<4>(n, |i, out| {
+            rows::chained_inputs_into(&q[6 * i..], &w[4 * i..], out)
+        })?;
+        let v = every_row::<4>(n, |i, out| rows::body_inputs_into(&q[6 * i..], &w[4 * i..], out))?;
         for (((q, w), u), v) in rows.iter().zip(&u).zip(&v) {
             prop_assert!(same(u, &chained_inputs(q, w)), "chained_inputs({q:?}, {w:?})");
             prop_assert!(same(v, &body_inputs(q, w)), "body_inputs({q:?}, {w:?})");
         }
-        // The sink's first error ends the batch and is returned.
-        let mut calls = 0;
-        let result = rows::to_chained_each(&q, |i, _| {
-            calls += 1;
-            if i == stop_at { Err(i) } else { Ok(()) }
-        });
-        if stop_at < rows.len() {
-            prop_assert_eq!((result, calls), (Err(stop_at), stop_at + 1));
-        } else {
-            prop_assert_eq!((result, calls), (Ok(()), rows.len()));
-        }
     }
 }
 
-/// Rows beyond the shorter argument of a pair map are ignored, and a trailing partial row
+/// Rows beyond the shortest argument of a batch map are ignored, and a trailing partial row
 /// is not a row.
 #[test]
-fn batch_pair_maps_take_the_rows_both_arguments_have() {
+fn batch_maps_take_the_rows_every_argument_has() {
     let q = [0.0, 0.0, 0.0, 0.1, 0.2, 0.3].repeat(3);
     let w = [1.0, 0.1, 0.2, 0.3].repeat(2);
-    let mut n = 0;
-    rows::chained_inputs_each(&q, &w, |_, r| {
-        n += 1;
-        r.map(|_| ())
-    })
-    .unwrap();
-    assert_eq!(n, 2);
-    let mut n = 0;
-    rows::to_chained_each(&q[..15], |_, r| {
-        n += 1;
-        r.map(|_| ())
-    })
-    .unwrap();
-    assert_eq!(n, 2);
+    let mut u = [UNWRITTEN; 13];
+    rows::chained_inputs_into(&q, &w, &mut u).unwrap();
+    assert!(u[..8].iter().all(|&u| u != UNWRITTEN));
+    assert!(u[8..].iter().all(|&u| u == UNWRITTEN));
+    let mut u = [UNWRITTEN; 7];
+    rows::body_inputs_into(&q, &w.repeat(2), &mut u).unwrap();
+    assert!(u[..4].iter().all(|&u| u != UNWRITTEN) && u[4..].iter().all(|&u| u == UNWRITTEN));
+    let mut x = [UNWRITTEN; 18];
+    rows::to_chained_into(&q[..15], &mut x).unwrap();
+    assert!(x[..12].iter().all(|&x| x != UNWRITTEN) && x[12..].iter().all(|&x| x == UNWRITTEN));
+    let mut q2 = [UNWRITTEN; 12];
+    rows::from_chained_into(&x[..17], &mut q2[..11]).unwrap();
+    assert!(q2[..6].iter().all(|&q| q != UNWRITTEN) && q2[6..].iter().all(|&q| q == UNWRITTEN));
+    // Over several blocks, with the output longer than the input: the last block's rows only.
+    let n = 2 * rows::BLOCK + 3;
+    let q = [0.0, 0.0, 0.0, 0.1, 0.2, 0.3].repeat(n + 5);
+    let w = [1.0, 0.1, 0.2, 0.3].repeat(n);
+    let written = |out: &[f64], values: usize| {
+        assert!(out[..values].iter().all(|&v| v != UNWRITTEN));
+        assert!(out[values..].iter().all(|&v| v == UNWRITTEN));
+    };
+    for into in [rows::chained_inputs_into, rows::body_inputs_into] {
+        let mut u = vec![UNWRITTEN; 4 * (n + rows::BLOCK)];
+        into(&q, &w, &mut u).unwrap();
+        written(&u, 4 * n);
+    }
+    for into in [rows::to_chained_into, rows::from_chained_into] {
+        let mut x = vec![UNWRITTEN; 6 * (n + rows::BLOCK)];
+        into(&q[..6 * n], &mut x).unwrap();
+        written(&x, 6 * n);
+    }
 }

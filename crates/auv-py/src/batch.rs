@@ -52,7 +52,7 @@ pub(crate) fn map_rows<const N: usize, const M: usize>(
     run(py, rows.len(), || {
         rows.iter()
             .enumerate()
-            .map(|(i, r)| checked(map, false, f(r)).map_err(|error| at(i, batched, error)))
+            .map(|(i, r)| checked(map, f(r)).map_err(|error| at(i, batched, error)))
             .collect()
     })
 }
@@ -71,7 +71,7 @@ pub(crate) fn map_row_pairs<const N: usize, const M: usize, const K: usize>(
         a.iter()
             .zip(b)
             .enumerate()
-            .map(|(i, (x, y))| checked(map, false, f(x, y)).map_err(|error| at(i, batched, error)))
+            .map(|(i, (x, y))| checked(map, f(x, y)).map_err(|error| at(i, batched, error)))
             .collect()
     })
 }
@@ -89,15 +89,13 @@ where
     }
 }
 
-/// `result` as a row's outcome: a core error, or a non-finite result (unless the map
-/// `checks_results` itself, see [`RowMap::CHECKS_RESULTS`]).
+/// `result` as a row's outcome: a core error, or a non-finite result. (The batch maps of
+/// [`auv_core::transforms::rows`] check their results themselves.)
 fn checked<const M: usize>(
     map: &'static str,
-    checks_results: bool,
     result: auv_core::Result<SVector<f64, M>>,
 ) -> Result<SVector<f64, M>, RowError> {
     match result {
-        Ok(out) if checks_results => Ok(out),
         // A fold, not `all`: no branch per component.
         Ok(out) if out.iter().fold(true, |ok, v| ok & v.is_finite()) => Ok(out),
         Ok(out) => Err(RowError::NonFinite {
@@ -175,29 +173,26 @@ fn output<'py>(
     PyArrayDyn::zeros(py, IxDyn(dims), false)
 }
 
-/// A core map over the rows of a row-major buffer, `N` values a row in and `M` out:
-/// `each(x, sink)` calls `sink(i, result of row i)` in row order and stops at the first error
-/// of `sink`.
+/// A core map over the rows of a row-major buffer, `N` values a row in and `M` out.
 pub(crate) trait RowMap<const N: usize, const M: usize>: Send + Sync {
-    /// Whether the map checks its results itself (an `Ok` result is always finite), so that
-    /// the batch need not check them again (which cost 6–10 ns of a 25 ns row).
-    const CHECKS_RESULTS: bool = false;
-
-    fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, M>>) -> Result<(), BatchError>;
+    /// Writes the result of each row of `x` into the same row of `y`, in row order, up to the
+    /// first failing row, which it returns (its index in `x`, and why; `map` is the Python name
+    /// of the map, for the message).
+    fn write(&self, map: &'static str, x: &[f64], y: &mut [f64]) -> Result<(), (usize, RowError)>;
 }
 
 /// [`RowMap`] of two row-major buffers read in step (`N` and `M` values a row, `K` out).
 pub(crate) trait RowPairMap<const N: usize, const M: usize, const K: usize>:
     Send + Sync
 {
-    /// See [`RowMap::CHECKS_RESULTS`].
-    const CHECKS_RESULTS: bool = false;
-
-    fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, K>>) -> Result<(), BatchError>;
+    /// [`RowMap::write`] of the pairs of rows of `a` and `b`.
+    fn write(
+        &self,
+        map: &'static str,
+        a: &[f64],
+        b: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), (usize, RowError)>;
 }
 
 /// A one-state map of the core applied row by row.
@@ -208,12 +203,10 @@ where
     F: Fn(&SVector<f64, N>) -> auv_core::Result<SVector<f64, M>> + Send + Sync,
 {
     #[inline]
-    fn each<S>(&self, x: &[f64], mut sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, M>>) -> Result<(), BatchError>,
-    {
-        for (i, r) in x.chunks_exact(N).enumerate() {
-            sink(i, (self.0)(&SVector::from_column_slice(r)))?;
+    fn write(&self, map: &'static str, x: &[f64], y: &mut [f64]) -> Result<(), (usize, RowError)> {
+        for (i, (r, o)) in x.chunks_exact(N).zip(y.chunks_exact_mut(M)).enumerate() {
+            let r = checked(map, (self.0)(&SVector::from_column_slice(r))).map_err(|e| (i, e))?;
+            o.copy_from_slice(r.as_slice());
         }
         Ok(())
     }
@@ -224,16 +217,27 @@ where
     F: Fn(&SVector<f64, N>, &SVector<f64, M>) -> auv_core::Result<SVector<f64, K>> + Send + Sync,
 {
     #[inline]
-    fn each<S>(&self, a: &[f64], b: &[f64], mut sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, K>>) -> Result<(), BatchError>,
-    {
-        for (i, (p, q)) in a.chunks_exact(N).zip(b.chunks_exact(M)).enumerate() {
+    fn write(
+        &self,
+        map: &'static str,
+        a: &[f64],
+        b: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), (usize, RowError)> {
+        let rows = a.chunks_exact(N).zip(b.chunks_exact(M));
+        for (i, ((p, q), o)) in rows.zip(y.chunks_exact_mut(K)).enumerate() {
             let (p, q) = (SVector::from_column_slice(p), SVector::from_column_slice(q));
-            sink(i, (self.0)(&p, &q))?;
+            let r = checked(map, (self.0)(&p, &q)).map_err(|e| (i, e))?;
+            o.copy_from_slice(r.as_slice());
         }
         Ok(())
     }
+}
+
+/// A failed row of a batch map of the core ([`auv_core::transforms::rows`]), as a row's
+/// outcome here: those maps check their results themselves, so an error is always the core's.
+fn core_row(f: auv_core::transforms::rows::RowFailure) -> (usize, RowError) {
+    (f.row, RowError::Core(f.error))
 }
 
 /// `to_chained` over rows, the trigonometry of a block of rows evaluated together
@@ -241,15 +245,9 @@ where
 pub(crate) struct ToChainedRows;
 
 impl RowMap<6, 6> for ToChainedRows {
-    // The core's map ends with its result check (`check_result`).
-    const CHECKS_RESULTS: bool = true;
-
     #[inline]
-    fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, 6>>) -> Result<(), BatchError>,
-    {
-        auv_core::transforms::rows::to_chained_each(x, sink)
+    fn write(&self, _: &'static str, x: &[f64], y: &mut [f64]) -> Result<(), (usize, RowError)> {
+        auv_core::transforms::rows::to_chained_into(x, y).map_err(core_row)
     }
 }
 
@@ -258,15 +256,9 @@ impl RowMap<6, 6> for ToChainedRows {
 pub(crate) struct FromChainedRows;
 
 impl RowMap<6, 6> for FromChainedRows {
-    // The core's map ends with its result check (`check_result`).
-    const CHECKS_RESULTS: bool = true;
-
     #[inline]
-    fn each<S>(&self, x: &[f64], sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, 6>>) -> Result<(), BatchError>,
-    {
-        auv_core::transforms::rows::from_chained_each(x, sink)
+    fn write(&self, _: &'static str, x: &[f64], y: &mut [f64]) -> Result<(), (usize, RowError)> {
+        auv_core::transforms::rows::from_chained_into(x, y).map_err(core_row)
     }
 }
 
@@ -274,15 +266,15 @@ impl RowMap<6, 6> for FromChainedRows {
 pub(crate) struct ChainedInputsRows;
 
 impl RowPairMap<6, 4, 4> for ChainedInputsRows {
-    // The core's map ends with its result check (`check_result`).
-    const CHECKS_RESULTS: bool = true;
-
     #[inline]
-    fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, 4>>) -> Result<(), BatchError>,
-    {
-        auv_core::transforms::rows::chained_inputs_each(a, b, sink)
+    fn write(
+        &self,
+        _: &'static str,
+        a: &[f64],
+        b: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), (usize, RowError)> {
+        auv_core::transforms::rows::chained_inputs_into(a, b, y).map_err(core_row)
     }
 }
 
@@ -290,15 +282,15 @@ impl RowPairMap<6, 4, 4> for ChainedInputsRows {
 pub(crate) struct BodyInputsRows;
 
 impl RowPairMap<6, 4, 4> for BodyInputsRows {
-    // The core's map ends with its result check (`check_result`).
-    const CHECKS_RESULTS: bool = true;
-
     #[inline]
-    fn each<S>(&self, a: &[f64], b: &[f64], sink: S) -> Result<(), BatchError>
-    where
-        S: FnMut(usize, auv_core::Result<SVector<f64, 4>>) -> Result<(), BatchError>,
-    {
-        auv_core::transforms::rows::body_inputs_each(a, b, sink)
+    fn write(
+        &self,
+        _: &'static str,
+        a: &[f64],
+        b: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), (usize, RowError)> {
+        auv_core::transforms::rows::body_inputs_into(a, b, y).map_err(core_row)
     }
 }
 
@@ -325,15 +317,8 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F: RowMap<N, M
         let (rows, batched) = (input.rows, input.batched);
         run(py, rows, move || {
             split(rows, x, y, N, M, |x, y, first| {
-                let mut out = y.chunks_exact_mut(M);
-                f.each(x, |i, r| {
-                    let r = checked(map, F::CHECKS_RESULTS, r)
-                        .map_err(|error| at(first + i, batched, error))?;
-                    if let Some(y) = out.next() {
-                        y.copy_from_slice(r.as_slice());
-                    }
-                    Ok(())
-                })
+                f.write(map, x, y)
+                    .map_err(|(i, error)| at(first + i, batched, error))
             })
         })
         .map_err(PyAuvErr::from)?;
@@ -374,15 +359,8 @@ pub(crate) fn map_contiguous_pairs<
         run(py, rows, move || {
             split(rows, xa, y, N, K, |xa, y, first| {
                 let xb = xb.get(first * M..).unwrap_or_default();
-                let mut out = y.chunks_exact_mut(K);
-                f.each(xa, xb, |i, r| {
-                    let r = checked(map, F::CHECKS_RESULTS, r)
-                        .map_err(|error| at(first + i, batched, error))?;
-                    if let Some(y) = out.next() {
-                        y.copy_from_slice(r.as_slice());
-                    }
-                    Ok(())
-                })
+                f.write(map, xa, xb, y)
+                    .map_err(|(i, error)| at(first + i, batched, error))
             })
         })
         .map_err(PyAuvErr::from)?;

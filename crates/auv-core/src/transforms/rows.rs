@@ -1,9 +1,9 @@
 //! The chained form (3.23) and its input maps (3.25) over many states at once: the rows of a
 //! row-major buffer, as a numpy `(N, 6)` array holds them.
 //!
-//! Each function hands `f(i, result)` the result of the one-state map for row `i`, in row
-//! order, and stops at the first error `f` returns; every result is bit for bit the one-state
-//! map's, errors included.
+//! Each function writes the result of the one-state map for row `i` of its input into row `i`
+//! of its output, in row order, and stops at the first failing row, which it returns with the
+//! one-state map's error ([`RowFailure`]); every result is bit for bit the one-state map's.
 //!
 //! A block of [`BLOCK`] rows is taken in three passes over arrays of one quantity each
 //! (structure of arrays):
@@ -15,8 +15,9 @@
 //!    same inlined code as the one-state map, so the same operations in the same order, and a
 //!    flag for each row saying whether the one-state map's checks would all pass (for the
 //!    inverse, the tangents come before the arctangents, the angles and the flag after them);
-//! 3. the results in row order: a flagged row's value as computed, any other row (outside the
-//!    domain, at a singularity, not finite) through the one-state map, which gives its error.
+//! 3. the results in row order, written straight into the output: a flagged row's value as
+//!    computed, any other row (outside the domain, at a singularity, not finite) through the
+//!    one-state map, which gives its value or its error.
 //!
 //! Against the one-state map row by row this is 1.5–2× faster per row on one core
 //! (docs/benchmarks.md).
@@ -42,6 +43,8 @@ struct HalfAngleBlock {
     half: [[f64; BLOCK]; 3],
     s: [[f64; BLOCK]; 3],
     c: [[f64; BLOCK]; 3],
+    /// Whether the position (the first three values) of row `k` is finite.
+    finite_position: [bool; BLOCK],
 }
 
 impl HalfAngleBlock {
@@ -50,11 +53,13 @@ impl HalfAngleBlock {
             half: [[0.0; BLOCK]; 3],
             s: [[0.0; BLOCK]; 3],
             c: [[0.0; BLOCK]; 3],
+            finite_position: [false; BLOCK],
         }
     }
 
     /// Evaluates the half angles of `rows` (at most [`BLOCK`] rows of 6 values: the angles are
-    /// the last three); entries beyond them keep their values.
+    /// the last three), and whether their positions are finite; entries beyond them keep their
+    /// values.
     #[inline(always)]
     fn fill(&mut self, rows: &[f64]) {
         let n = rows.len() / 6;
@@ -62,6 +67,7 @@ impl HalfAngleBlock {
             self.half[0][k] = 0.5 * r[3];
             self.half[1][k] = 0.5 * r[4];
             self.half[2][k] = 0.5 * r[5];
+            self.finite_position[k] = r[0].is_finite() & r[1].is_finite() & r[2].is_finite();
         }
         for ((a, s), c) in self.half.iter().zip(&mut self.s).zip(&mut self.c) {
             sin_cos_slice(&a[..n], s, c);
@@ -79,122 +85,156 @@ impl HalfAngleBlock {
     }
 }
 
-/// `f(i, to_chained(qᵢ))` for each row `qᵢ` of `q` (row-major, 6 values per row), in order,
-/// stopping at the first error of `f`.
+/// A failed row of a batch: its index and the one-state map's error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("row {row}: {error}")]
+pub struct RowFailure {
+    /// The index of the row (the first failing one).
+    pub row: usize,
+    /// What the one-state map says of that row.
+    #[source]
+    pub error: crate::Error,
+}
+
+impl RowFailure {
+    /// The failure of row `row` from the one-state map's result.
+    #[inline]
+    fn at(row: usize) -> impl FnOnce(crate::Error) -> Self {
+        move |error| Self { row, error }
+    }
+}
+
+/// [`to_chained`](super::to_chained) of each row of `q` (row-major, 6 values per row), written
+/// into the same row of `x`, in order, up to the first failing row; rows beyond the shorter of
+/// `q` and `x` are ignored. The rows before a failing one are written, it and those after it
+/// are not.
 ///
 /// # Errors
-/// The first error `f` returns.
+/// The first failing row, with the one-state map's error.
 ///
 /// # Example
 /// ```
-/// use auv_core::transforms::{rows::to_chained_each, to_chained};
+/// use auv_core::transforms::{rows::to_chained_into, to_chained};
 /// use nalgebra::Vector6;
 /// let q = [0.0, 0.0, 0.0, 0.1, 0.2, 0.3, 1.0, 2.0, 3.0, -0.1, 0.4, -0.3];
-/// let mut x = Vec::new();
-/// to_chained_each(&q, |_, r| r.map(|r| x.push(r)))?;
-/// assert_eq!(x[1], to_chained(&Vector6::from_column_slice(&q[6..]))?);
-/// # Ok::<(), auv_core::Error>(())
+/// let mut x = [0.0; 12];
+/// to_chained_into(&q, &mut x)?;
+/// assert_eq!(x[6..], *to_chained(&Vector6::from_column_slice(&q[6..]))?.as_slice());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn to_chained_each<E>(
-    q: &[f64],
-    f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
+pub fn to_chained_into(q: &[f64], x: &mut [f64]) -> core::result::Result<(), RowFailure> {
     with_avx2(
         #[inline(always)]
-        || to_chained_blocks(q, f),
+        || to_chained_blocks(q, x),
     )
 }
 
-/// [`to_chained_each`], to be compiled in the caller's target features.
+/// [`to_chained_into`], to be compiled in the caller's target features.
 #[inline(always)]
-fn to_chained_blocks<E>(
-    q: &[f64],
-    mut f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
+fn to_chained_blocks(q: &[f64], out: &mut [f64]) -> core::result::Result<(), RowFailure> {
+    let rows = (q.len() / 6).min(out.len() / 6);
     let mut h = HalfAngleBlock::new();
     let mut x = [[0.0; BLOCK]; 3];
     let mut regular = [false; BLOCK];
-    for (b, block) in q.chunks(6 * BLOCK).enumerate() {
+    for (b, (block, out)) in q[..6 * rows]
+        .chunks(6 * BLOCK)
+        .zip(out[..6 * rows].chunks_mut(6 * BLOCK))
+        .enumerate()
+    {
         h.fill(block);
         // The angular coordinates of all the rows first, in a loop without branches (which the
         // compiler vectorizes); entries beyond the block's rows are computed and ignored.
         for k in 0..BLOCK {
             let t = h.row(k).chained_tangents();
-            regular[k] = h.row(k).regular() & all_finite(&t);
+            regular[k] = h.row(k).regular() & all_finite(&t) & h.finite_position[k];
             (x[0][k], x[1][k], x[2][k]) = (t[0], t[1], t[2]);
         }
-        for (k, r) in block.chunks_exact(6).enumerate() {
-            let x = if regular[k] & r[0].is_finite() & r[1].is_finite() & r[2].is_finite() {
-                // What `to_chained_given` returns for a row that passes its checks.
-                Ok(Vector6::new(r[0], x[0][k], r[1], x[1][k], r[2], x[2][k]))
+        // What `to_chained_given` returns for a row that passes its checks.
+        let value = |r: &[f64; 6], k: usize| [r[0], x[0][k], r[1], x[1][k], r[2], x[2][k]];
+        let (rows, out) = (block.as_chunks::<6>().0, out.as_chunks_mut::<6>().0);
+        if all(&regular[..rows.len()]) {
+            // The usual block: every row as computed, in a loop without branches.
+            for (k, (r, o)) in rows.iter().zip(out).enumerate() {
+                *o = value(r, k);
+            }
+            continue;
+        }
+        for (k, (r, o)) in rows.iter().zip(out).enumerate() {
+            *o = if regular[k] {
+                value(r, k)
             } else {
-                to_chained_given(&Vector6::from_column_slice(r), h.row(k)).map(|(x, _)| x)
+                to_chained_given(&Vector6::from(*r), h.row(k))
+                    .map_err(RowFailure::at(b * BLOCK + k))?
+                    .0
+                    .into()
             };
-            f(b * BLOCK + k, x)?;
         }
     }
     Ok(())
 }
 
-/// `f(i, chained_inputs(qᵢ, vᵢ))` for each pair of rows of `q` (6 values per row) and `v` (4
-/// per row), in order, stopping at the first error of `f`; rows beyond the shorter of the two
-/// are ignored.
+/// [`chained_inputs`](super::chained_inputs) of each pair of rows of `q` (6 values per row)
+/// and `v` (4 per row), written into the same row of `u` (4 per row), in order, up to the
+/// first failing row; rows beyond the shortest of the three are ignored (see
+/// [`to_chained_into`]).
 ///
 /// # Errors
-/// The first error `f` returns.
-pub fn chained_inputs_each<E>(
+/// The first failing row, with the one-state map's error.
+pub fn chained_inputs_into(
     q: &[f64],
     v: &[f64],
-    f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
+    u: &mut [f64],
+) -> core::result::Result<(), RowFailure> {
     with_avx2(
         #[inline(always)]
-        || each_pair(q, v, chained_inputs_lanes, chained_inputs_given, f),
+        || pairs_into(q, v, u, chained_inputs_lanes, chained_inputs_given),
     )
 }
 
-/// `f(i, body_inputs(qᵢ, uᵢ))` for each pair of rows of `q` (6 values per row) and `u` (4 per
-/// row), in order, stopping at the first error of `f`; rows beyond the shorter of the two are
-/// ignored.
+/// [`body_inputs`](super::body_inputs) of each pair of rows of `q` (6 values per row) and `u`
+/// (4 per row), written into the same row of `v` (4 per row), in order, up to the first
+/// failing row; rows beyond the shortest of the three are ignored (see [`to_chained_into`]).
 ///
 /// # Errors
-/// The first error `f` returns.
-pub fn body_inputs_each<E>(
+/// The first failing row, with the one-state map's error.
+pub fn body_inputs_into(
     q: &[f64],
     u: &[f64],
-    f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
+    v: &mut [f64],
+) -> core::result::Result<(), RowFailure> {
     with_avx2(
         #[inline(always)]
-        || each_pair(q, u, body_inputs_lanes, body_inputs_given, f),
+        || pairs_into(q, u, v, body_inputs_lanes, body_inputs_given),
     )
 }
 
-/// `f(i, map(qᵢ, wᵢ, half angles of qᵢ))` for the pairs of rows of `q` (6 values per row) and
-/// `w` (4 per row), in order, rows beyond the shorter of the two ignored.
+/// `map(qᵢ, wᵢ, half angles of qᵢ)` for the pairs of rows of `q` (6 values per row) and `w`
+/// (4 per row), written into the rows of `out` (4 per row), in order, rows beyond the shortest
+/// of the three ignored.
 ///
 /// `lanes(h, w)` is the map without its checks, and whether the checked `map` returns that
 /// value (`false` also for NaN: `map` then gives the error); it is evaluated for a whole block
 /// of rows in a loop without branches. Rows where `lanes` says no, or whose position is not
 /// finite, take `map`.
 #[inline(always)]
-fn each_pair<E>(
+fn pairs_into(
     q: &[f64],
     w: &[f64],
+    out: &mut [f64],
     lanes: impl Fn(&HalfAngles, &Vector4<f64>) -> (Vector4<f64>, bool),
     map: impl Fn(&Vector6<f64>, &Vector4<f64>, HalfAngles) -> Result<Vector4<f64>>,
-    mut f: impl FnMut(usize, Result<Vector4<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
-    let rows = (q.len() / 6).min(w.len() / 4);
+) -> core::result::Result<(), RowFailure> {
+    let rows = (q.len() / 6).min(w.len() / 4).min(out.len() / 4);
     let mut h = HalfAngleBlock::new();
     let mut wb = [[0.0; BLOCK]; 4];
-    // The results by row: read whole below (assembled there from four arrays, each result was
+    // The results by row, read whole below (assembled there from four arrays, each result was
     // reloaded before its stores had left the store buffer, which cost a third of the batch).
-    let mut out = [[0.0; 4]; BLOCK];
+    let mut y = [[0.0; 4]; BLOCK];
     let mut valid = [false; BLOCK];
-    for (b, (block, w)) in q[..6 * rows]
+    for (b, ((block, w), out)) in q[..6 * rows]
         .chunks(6 * BLOCK)
-        .zip(w.chunks(4 * BLOCK))
+        .zip(w[..4 * rows].chunks(4 * BLOCK))
+        .zip(out[..4 * rows].chunks_mut(4 * BLOCK))
         .enumerate()
     {
         h.fill(block);
@@ -205,17 +245,24 @@ fn each_pair<E>(
         for k in 0..BLOCK {
             let wk = Vector4::new(wb[0][k], wb[1][k], wb[2][k], wb[3][k]);
             let (o, ok) = lanes(&h.row(k), &wk);
-            out[k] = o.into();
-            valid[k] = ok;
+            y[k] = o.into();
+            valid[k] = ok & h.finite_position[k];
         }
-        for (k, (r, w)) in block.chunks_exact(6).zip(w.chunks_exact(4)).enumerate() {
-            let y = if valid[k] & r[0].is_finite() & r[1].is_finite() & r[2].is_finite() {
-                Ok(Vector4::from(out[k]))
+        let out = out.as_chunks_mut::<4>().0;
+        if all(&valid[..out.len()]) {
+            out.copy_from_slice(&y[..out.len()]);
+            continue;
+        }
+        let rows = block.as_chunks::<6>().0.iter().zip(w.as_chunks::<4>().0);
+        for (k, ((r, w), o)) in rows.zip(out).enumerate() {
+            *o = if valid[k] {
+                y[k]
             } else {
-                let (r, w) = (Vector6::from_column_slice(r), Vector4::from_column_slice(w));
+                let (r, w) = (Vector6::from(*r), Vector4::from(*w));
                 map(&r, &w, h.row(k))
+                    .map_err(RowFailure::at(b * BLOCK + k))?
+                    .into()
             };
-            f(b * BLOCK + k, y)?;
         }
     }
     Ok(())
@@ -242,40 +289,46 @@ fn body_inputs_lanes(h: &HalfAngles, u: &Vector4<f64>) -> (Vector4<f64>, bool) {
     )
 }
 
+/// Whether every flag is set (without branches).
+#[inline(always)]
+fn all(flags: &[bool]) -> bool {
+    flags.iter().fold(true, |all, &f| all & f)
+}
+
 /// Whether every value is finite (without branches).
 #[inline(always)]
 pub(crate) fn all_finite(values: &[f64]) -> bool {
     values.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
-/// `f(i, from_chained(xᵢ))` for each row `xᵢ` of `x` (row-major, 6 values per row), in order,
-/// stopping at the first error of `f`.
+/// [`from_chained`] of each row of `x` (row-major, 6 values per row), written into the same
+/// row of `q`, in order, up to the first failing row; rows beyond the shorter of `x` and `q`
+/// are ignored (see [`to_chained_into`]).
 ///
 /// # Errors
-/// The first error `f` returns.
-pub fn from_chained_each<E>(
-    x: &[f64],
-    f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
+/// The first failing row, with the one-state map's error.
+pub fn from_chained_into(x: &[f64], q: &mut [f64]) -> core::result::Result<(), RowFailure> {
     with_avx2(
         #[inline(always)]
-        || from_chained_blocks(x, f),
+        || from_chained_blocks(x, q),
     )
 }
 
-/// [`from_chained_each`], to be compiled in the caller's target features.
+/// [`from_chained_into`], to be compiled in the caller's target features.
 #[inline(always)]
-fn from_chained_blocks<E>(
-    x: &[f64],
-    mut f: impl FnMut(usize, Result<Vector6<f64>>) -> core::result::Result<(), E>,
-) -> core::result::Result<(), E> {
+fn from_chained_blocks(x: &[f64], out: &mut [f64]) -> core::result::Result<(), RowFailure> {
+    let rows = (x.len() / 6).min(out.len() / 6);
     let mut angular = [[0.0; BLOCK]; 3];
     let mut tangent = [[0.0; BLOCK]; 3];
     let mut atans = [[0.0; BLOCK]; 3];
     let mut q = [[0.0; BLOCK]; 3];
     let mut positions_finite = [false; BLOCK];
     let mut regular = [false; BLOCK];
-    for (b, block) in x.chunks(6 * BLOCK).enumerate() {
+    for (b, (block, out)) in x[..6 * rows]
+        .chunks(6 * BLOCK)
+        .zip(out[..6 * rows].chunks_mut(6 * BLOCK))
+        .enumerate()
+    {
         let n = block.len() / 6;
         for (k, r) in block.chunks_exact(6).enumerate() {
             (angular[0][k], angular[1][k], angular[2][k]) = (r[1], r[3], r[5]);
@@ -304,14 +357,23 @@ fn from_chained_blocks<E>(
                 & th.is_finite()
                 & psi.is_finite();
         }
-        for (k, r) in block.chunks_exact(6).enumerate() {
-            let y = if regular[k] {
-                // What `from_chained` returns for a row that passes its checks.
-                Ok(Vector6::new(r[0], r[2], r[4], q[0][k], q[1][k], q[2][k]))
+        // What `from_chained` returns for a row that passes its checks.
+        let value = |r: &[f64; 6], k: usize| [r[0], r[2], r[4], q[0][k], q[1][k], q[2][k]];
+        let (rows, out) = (block.as_chunks::<6>().0, out.as_chunks_mut::<6>().0);
+        if all(&regular[..n]) {
+            for (k, (r, o)) in rows.iter().zip(out).enumerate() {
+                *o = value(r, k);
+            }
+            continue;
+        }
+        for (k, (r, o)) in rows.iter().zip(out).enumerate() {
+            *o = if regular[k] {
+                value(r, k)
             } else {
-                from_chained(&Vector6::from_column_slice(r))
+                from_chained(&Vector6::from(*r))
+                    .map_err(RowFailure::at(b * BLOCK + k))?
+                    .into()
             };
-            f(b * BLOCK + k, y)?;
         }
     }
     Ok(())
