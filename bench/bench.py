@@ -661,6 +661,7 @@ def transforms(n: int, reps: int) -> None:
     v = rng.normal(size=(n, 4))
     u = auv.transforms.chained_inputs(q, v)
     p = auv.transforms.to_power(x)
+    out = np.empty_like(q)
     cases = {
         "to_chained": lambda: auv.transforms.to_chained(q),
         "from_chained": lambda: auv.transforms.from_chained(x),
@@ -668,7 +669,10 @@ def transforms(n: int, reps: int) -> None:
         "body_inputs": lambda: auv.transforms.body_inputs(q, u),
         "to_power": lambda: auv.transforms.to_power(x),
         "from_power": lambda: auv.transforms.from_power(p),
+        "to_chained, out= (reused)": lambda: auv.transforms.to_chained(q, out=out),
+        "from_chained, out= (reused)": lambda: auv.transforms.from_chained(x, out=out),
         "numpy: q.copy() (memory floor)": lambda: q.copy(),
+        "numpy: np.copyto(out, q) (floor with out=)": lambda: np.copyto(out, q),
         "numpy: to_chained vectorized": lambda: numpy_to_chained(q),
     }
     times = alternate(cases, reps)

@@ -301,3 +301,15 @@ def test_extreme_magnitudes_single(a: np.ndarray, name: str) -> None:
 def test_extreme_magnitudes_paired(q: np.ndarray, data: st.DataObject, name: str) -> None:
     v = data.draw(hnp.arrays(np.float64, q.shape[:-1] + (4,), elements=EXTREME))
     check_outcome(lambda: PAIRED[name](q, v), v.shape)
+
+
+@settings(max_examples=300, deadline=2000, suppress_health_check=[HealthCheck.too_slow])
+@given(a=fuzz_arrays(), out=fuzz_arrays(), name=st.sampled_from(sorted(SINGLE)))
+def test_fuzz_out(a: np.ndarray, out: np.ndarray, name: str) -> None:
+    """Any `out` is written and returned, or refused with a documented exception."""
+    try:
+        result = SINGLE[name](a, out=out)
+    except ALLOWED:
+        return
+    assert result is out and out.dtype == np.float64 and np.all(np.isfinite(out))
+    assert out.shape == a.shape

@@ -292,3 +292,88 @@ def test_keyword_arguments() -> None:
 def test_round_trip_of_the_samples_including_roll_near_pi(q: np.ndarray) -> None:
     back = tf.from_chained(tf.to_chained(q))
     assert np.abs(wrapped(back - q)).max() <= 1e-12
+
+
+# ---------------------------------------------------------------------------------------------
+# out=
+
+
+def _arguments(name: str, q: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The arguments of the map `name` for the configurations `q` (one or a batch)."""
+    if name in PAIRED:
+        v = np.linspace(-1.0, 1.0, 4 * q.size // 6).reshape(q.shape[:-1] + (4,))
+        return (q, v)
+    return (tf.to_chained(q),) if name in ("from_chained", "to_power") else (q,)
+
+
+ALL_MAPS = {**SINGLE, **PAIRED}
+
+
+@pytest.mark.parametrize("name", sorted(ALL_MAPS))
+@pytest.mark.parametrize("rows", [None, 0, 3, 40_000])
+def test_out_receives_the_result_and_is_returned(name: str, rows: int | None) -> None:
+    rng = np.random.default_rng(11)
+    q = rng.uniform(-1.0, 1.0, (6,) if rows is None else (rows, 6)) * Q_SCALE
+    f = ALL_MAPS[name]
+    args = _arguments(name, q)
+    expected = f(*args)
+    out = np.full_like(expected, np.nan)
+    assert f(*args, out=out) is out
+    assert np.array_equal(out, expected)
+    # A strided argument (the general path) writes into out as well.
+    strided = tuple(np.asfortranarray(a) for a in args)
+    out2 = np.full_like(expected, np.nan)
+    assert f(*strided, out=out2) is out2 and np.array_equal(out2, expected)
+
+
+@pytest.mark.parametrize("name", sorted(ALL_MAPS))
+def test_a_wrong_out_is_refused_before_anything_is_written(name: str) -> None:
+    f = ALL_MAPS[name]
+    args = _arguments(name, Q_SAMPLES)
+    m = f(*args).shape[1]
+    wrong_shape = np.zeros((len(Q_SAMPLES) + 1, m))
+    with pytest.raises(
+        ValueError, match=r"out has shape \(5, \d\), the result has shape \(4, \d\)"
+    ):
+        f(*args, out=wrong_shape)
+    with pytest.raises(
+        ValueError, match=rf"out has shape \(1, {m}\), the result has shape \({m},\)"
+    ):
+        f(*(a[0] for a in args), out=np.zeros((1, m)))
+    with pytest.raises(TypeError, match="out must be a numpy array of float64, got .*float32"):
+        f(*args, out=np.zeros((len(Q_SAMPLES), m), dtype=np.float32))
+    with pytest.raises(
+        TypeError, match="out must be a numpy array of float64, got a <class 'list'>"
+    ):
+        f(*args, out=[[0.0] * m] * len(Q_SAMPLES))
+    fortran = np.asfortranarray(np.zeros((len(Q_SAMPLES), m)))
+    with pytest.raises(ValueError, match="out must be C-contiguous"):
+        f(*args, out=fortran)
+    readonly = np.zeros((len(Q_SAMPLES), m))
+    readonly.flags.writeable = False
+    with pytest.raises(ValueError, match="out is read-only"):
+        f(*args, out=readonly)
+    assert not fortran.any() and not readonly.any()
+
+
+def test_out_sharing_memory_with_an_input_is_refused() -> None:
+    q = Q_SAMPLES.copy()
+    with pytest.raises(ValueError, match="out shares memory with an input"):
+        tf.to_chained(q, out=q)
+    assert np.array_equal(q, Q_SAMPLES)
+    x = tf.to_chained(q)
+    with pytest.raises(ValueError, match="out shares memory with an input"):
+        tf.from_chained(x, out=x)
+    v = np.zeros((len(q), 4))
+    with pytest.raises(ValueError, match="out shares memory with an input"):
+        tf.chained_inputs(q, v, out=v)
+
+
+def test_a_failing_row_with_out_raises_as_without() -> None:
+    q = np.tile(Q_SAMPLES[0], (50_000, 1))
+    q[30_000, 4] = np.pi / 2
+    out = np.zeros_like(q)
+    with pytest.raises(auv.SingularityError) as info:
+        tf.to_chained(q, out=out)
+    assert info.value.index == 30_000
+    assert np.array_equal(out[:1000], np.tile(tf.to_chained(Q_SAMPLES[0]), (1000, 1)))

@@ -18,14 +18,17 @@ Conventions: ``q = [x, y, z, φ, θ, ψ]`` (position in North-East-Down, then ro
 Every function takes one vector (shape ``(6,)``, or ``(4,)`` for inputs) or a batch of them,
 one per row (shape ``(N, 6)``, ``(N, 4)``), as any array-like numpy converts to float64 (lists,
 integer arrays, strided views, Fortran order), and returns a new float64 array of the same
-shape. A batch is computed in one call in Rust, without holding the GIL for large batches.
+shape, or writes into ``out=`` (a C-contiguous float64 array of that shape, not sharing memory
+with an input) and returns it. A batch is computed in one call in Rust, without holding the GIL
+for large batches.
 
 Errors
 ------
 A state at a singularity raises :class:`auv.SingularityError`, a state outside the domain of
 the chained form :class:`auv.DomainError`; for a batch, the message and the attribute
 ``index`` give the failing row. A wrong shape or a non-finite value raises :class:`ValueError`,
-a non-numeric argument :class:`TypeError`. No function returns NaN or infinity.
+a non-numeric argument :class:`TypeError`; so do an ``out`` of another shape or layout
+(``ValueError``) or dtype (``TypeError``). No function returns NaN or infinity.
 """
 
 from __future__ import annotations
@@ -45,7 +48,9 @@ __all__ = [
 ]
 
 
-def to_chained(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def to_chained(
+    q: npt.ArrayLike, *, out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Chained coordinates of a configuration (eq. 3.23).
 
     .. code-block:: text
@@ -57,6 +62,10 @@ def to_chained(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     ----------
     q : array_like, shape (6,) or (N, 6)
         Configuration ``[x, y, z, φ, θ, ψ]`` (angles in radians), or one per row.
+    out : numpy.ndarray of float64, optional
+        An array of the result's shape, C-contiguous, that receives the result instead of a
+        new array (and is returned), as numpy's ``out=``; it must not share memory with an
+        input. After an error its contents are unspecified.
 
     Returns
     -------
@@ -95,10 +104,12 @@ def to_chained(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> to_chained(np.zeros((2, 6))).shape
     (2, 6)
     """
-    return _auv.to_chained(q)
+    return _auv.to_chained(q, out=out)
 
 
-def from_chained(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def from_chained(
+    x: npt.ArrayLike, *, out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Configuration of chained coordinates: the exact inverse of eq. (3.23).
 
     .. code-block:: text
@@ -111,6 +122,10 @@ def from_chained(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
     ----------
     x : array_like, shape (6,) or (N, 6)
         Chained coordinates, or one set per row.
+    out : numpy.ndarray of float64, optional
+        An array of the result's shape, C-contiguous, that receives the result instead of a
+        new array (and is returned), as numpy's ``out=``; it must not share memory with an
+        input. After an error its contents are unspecified.
 
     Returns
     -------
@@ -136,10 +151,12 @@ def from_chained(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> bool(np.allclose(from_chained(to_chained(q)), q, rtol=0, atol=1e-14))
     True
     """
-    return _auv.from_chained(x)
+    return _auv.from_chained(x, out=out)
 
 
-def chained_inputs(q: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def chained_inputs(
+    q: npt.ArrayLike, v: npt.ArrayLike, *, out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Chained inputs of body inputs: ``u = F(q) v`` (eq. 3.25, corrected).
 
     ``u`` is the time derivative of the chained coordinates ``x = T(q)`` (eq. 3.23) along the
@@ -153,6 +170,10 @@ def chained_inputs(q: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64
     v : array_like, shape (4,) or (N, 4)
         Body inputs ``[v_x, ω_x, ω_y, ω_z]`` (surge speed and body angular rates); a batch when
         `q` is a batch, with the same number of rows.
+    out : numpy.ndarray of float64, optional
+        An array of the result's shape, C-contiguous, that receives the result instead of a
+        new array (and is returned), as numpy's ``out=``; it must not share memory with an
+        input. After an error its contents are unspecified.
 
     Returns
     -------
@@ -185,10 +206,12 @@ def chained_inputs(q: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64
     >>> chained_inputs(np.zeros(6), [1.0, 0.0, 0.0, 0.0])
     array([1., 0., 0., 0.])
     """
-    return _auv.chained_inputs(q, v)
+    return _auv.chained_inputs(q, v, out=out)
 
 
-def body_inputs(q: npt.ArrayLike, u: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def body_inputs(
+    q: npt.ArrayLike, u: npt.ArrayLike, *, out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Body inputs producing given chained inputs: ``v = F(q)⁻¹ u`` (inverse of eq. 3.25).
 
     Parameters
@@ -198,6 +221,10 @@ def body_inputs(q: npt.ArrayLike, u: npt.ArrayLike) -> npt.NDArray[np.float64]:
     u : array_like, shape (4,) or (N, 4)
         Chained inputs ``[u1, u2, u3, u4]``; a batch when `q` is a batch, with the same number
         of rows.
+    out : numpy.ndarray of float64, optional
+        An array of the result's shape, C-contiguous, that receives the result instead of a
+        new array (and is returned), as numpy's ``out=``; it must not share memory with an
+        input. After an error its contents are unspecified.
 
     Returns
     -------
@@ -227,10 +254,12 @@ def body_inputs(q: npt.ArrayLike, u: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> bool(np.allclose(body_inputs(q, chained_inputs(q, v)), v, rtol=0, atol=1e-14))
     True
     """
-    return _auv.body_inputs(q, u)
+    return _auv.body_inputs(q, u, out=out)
 
 
-def to_power(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def to_power(
+    x: npt.ArrayLike, *, out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Power-form coordinates of chained coordinates (eq. 4.37).
 
     .. code-block:: text
@@ -244,6 +273,10 @@ def to_power(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
     ----------
     x : array_like, shape (6,) or (N, 6)
         Chained coordinates, or one set per row.
+    out : numpy.ndarray of float64, optional
+        An array of the result's shape, C-contiguous, that receives the result instead of a
+        new array (and is returned), as numpy's ``out=``; it must not share memory with an
+        input. After an error its contents are unspecified.
 
     Returns
     -------
@@ -267,10 +300,12 @@ def to_power(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> to_power([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
     array([ 1.,  2.,  4.,  6., -1., -1.])
     """
-    return _auv.to_power(x)
+    return _auv.to_power(x, out=out)
 
 
-def from_power(p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+def from_power(
+    p: npt.ArrayLike, *, out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Chained coordinates of power-form coordinates (the inverse of eq. 4.37).
 
     .. code-block:: text
@@ -281,6 +316,10 @@ def from_power(p: npt.ArrayLike) -> npt.NDArray[np.float64]:
     ----------
     p : array_like, shape (6,) or (N, 6)
         Power-form coordinates ``[y1, y2, y3, y4, z1, z2]``, or one set per row.
+    out : numpy.ndarray of float64, optional
+        An array of the result's shape, C-contiguous, that receives the result instead of a
+        new array (and is returned), as numpy's ``out=``; it must not share memory with an
+        input. After an error its contents are unspecified.
 
     Returns
     -------
@@ -304,4 +343,4 @@ def from_power(p: npt.ArrayLike) -> npt.NDArray[np.float64]:
     >>> from_power(to_power([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]))
     array([1., 2., 3., 4., 5., 6.])
     """
-    return _auv.from_power(p)
+    return _auv.from_power(p, out=out)

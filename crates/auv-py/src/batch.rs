@@ -7,10 +7,10 @@
 use nalgebra::SVector;
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::convert::float64_array;
+use crate::convert::{float64_array, python_shape};
 use crate::errors::PyAuvErr;
 
 /// Batches with at least this many rows are computed with the GIL released.
@@ -162,15 +162,99 @@ fn input_slice<'a, const N: usize>(c: &'a Contiguous<'_>) -> PyResult<&'a [f64]>
     }
 }
 
-/// A new float64 array for the result: shape `(rows, M)`, or `(M,)` for one vector.
+/// The array for the result, of shape `(rows, M)` (`(M,)` for one vector): a new float64
+/// array, or the caller's `out` once checked ([`out_array`]).
+///
+/// # Errors
+/// Those of [`out_array`].
 fn output<'py>(
     py: Python<'py>,
     rows: usize,
     m: usize,
     batched: bool,
-) -> Bound<'py, PyArrayDyn<f64>> {
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let dims: &[usize] = if batched { &[rows, m] } else { &[m] };
-    PyArrayDyn::zeros(py, IxDyn(dims), false)
+    match out {
+        None => Ok(PyArrayDyn::zeros(py, IxDyn(dims), false)),
+        Some(out) => out_array(out, dims),
+    }
+}
+
+/// `out` as the array for a result of shape `dims`: a float64 numpy array of that shape,
+/// C-contiguous and writeable (numpy's own `out=` casts and takes any layout; this one writes
+/// the rows in place, as the map computes them).
+///
+/// # Errors
+/// `TypeError` for anything but a float64 numpy array, `ValueError` for another shape or a
+/// layout that is not C-contiguous (a read-only `out` fails in [`writeable`]).
+pub(crate) fn out_array<'py>(
+    out: &Bound<'py, PyAny>,
+    dims: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let array = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        let what = out.getattr("dtype").map_or_else(
+            |_| format!("a {}", out.get_type()),
+            |d| format!("an array of dtype {d}"),
+        );
+        PyTypeError::new_err(format!("out must be a numpy array of float64, got {what}"))
+    })?;
+    if array.shape() != dims {
+        return Err(PyValueError::new_err(format!(
+            "out has shape {}, the result has shape {}",
+            python_shape(array.shape()),
+            python_shape(dims)
+        )));
+    }
+    if !array.is_c_contiguous() {
+        return Err(PyValueError::new_err(
+            "out must be C-contiguous (numpy.ascontiguousarray, or a new numpy.empty)",
+        ));
+    }
+    Ok(array.clone())
+}
+
+/// `out`'s contents, writeable, for the duration of the map.
+///
+/// # Errors
+/// `ValueError` when `out` is read-only or shares memory with an input still being read.
+fn writeable<'py>(
+    out: &Bound<'py, PyArrayDyn<f64>>,
+) -> PyResult<numpy::PyReadwriteArrayDyn<'py, f64>> {
+    out.try_readwrite().map_err(|e| match e {
+        numpy::BorrowError::NotWriteable => PyValueError::new_err("out is read-only"),
+        _ => PyValueError::new_err(
+            "out shares memory with an input; pass a separate array (or none, for a new one)",
+        ),
+    })
+}
+
+/// `rows` as the result array: a new one, or written into the caller's `out` (checked by
+/// [`out_array`]); `batched` gives shape `(len, N)`, else `(N,)`.
+///
+/// # Errors
+/// Those of [`out_array`] and [`writeable`].
+pub(crate) fn to_output<'py, const N: usize>(
+    py: Python<'py>,
+    rows: &[SVector<f64, N>],
+    batched: bool,
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let Some(out) = out else {
+        return crate::convert::to_numpy(py, rows, batched);
+    };
+    let dims: &[usize] = if batched { &[rows.len(), N] } else { &[N] };
+    let array = out_array(out, dims)?;
+    {
+        let mut w = writeable(&array)?;
+        let y = w
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("internal: out is not contiguous"))?;
+        for (o, r) in y.chunks_exact_mut(N).zip(rows) {
+            o.copy_from_slice(r.as_slice());
+        }
+    }
+    Ok(array.into_any())
 }
 
 /// A core map over the rows of a row-major buffer, `N` values a row in and `M` out.
@@ -306,11 +390,12 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F: RowMap<N, M
     map: &'static str,
     input: &Contiguous<'py>,
     f: F,
+    out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let x = input_slice::<N>(input)?;
-    let out = output(py, input.rows, M, input.batched);
+    let out = output(py, input.rows, M, input.batched, out)?;
     {
-        let mut w = out.try_readwrite()?;
+        let mut w = writeable(&out)?;
         let y = w
             .as_slice_mut()
             .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
@@ -344,14 +429,15 @@ pub(crate) fn map_contiguous_pairs<
     a: &Contiguous<'py>,
     b: &Contiguous<'py>,
     f: F,
+    out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Option<Bound<'py, PyAny>>> {
     if a.batched != b.batched || a.rows != b.rows {
         return Ok(None);
     }
     let (xa, xb) = (input_slice::<N>(a)?, input_slice::<M>(b)?);
-    let out = output(py, a.rows, K, a.batched);
+    let out = output(py, a.rows, K, a.batched, out)?;
     {
-        let mut w = out.try_readwrite()?;
+        let mut w = writeable(&out)?;
         let y = w
             .as_slice_mut()
             .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
