@@ -377,3 +377,13 @@ def test_a_failing_row_with_out_raises_as_without() -> None:
         tf.to_chained(q, out=out)
     assert info.value.index == 30_000
     assert np.array_equal(out[:1000], np.tile(tf.to_chained(Q_SAMPLES[0]), (1000, 1)))
+
+
+@pytest.mark.parametrize("bad", [[49_999], [45_000, 20_000], [1_000, 49_000], [8_191, 8_192]])
+def test_a_parallel_batch_names_its_first_failing_row(bad: list[int]) -> None:
+    q = np.tile(Q_SAMPLES[0], (50_000, 1))
+    q[bad, 4] = np.pi / 2
+    for f in (tf.to_chained, lambda q: tf.chained_inputs(q, np.ones((len(q), 4)))):
+        with pytest.raises(auv.SingularityError) as info:
+            f(q)
+        assert info.value.index == min(bad)

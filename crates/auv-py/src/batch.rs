@@ -454,10 +454,26 @@ pub(crate) fn map_contiguous_pairs<
     Ok(Some(out.into_any()))
 }
 
-/// Runs `work(x_chunk, y_chunk, first_row)` on consecutive row ranges of `x` (`n_in` values
-/// per row) and `y` (`n_out` per row): one range below [`PARALLEL_ROWS`] rows, else one per
-/// core, on scoped threads. Each range stops at its first failing row, so the first error in
-/// range order is the batch's first failing row.
+/// Rows a thread of [`split`] takes at a time.
+const RANGE_ROWS: usize = 8192;
+
+/// Runs `work(x_range, y_range, first_row)` over consecutive row ranges of `x` (`n_in` values
+/// per row) and `y` (`n_out` per row): all at once in this thread below [`PARALLEL_ROWS`] rows;
+/// else in ranges of [`RANGE_ROWS`] rows, which this thread takes from the front and one scoped
+/// thread per core from the back, until none is left. A thread stops at its first error, and
+/// the first error in row order is returned (every range before this thread's error was its
+/// own, so that one also ends the others' work).
+///
+/// Why not one fixed part per core: a core that has been idle for a while (here, a virtual CPU
+/// the host has descheduled) can take milliseconds to start a thread, and the call waited for
+/// it. After 120 ms of other work in the calling thread, `to_chained` of 10⁶ rows took
+/// 14–18 ms instead of 9–10 with halves on two new threads (docs/benchmarks.md). Now the
+/// calling thread starts at once, and the others go on into the ranges a late thread has not
+/// taken. One thread per core besides the calling one: after the calling thread slept, the
+/// scheduler sees its core as idle and may place a new thread there, where it waits behind
+/// the calling thread; the second one then lands on the other core. Each thread's ranges are
+/// consecutive, front to back or back to front, which keeps its accesses sequential (taking
+/// ranges in turn, tried earlier, was slower).
 fn split<W>(
     rows: usize,
     x: &[f64],
@@ -469,23 +485,61 @@ fn split<W>(
 where
     W: Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync,
 {
-    let threads = if rows >= PARALLEL_ROWS {
-        crate::available_cores()
+    let cores = crate::available_cores();
+    let threads = if rows >= PARALLEL_ROWS && cores > 1 {
+        cores
     } else {
-        1
+        0
     };
-    if threads <= 1 {
+    split_among(threads, x, y, n_in, n_out, work)
+}
+
+/// [`split`] with this thread and `threads` more (none: `work` on everything, in this thread).
+fn split_among<W>(
+    threads: usize,
+    x: &[f64],
+    y: &mut [f64],
+    n_in: usize,
+    n_out: usize,
+    work: W,
+) -> Result<(), BatchError>
+where
+    W: Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync,
+{
+    if threads == 0 {
         return work(x, y, 0);
     }
-    let per = rows.div_ceil(threads);
-    let work = &work;
+    let ranges: std::collections::VecDeque<_> = x
+        .chunks(RANGE_ROWS * n_in)
+        .zip(y.chunks_mut(RANGE_ROWS * n_out))
+        .enumerate()
+        .map(|(k, (x, y))| (k * RANGE_ROWS, x, y))
+        .collect();
+    let ranges = std::sync::Mutex::new(ranges);
+    // A poisoned lock (a thread panicked while holding it) ends a thread's work; the panic
+    // itself is reported by `join`.
+    let take = |front: bool| {
+        let mut r = ranges.lock().ok()?;
+        if front { r.pop_front() } else { r.pop_back() }
+    };
+    let thread = |front: bool| {
+        while let Some((first, x, y)) = take(front) {
+            if let Err(e) = work(x, y, first) {
+                if front && let Ok(mut r) = ranges.lock() {
+                    // Every row left is beyond the batch's first failing row.
+                    r.clear();
+                }
+                return Err(e);
+            }
+        }
+        Ok(())
+    };
+    let thread = &thread;
     std::thread::scope(|scope| {
-        let handles: Vec<_> = x
-            .chunks(per * n_in)
-            .zip(y.chunks_mut(per * n_out))
-            .enumerate()
-            .map(|(k, (x, y))| scope.spawn(move || work(x, y, k * per)))
+        let handles: Vec<_> = (0..threads)
+            .map(|_| scope.spawn(move || thread(false)))
             .collect();
+        let own = thread(true);
         handles
             .into_iter()
             .map(|h| {
@@ -498,8 +552,10 @@ where
                     }),
                 }))
             })
-            .find(Result::is_err)
-            .unwrap_or(Ok(()))
+            .chain([own])
+            .filter_map(Result::err)
+            .min_by_key(|e| e.index.unwrap_or(0))
+            .map_or(Ok(()), Err)
     })
 }
 
@@ -527,23 +583,37 @@ mod tests {
         }
     }
 
-    /// The rows are split over the cores from `PARALLEL_ROWS` rows; every row is computed
-    /// once, and the error is still the first failing row of the whole batch.
+    /// The rows are shared among the threads in ranges; with any number of threads every row
+    /// is computed once, and the error is still the first failing row of the whole batch,
+    /// wherever the failing rows are (in the first thread's ranges or the others').
     #[test]
     fn split_covers_every_row_and_reports_the_first_failing_one() {
         let rows = 3 * PARALLEL_ROWS + 7;
         let x: Vec<f64> = (0..rows * 2).map(|i| i as f64).collect();
+        assert!(rows > 10 * RANGE_ROWS);
+        for threads in [0, 1, 2, 3] {
+            let mut y = vec![-1.0; rows];
+            assert!(split_among(threads, &x, &mut y, 2, 1, sum_failing_at(vec![])).is_ok());
+            assert!(y.iter().enumerate().all(|(i, &v)| v == (4 * i + 1) as f64));
+            for bad in [
+                vec![rows - 1],
+                vec![2 * PARALLEL_ROWS, rows - 1],
+                vec![rows - 1, 5],
+                vec![6 * RANGE_ROWS + 3],
+                vec![10 * RANGE_ROWS, 3 * RANGE_ROWS + 1, 9 * RANGE_ROWS + 2],
+                vec![RANGE_ROWS - 1, RANGE_ROWS],
+            ] {
+                let first = bad.iter().min().copied();
+                let result = split_among(threads, &x, &mut y, 2, 1, sum_failing_at(bad));
+                assert_eq!(
+                    result.map_err(|e| e.index),
+                    Err(first),
+                    "{threads} more threads"
+                );
+            }
+        }
         let mut y = vec![0.0; rows];
         assert!(split(rows, &x, &mut y, 2, 1, sum_failing_at(vec![])).is_ok());
-        assert!(y.iter().enumerate().all(|(i, &v)| v == (4 * i + 1) as f64));
-        for bad in [
-            vec![rows - 1],
-            vec![2 * PARALLEL_ROWS, rows - 1],
-            vec![5, rows - 1],
-        ] {
-            let first = bad[0];
-            let result = split(rows, &x, &mut y, 2, 1, sum_failing_at(bad));
-            assert_eq!(result.map_err(|e| e.index), Err(Some(first)));
-        }
+        assert_eq!(y[rows - 1], (4 * (rows - 1) + 1) as f64);
     }
 }
