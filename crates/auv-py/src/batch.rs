@@ -4,6 +4,7 @@
 //! finite (a float64 overflow, e.g. `to_power` of components near 1e308) is reported as well,
 //! so no NaN or infinity ever reaches Python.
 
+use auv_core::transforms::rows::RowFailure;
 use nalgebra::SVector;
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -318,38 +319,32 @@ where
     }
 }
 
-/// A failed row of a batch map of the core ([`auv_core::transforms::rows`]), as a row's
-/// outcome here: those maps check their results themselves, so an error is always the core's.
-fn core_row(f: auv_core::transforms::rows::RowFailure) -> (usize, RowError) {
+/// A batch map of the core from rows of 6 values to rows of 6 ([`auv_core::transforms::rows`]:
+/// the trigonometry of a block of rows evaluated together), e.g.
+/// `BatchRows(rows::to_chained_into)`.
+pub(crate) struct BatchRows(pub(crate) fn(&[f64], &mut [f64]) -> RowsOutcome);
+
+/// What a batch map of the core returns.
+type RowsOutcome = Result<(), RowFailure>;
+
+/// [`BatchRows`] of two row-major buffers read in step, rows of 6 and 4 values to rows of 4,
+/// e.g. `BatchRowPairs(rows::chained_inputs_into)`.
+pub(crate) struct BatchRowPairs(pub(crate) fn(&[f64], &[f64], &mut [f64]) -> RowsOutcome);
+
+/// A failed row of a batch map of the core, as a row's outcome here: those maps check their
+/// results themselves, so an error is always the core's.
+fn core_row(f: RowFailure) -> (usize, RowError) {
     (f.row, RowError::Core(f.error))
 }
 
-/// `to_chained` over rows, the trigonometry of a block of rows evaluated together
-/// ([`auv_core::transforms::rows`]).
-pub(crate) struct ToChainedRows;
-
-impl RowMap<6, 6> for ToChainedRows {
+impl RowMap<6, 6> for BatchRows {
     #[inline]
     fn write(&self, _: &'static str, x: &[f64], y: &mut [f64]) -> Result<(), (usize, RowError)> {
-        auv_core::transforms::rows::to_chained_into(x, y).map_err(core_row)
+        (self.0)(x, y).map_err(core_row)
     }
 }
 
-/// `from_chained` over rows, the arctangents of a block of rows evaluated together
-/// ([`auv_core::transforms::rows`]).
-pub(crate) struct FromChainedRows;
-
-impl RowMap<6, 6> for FromChainedRows {
-    #[inline]
-    fn write(&self, _: &'static str, x: &[f64], y: &mut [f64]) -> Result<(), (usize, RowError)> {
-        auv_core::transforms::rows::from_chained_into(x, y).map_err(core_row)
-    }
-}
-
-/// `chained_inputs` over rows ([`auv_core::transforms::rows`]).
-pub(crate) struct ChainedInputsRows;
-
-impl RowPairMap<6, 4, 4> for ChainedInputsRows {
+impl RowPairMap<6, 4, 4> for BatchRowPairs {
     #[inline]
     fn write(
         &self,
@@ -358,23 +353,7 @@ impl RowPairMap<6, 4, 4> for ChainedInputsRows {
         b: &[f64],
         y: &mut [f64],
     ) -> Result<(), (usize, RowError)> {
-        auv_core::transforms::rows::chained_inputs_into(a, b, y).map_err(core_row)
-    }
-}
-
-/// `body_inputs` over rows ([`auv_core::transforms::rows`]).
-pub(crate) struct BodyInputsRows;
-
-impl RowPairMap<6, 4, 4> for BodyInputsRows {
-    #[inline]
-    fn write(
-        &self,
-        _: &'static str,
-        a: &[f64],
-        b: &[f64],
-        y: &mut [f64],
-    ) -> Result<(), (usize, RowError)> {
-        auv_core::transforms::rows::body_inputs_into(a, b, y).map_err(core_row)
+        (self.0)(a, b, y).map_err(core_row)
     }
 }
 

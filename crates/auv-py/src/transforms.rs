@@ -14,10 +14,7 @@
 use auv_core::transforms;
 use pyo3::prelude::*;
 
-use crate::batch::{
-    self, BodyInputsRows, ChainedInputsRows, EachRow, FromChainedRows, ToChainedRows,
-    map_row_pairs, map_rows,
-};
+use crate::batch::{self, BatchRowPairs, BatchRows, EachRow, map_row_pairs, map_rows};
 use crate::convert::{row_pairs, rows};
 use crate::errors::PyAuvErr;
 
@@ -32,7 +29,13 @@ pub fn to_chained<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(q, "q")? {
-        return batch::map_contiguous(py, "to_chained", &c, ToChainedRows, out);
+        return batch::map_contiguous(
+            py,
+            "to_chained",
+            &c,
+            BatchRows(transforms::rows::to_chained_into),
+            out,
+        );
     }
     let q = rows::<6>(q, "q")?;
     let x = map_rows(py, "to_chained", &q.rows, q.batched, transforms::to_chained)
@@ -51,7 +54,13 @@ pub fn from_chained<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     if let Some(c) = batch::contiguous::<6>(x, "x")? {
-        return batch::map_contiguous(py, "from_chained", &c, FromChainedRows, out);
+        return batch::map_contiguous(
+            py,
+            "from_chained",
+            &c,
+            BatchRows(transforms::rows::from_chained_into),
+            out,
+        );
     }
     let x = rows::<6>(x, "x")?;
     let q = map_rows(
@@ -79,8 +88,14 @@ pub fn chained_inputs<'py>(
     // In the order of `row_pairs`: q is read (and may fail) before v.
     if let Some(ca) = batch::contiguous::<6>(q, "q")?
         && let Some(cb) = batch::contiguous::<4>(v, "v")?
-        && let Some(out) =
-            batch::map_contiguous_pairs(py, "chained_inputs", &ca, &cb, ChainedInputsRows, out)?
+        && let Some(out) = batch::map_contiguous_pairs(
+            py,
+            "chained_inputs",
+            &ca,
+            &cb,
+            BatchRowPairs(transforms::rows::chained_inputs_into),
+            out,
+        )?
     {
         return Ok(out);
     }
@@ -111,8 +126,14 @@ pub fn body_inputs<'py>(
     // In the order of `row_pairs`: q is read (and may fail) before u.
     if let Some(ca) = batch::contiguous::<6>(q, "q")?
         && let Some(cb) = batch::contiguous::<4>(u, "u")?
-        && let Some(out) =
-            batch::map_contiguous_pairs(py, "body_inputs", &ca, &cb, BodyInputsRows, out)?
+        && let Some(out) = batch::map_contiguous_pairs(
+            py,
+            "body_inputs",
+            &ca,
+            &cb,
+            BatchRowPairs(transforms::rows::body_inputs_into),
+            out,
+        )?
     {
         return Ok(out);
     }
