@@ -97,7 +97,7 @@ pub struct RowFailure {
 }
 
 impl RowFailure {
-    /// The failure of row `row` from the one-state map's result.
+    /// The failure of row `row`, from the one-state map's error.
     #[inline]
     fn at(row: usize) -> impl FnOnce(crate::Error) -> Self {
         move |error| Self { row, error }
