@@ -331,6 +331,25 @@ def test_a_python_reference_that_turns_nan_fails_at_that_time_and_keeps_the_resu
     np.testing.assert_array_equal(partial.q, r.q)
 
 
+def test_a_python_reference_that_fails_only_at_an_output_time_fails_that_sample(
+    book43: auv.Scenario,
+) -> None:
+    # NaN at t = 5 exactly, where no stage of the integrator evaluates the reference: the
+    # sample there fails (not the right-hand side), with its time and the samples before it.
+    def nan_at_5(t: float) -> Any:
+        value, rate, accel = sinusoid_flat(t)
+        if t == 5.0:
+            value[1] = float("nan")
+        return value, rate, accel
+
+    with pytest.raises(auv.IntegrationError, match=r"^the sample at t = 5 failed: ") as info:
+        auv.simulate(book43, reference=nan_at_5)
+    e = info.value
+    assert e.time == 5.0
+    assert isinstance(e.__cause__, ValueError) and "flat outputs" in str(e.__cause__)
+    np.testing.assert_array_equal(e.result.t, auv.simulate(book43).t[:500])
+
+
 def test_simulate_from_objects_equals_the_file(book43: auv.Scenario) -> None:
     r = auv.simulate(
         controller=auv.controllers.ApproximateLinearization(poles=[-2.0] * 6),

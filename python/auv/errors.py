@@ -27,7 +27,8 @@ The attributes are set on every instance that :mod:`auv` raises:
     ``map`` (str, e.g. ``"chained form (3.23)"``), ``condition`` (str, the violated condition,
     e.g. ``"|ψ| < π/2 (cos ψ > 0)"``), ``quantity`` (str), ``value`` (float), ``index``.
 ``IntegrationError``
-    ``time`` (float, the time reached); when the right-hand side failed, ``__cause__`` is the
+    ``time`` (float, the time reached); when the right-hand side failed, or the sample at an
+    output time (the message then begins ``the sample at t = ...``), ``__cause__`` is the
     exception it raised.
 ``ScenarioError``
     ``path`` (str or None, the scenario file), ``line`` (int or None), ``key`` (str or None, the

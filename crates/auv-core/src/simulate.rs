@@ -722,7 +722,7 @@ pub(crate) fn drive<C: Controller<NC>, S, const N: usize, const NC: usize>(
                     on_sample(sample);
                 }
             }
-            Err(e) => sample_error = Some(during_run(e, t)),
+            Err(e) => sample_error = Some(sample_failed(e, t)),
         }
     };
     let integrate = |observer: &mut dyn Observer<Const<N>>| {
@@ -1097,14 +1097,27 @@ pub(crate) fn with_time(e: Error, t: f64) -> Error {
     }
 }
 
-/// An error of the closed loop evaluated at time `t` of a run (its right-hand side, or a
-/// sample): a singularity gets the time; an invalid value, which knows no time (non-finite
-/// flat outputs from a user's reference, say), is reported as the right-hand side's failure at
-/// `t` with that value as its source, so that the run fails there like any integrator failure,
-/// with its time and its partial result, rather than like a bad argument before the start.
+/// An error of the closed loop's right-hand side at time `t` of a run: a singularity gets the
+/// time; an invalid value, which knows no time (non-finite flat outputs from a user's
+/// reference, say), is reported as the right-hand side's failure at `t` with that value as its
+/// source, so that the run fails there like any integrator failure, with its time and its
+/// partial result, rather than like a bad argument before the start.
 pub(crate) fn during_run(e: Error, t: f64) -> Error {
     match e {
         Error::InvalidParameter { .. } => IntegrationError::Rhs {
+            t,
+            source: Box::new(e),
+        }
+        .into(),
+        other => with_time(other, t),
+    }
+}
+
+/// [`during_run`] for the sample at output time `t`: an invalid value is the sample's failure
+/// ([`IntegrationError::Sample`]), not the right-hand side's.
+pub(crate) fn sample_failed(e: Error, t: f64) -> Error {
+    match e {
+        Error::InvalidParameter { .. } => IntegrationError::Sample {
             t,
             source: Box::new(e),
         }

@@ -306,9 +306,23 @@ fn a_reference_that_fails_only_at_a_sample_time_ends_the_run_there() {
             ..options(10.0, 100)
         };
         let failed = cl.run((0.0, 10.0), &book_start(), &options).unwrap_err();
-        let (t, source) = rhs_failure(&failed.error);
-        assert_eq!(t, 5.0);
-        assert!(matches!(source, Error::InvalidParameter { .. }), "{source}");
+        // The sample's failure, not the right-hand side's: the right-hand side never met it.
+        let Error::Integration(IntegrationError::Sample { t, source }) = &failed.error else {
+            panic!("expected the sample's failure, got {}", failed.error);
+        };
+        assert_eq!(*t, 5.0);
+        assert!(
+            matches!(**source, Error::InvalidParameter { .. }),
+            "{source}"
+        );
+        assert!(
+            failed
+                .error
+                .to_string()
+                .starts_with("the sample at t = 5 failed: "),
+            "{}",
+            failed.error
+        );
         assert_eq!(failed.partial.samples.len(), 50, "the samples before t = 5");
     }
 }

@@ -167,7 +167,8 @@ pub(crate) fn to_pyerr(py: Python<'_>, error: Error, index: Option<usize>) -> Py
                 | CoreIntegrationError::NonFinite { t, .. }
                 | CoreIntegrationError::MaxSteps { t, .. }
                 | CoreIntegrationError::Interrupted { t } => (t, None),
-                CoreIntegrationError::Rhs { t, source } => (t, Some(*source)),
+                CoreIntegrationError::Rhs { t, source }
+                | CoreIntegrationError::Sample { t, source } => (t, Some(*source)),
             };
             let err = raise(&py.get_type::<IntegrationError>(), msg, index, |exc| {
                 exc.setattr("time", time)

@@ -48,4 +48,13 @@ pub enum IntegrationError {
         /// The error it returned.
         source: Box<crate::Error>,
     },
+    /// A sample of the solution (an output time's derived quantities: a closed loop's
+    /// reference, inputs and errors) could not be computed, though the right-hand side could.
+    #[error("the sample at t = {t} failed: {source}")]
+    Sample {
+        /// The output time.
+        t: f64,
+        /// Why the sample failed.
+        source: Box<crate::Error>,
+    },
 }

@@ -641,7 +641,8 @@ pub fn failure_time(error: &Error) -> Option<f64> {
             | E::NonFinite { t, .. }
             | E::MaxSteps { t, .. }
             | E::Interrupted { t }
-            | E::Rhs { t, .. },
+            | E::Rhs { t, .. }
+            | E::Sample { t, .. },
         ) => Some(*t),
         _ => None,
     }
