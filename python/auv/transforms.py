@@ -27,8 +27,9 @@ Errors
 A state at a singularity raises :class:`auv.SingularityError`, a state outside the domain of
 the chained form :class:`auv.DomainError`; for a batch, the message and the attribute
 ``index`` give the failing row. A wrong shape or a non-finite value raises :class:`ValueError`,
-a non-numeric argument :class:`TypeError`; so do an ``out`` of another shape or layout
-(``ValueError``) or dtype (``TypeError``). No function returns NaN or infinity.
+a non-numeric argument :class:`TypeError`. An ``out`` of another shape or layout, read-only or
+sharing memory with an input raises ``ValueError``, of another dtype ``TypeError``. No function
+returns NaN or infinity.
 """
 
 from __future__ import annotations
