@@ -373,20 +373,9 @@ pub(crate) fn map_contiguous<'py, const N: usize, const M: usize, F: RowMap<N, M
 ) -> PyResult<Bound<'py, PyAny>> {
     let x = input_slice::<N>(input)?;
     let out = output(py, input.rows, M, input.batched, out)?;
-    {
-        let mut w = writeable(&out)?;
-        let y = w
-            .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
-        let (rows, batched) = (input.rows, input.batched);
-        run(py, rows, move || {
-            split(rows, x, y, N, M, |x, y, first| {
-                f.write(map, x, y)
-                    .map_err(|(i, error)| at(first + i, batched, error))
-            })
-        })
-        .map_err(PyAuvErr::from)?;
-    }
+    fill(py, &out, input.batched, x, N, M, |x, y, _| {
+        f.write(map, x, y)
+    })?;
     Ok(out.into_any())
 }
 
@@ -415,22 +404,39 @@ pub(crate) fn map_contiguous_pairs<
     }
     let (xa, xb) = (input_slice::<N>(a)?, input_slice::<M>(b)?);
     let out = output(py, a.rows, K, a.batched, out)?;
-    {
-        let mut w = writeable(&out)?;
-        let y = w
-            .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
-        let (rows, batched) = (a.rows, a.batched);
-        run(py, rows, move || {
-            split(rows, xa, y, N, K, |xa, y, first| {
-                let xb = xb.get(first * M..).unwrap_or_default();
-                f.write(map, xa, xb, y)
-                    .map_err(|(i, error)| at(first + i, batched, error))
-            })
-        })
-        .map_err(PyAuvErr::from)?;
-    }
+    fill(py, &out, a.batched, xa, N, K, |xa, y, first| {
+        f.write(map, xa, xb.get(first * M..).unwrap_or_default(), y)
+    })?;
     Ok(Some(out.into_any()))
+}
+
+/// Writes the rows of `out` by `write(x_range, y_range, first_row)` over [`split`] ranges of
+/// the rows of `x` (`n_in` values a row; `n_out` out), the GIL released from [`DETACH_ROWS`]
+/// rows; a failing row's index in its range becomes its index in the batch.
+///
+/// # Errors
+/// [`writeable`]'s, and the first failing row, as a Python exception.
+fn fill<'py>(
+    py: Python<'py>,
+    out: &Bound<'py, PyArrayDyn<f64>>,
+    batched: bool,
+    x: &[f64],
+    n_in: usize,
+    n_out: usize,
+    write: impl Fn(&[f64], &mut [f64], usize) -> Result<(), (usize, RowError)> + Sync + Send,
+) -> PyResult<()> {
+    let rows = x.len() / n_in;
+    let mut w = writeable(out)?;
+    let y = w
+        .as_slice_mut()
+        .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
+    run(py, rows, move || {
+        split(rows, x, y, n_in, n_out, |x, y, first| {
+            write(x, y, first).map_err(|(i, error)| at(first + i, batched, error))
+        })
+    })
+    .map_err(PyAuvErr::from)?;
+    Ok(())
 }
 
 /// Rows a thread of [`split`] takes at a time.
