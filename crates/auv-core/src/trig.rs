@@ -33,7 +33,9 @@
 //! x86-64 CPUs with AVX2 (detected at run time) they run the same operations on four lanes of
 //! a 256-bit register, and on CPUs with AVX-512 on eight lanes of a 512-bit register, branch
 //! free, so every lane is bit for bit the scalar result (tested on every boundary of the
-//! scalar code and on random doubles, for each kernel). This pays where many independent
+//! scalar code, in every binade for the arctangent, and on random doubles, for each kernel;
+//! the four-lane arctangent merges some of the scalar code's branches into fewer selections,
+//! which gives the same bits). This pays where many independent
 //! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
 //! per angle on four lanes (`cargo bench --bench kinematics -- sin_cos_x64`), and eight lanes
 //! a third less again (760 → 510 ns for that bench's 64 angles on an AVX-512 Skylake; the
@@ -688,6 +690,40 @@ mod tests {
         for n in 0..8 {
             check_atan_slice(&xs[..n]);
         }
+    }
+
+    /// Every binade of the doubles, subnormal to the largest, both signs, with mantissas at
+    /// both ends and in between; and NaNs of either sign and several payloads: where the
+    /// kernels' selections differ from the scalar code's branches (tiny and huge arguments
+    /// take no branch of their own there), every lane must still be its bits.
+    #[test]
+    fn atan_slice_equals_atan_in_every_binade() {
+        let mantissas = [
+            0,
+            1,
+            2,
+            0x8_0000_0000_0000,
+            0x5_5555_5555_5555,
+            0xA_AAAA_AAAA_AAAA,
+            0xF_FFFF_FFFF_FFFE,
+            0xF_FFFF_FFFF_FFFF,
+        ];
+        let mut xs = Vec::new();
+        for exponent in 0u64..0x7ff {
+            for m in mantissas {
+                let x = f64::from_bits(exponent << 52 | m);
+                xs.extend([x, -x]);
+            }
+        }
+        for payload in [1u64, 0x8_0000_0000_0000, 0xF_FFFF_FFFF_FFFF, 0x1234_5678] {
+            let nan = f64::from_bits(0x7ff << 52 | payload);
+            xs.extend([nan, -nan, f64::INFINITY, f64::NEG_INFINITY]);
+        }
+        check_atan_slice(&xs);
+        // The same values again, shifted by one lane to meet every lane position.
+        check_atan_slice(&xs[1..]);
+        check_atan_slice(&xs[2..]);
+        check_atan_slice(&xs[3..]);
     }
 
     proptest! {

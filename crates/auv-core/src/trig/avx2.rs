@@ -1,6 +1,7 @@
 //! [`sin_cos_slice`](super::sin_cos_slice) and [`atan_slice`](super::atan_slice) on four lanes
-//! of AVX2: the scalar [`sin_cos`](super::sin_cos) and [`atan`](super::atan) operation for
-//! operation, so that every lane is bit for bit the scalar result.
+//! of AVX2: the scalar [`sin_cos`](super::sin_cos) operation for operation, and the scalar
+//! [`atan`](super::atan) with some of its branches merged into fewer selections (see `atan4`),
+//! so that every lane is bit for bit the scalar result.
 //!
 //! Branch free: every lane takes the reduction's three rounds, and the per-lane conditions of
 //! the scalar code (no reduction below π/4, `(x, 1)` below 2⁻²⁷, a second and third round
@@ -9,13 +10,13 @@
 //! `add`, in the scalar order.
 
 use core::arch::x86_64::{
-    __m256d, __m256i, _CMP_GE_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _CMP_UNORD_Q, _mm_cvtsd_f64,
-    _mm_unpackhi_pd, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256,
-    _mm256_andnot_pd, _mm256_andnot_si256, _mm256_blendv_pd, _mm256_castpd_si256,
-    _mm256_castpd256_pd128, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64,
-    _mm256_cmpgt_epi64, _mm256_div_pd, _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd,
-    _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setr_pd, _mm256_slli_epi64, _mm256_srli_epi64,
-    _mm256_sub_epi64, _mm256_sub_pd, _mm256_xor_pd,
+    __m256d, __m256i, _CMP_LE_OQ, _CMP_LT_OQ, _CMP_UNORD_Q, _mm_cvtsd_f64, _mm_unpackhi_pd,
+    _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_andnot_pd,
+    _mm256_andnot_si256, _mm256_blendv_pd, _mm256_castpd_si256, _mm256_castpd256_pd128,
+    _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64, _mm256_cmpgt_epi64, _mm256_div_pd,
+    _mm256_extractf128_pd, _mm256_min_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_epi64x,
+    _mm256_set1_pd, _mm256_setr_pd, _mm256_slli_epi64, _mm256_srli_epi64, _mm256_sub_epi64,
+    _mm256_sub_pd, _mm256_xor_pd,
 };
 
 use super::{
@@ -252,53 +253,71 @@ fn horner(w: __m256d, c: &[f64]) -> __m256d {
 }
 
 /// [`atan`](super::atan) of four lanes, each bit for bit the scalar result.
+///
+/// The scalar code's branches become selections, with fewer operations than a selection per
+/// branch (the kernel is bound by the number of its operations, docs/benchmarks.md). Each
+/// rewrite gives the scalar code's bits:
+///
+/// - **The sign last, on every path.** The reduced intervals work on `|x|` and negate at the
+///   end; so does the small interval here, where the scalar code works on `x`. With `a = |x|`,
+///   `x − x·s` is `±(a − a·s)` exactly (rounding is symmetric), `s` depending on `x²` only.
+/// - **No test for tiny `|x|` (< 2⁻²⁷)**, where the scalar code returns `x`: there
+///   `a·s < a·2⁻⁵⁵` is below half an ulp of `a`, so `a − a·s = a`; for `a = 0`, `0 − 0 = +0`,
+///   and the sign makes `±0`; for subnormal `a`, `a² = 0`.
+/// - **No test for huge `|x|` (≥ 2⁶⁶)**, where the scalar code returns `±atan(∞)`: the last
+///   interval gives it, `r = −1/a ∈ [−2⁻⁶⁶, 0]`, `r·s = ±0` or less than 2⁻¹⁹⁰, and
+///   `hi − ((r·s − lo) − r) = hi + lo − |r|` rounds to `hi` (`lo − |r|` is positive and below
+///   half an ulp of `hi`), also for `a = ∞` (`r = −0`).
+/// - **One numerator and denominator**, `(a·k₁ − k₂) / (k₁ + a·k₂)` with `(k₁, k₂)` = (2, 1),
+///   (1, 1), (1, 1.5), (0, 1) on the four intervals: the scalar `(2a − 1)/(2 + a)`,
+///   `(a − 1)/(a + 1)`, `(a − 1.5)/(1 + 1.5a)` and `−1/a` exactly (a product by 1 is exact,
+///   and so are the sums with 0). The numerator takes `min(a, 2⁶⁶)`, so that `∞·0` does not
+///   make a NaN; in the last interval it is `−1` either way.
+/// - NaN: returned as it came, as the scalar code does.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn atan4(x: __m256d) -> __m256d {
-    use super::{
-        AT, ATAN_BOUND_0, ATAN_BOUND_1, ATAN_BOUND_2, ATAN_BOUND_3, ATAN_HI, ATAN_HUGE, ATAN_LO,
-        ATAN_TINY,
-    };
+    use super::{AT, ATAN_BOUND_0, ATAN_BOUND_1, ATAN_BOUND_2, ATAN_BOUND_3, ATAN_HI, ATAN_LO};
     let bound = |high: u32| splat(f64::from_bits(u64::from(high) << 32));
     let sign = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MIN));
     let a = _mm256_andnot_pd(sign, x);
     let negative = _mm256_and_pd(sign, x);
-    // The scalar code's tests `ix < H` on the high word, as `|x| < H·2³²`.
+    // The scalar code's tests `ix < H` on the high word, as `|x| < H·2³²`; each interval
+    // contains the ones before it.
     let lt = |high: u32| _mm256_cmp_pd::<_CMP_LT_OQ>(a, bound(high));
-    let (small, tiny) = (lt(ATAN_BOUND_0), lt(ATAN_TINY));
+    let small = lt(ATAN_BOUND_0);
     let (lt1, lt2, lt3) = (lt(ATAN_BOUND_1), lt(ATAN_BOUND_2), lt(ATAN_BOUND_3));
-    let huge = _mm256_cmp_pd::<_CMP_GE_OQ>(a, bound(ATAN_HUGE));
     let nan = _mm256_cmp_pd::<_CMP_UNORD_Q>(x, x);
-    // Reduction: the numerator and denominator of each interval, one division.
-    let one = splat(1.0);
-    let num = _mm256_blendv_pd(
-        _mm256_blendv_pd(splat(-1.0), sub(a, splat(1.5)), lt3),
-        _mm256_blendv_pd(sub(a, one), sub(mul(splat(2.0), a), one), lt1),
-        lt2,
+    // k₁ = 2, 1, 1, 0 and k₂ = 1, 1, 1.5, 1 on the intervals 0–3.
+    let k1 = _mm256_blendv_pd(
+        _mm256_blendv_pd(splat(0.0), splat(1.0), lt3),
+        splat(2.0),
+        lt1,
     );
-    let den = _mm256_blendv_pd(
-        _mm256_blendv_pd(a, add(one, mul(splat(1.5), a)), lt3),
-        _mm256_blendv_pd(add(a, one), add(splat(2.0), a), lt1),
-        lt2,
-    );
+    let k2 = _mm256_blendv_pd(splat(1.0), splat(1.5), _mm256_andnot_pd(lt2, lt3));
+    let bounded = _mm256_min_pd(a, bound(super::ATAN_HUGE));
+    let num = sub(mul(bounded, k1), k2);
+    let den = add(k1, mul(a, k2));
     let pick = |v: [f64; 4]| {
         _mm256_blendv_pd(
-            _mm256_blendv_pd(splat(v[3]), splat(v[2]), lt3),
-            _mm256_blendv_pd(splat(v[1]), splat(v[0]), lt1),
-            lt2,
+            _mm256_blendv_pd(
+                _mm256_blendv_pd(splat(v[3]), splat(v[2]), lt3),
+                splat(v[1]),
+                lt2,
+            ),
+            splat(v[0]),
+            lt1,
         )
     };
-    let r = _mm256_blendv_pd(_mm256_div_pd(num, den), x, small);
+    let r = _mm256_blendv_pd(_mm256_div_pd(num, den), a, small);
     let z = mul(r, r);
     let w = mul(z, z);
     // s₁ = z·(a₀ + w(a₂ + w(… + w a₁₀))), s₂ = w·(a₁ + w(a₃ + … + w a₉)), as the scalar code.
     let s1 = mul(z, horner(w, &[AT[0], AT[2], AT[4], AT[6], AT[8], AT[10]]));
     let s2 = mul(w, horner(w, &[AT[1], AT[3], AT[5], AT[7], AT[9]]));
     let rs = mul(r, add(s1, s2));
-    let reduced = _mm256_xor_pd(sub(pick(ATAN_HI), sub(sub(rs, pick(ATAN_LO)), r)), negative);
-    let result = _mm256_blendv_pd(reduced, sub(r, rs), small);
-    let result = _mm256_blendv_pd(result, x, tiny);
-    let result = _mm256_blendv_pd(result, _mm256_xor_pd(splat(ATAN_HI[3]), negative), huge);
+    let reduced = sub(pick(ATAN_HI), sub(sub(rs, pick(ATAN_LO)), r));
+    let result = _mm256_xor_pd(_mm256_blendv_pd(reduced, sub(r, rs), small), negative);
     _mm256_blendv_pd(result, x, nan)
 }
 

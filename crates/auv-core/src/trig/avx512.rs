@@ -1,7 +1,10 @@
 //! [`sin_cos_slice`](super::sin_cos_slice) and [`atan_slice`](super::atan_slice) on eight lanes
-//! of AVX-512 (the foundation instructions, `avx512f`): the four-lane kernels of
-//! [`avx2`](super::avx2) on registers twice as wide, operation for operation, so that every
-//! lane is bit for bit the scalar result.
+//! of AVX-512 (the foundation instructions, `avx512f`): the scalar functions on registers
+//! twice as wide as [`avx2`](super::avx2)'s, operation for operation, so that every lane is
+//! bit for bit the scalar result. The sine and cosine are the four-lane kernel's steps; the
+//! arctangent keeps a selection for each of the scalar code's branches, which the four-lane
+//! `atan4` has since merged (a masked blend costs little here, and this kernel cannot be
+//! timed or tested on the AVX2 machines where that change was made).
 //!
 //! The per-lane conditions are mask registers instead of vectors of all-ones lanes, and the
 //! selections masked blends; the arithmetic is the same `mul` and `add` in the scalar order
@@ -241,8 +244,8 @@ fn horner(w: __m512d, c: &[f64]) -> __m512d {
         .fold(splat(last), |acc, &ci| add(splat(ci), mul(w, acc)))
 }
 
-/// [`atan`](super::atan) of eight lanes, each bit for bit the scalar result: the four-lane
-/// `atan4` of [`avx2`](super::avx2), step for step.
+/// [`atan`](super::atan) of eight lanes, each bit for bit the scalar result: a selection for
+/// each branch of the scalar code (tiny, small, the four reduced intervals, huge, NaN).
 #[target_feature(enable = "avx512f")]
 #[inline]
 fn atan8(x: __m512d) -> __m512d {
