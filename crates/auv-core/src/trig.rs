@@ -29,14 +29,13 @@
 //! that [`atan_slice`] can equal it bit for bit (the inverse chained map takes three).
 //!
 //! # Four or eight at a time
-//! [`sin_cos_slice`] and [`atan_slice`] evaluate many arguments at once. On
-//! x86-64 CPUs with AVX2 (detected at run time) they run the same operations on four lanes of
-//! a 256-bit register, and on CPUs with AVX-512 on eight lanes of a 512-bit register, branch
-//! free, so every lane is bit for bit the scalar result (tested on every boundary of the
-//! scalar code, in every binade for the arctangent, and on random doubles, for each kernel;
-//! the four-lane arctangent merges some of the scalar code's branches into fewer selections,
-//! which gives the same bits). This pays where many independent
-//! angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
+//! [`sin_cos_slice`] and [`atan_slice`] evaluate many arguments at once. On x86-64 CPUs with
+//! AVX2 (detected at run time) they run the same operations on four lanes of a 256-bit
+//! register, and on CPUs with AVX-512 on eight lanes of a 512-bit register, branch free, so
+//! every lane is bit for bit the scalar result (tested on every boundary of the scalar code,
+//! in every binade for the arctangent, and on random doubles, for each kernel). The four-lane
+//! arctangent merges some of the scalar code's branches into fewer selections, which give the
+//! same bits. This pays where many independent angles wait, as in a batch of states: `sin_cos_slice` costs about half of the scalar loop
 //! per angle on four lanes (`cargo bench --bench kinematics -- sin_cos_x64`), and eight lanes
 //! a third less again (760 → 510 ns for that bench's 64 angles on an AVX-512 Skylake; the
 //! arctangent 853 → 456 ns, and the batch inverse chained map 18 % less a row;

@@ -265,7 +265,7 @@ fn horner(w: __m256d, c: &[f64]) -> __m256d {
 ///   `a·s < a·2⁻⁵⁵` is below half an ulp of `a`, so `a − a·s = a`; for `a = 0`, `0 − 0 = +0`,
 ///   and the sign makes `±0`; for subnormal `a`, `a² = 0`.
 /// - **No test for huge `|x|` (≥ 2⁶⁶)**, where the scalar code returns `±atan(∞)`: the last
-///   interval gives it, `r = −1/a ∈ [−2⁻⁶⁶, 0]`, `r·s = ±0` or less than 2⁻¹⁹⁰, and
+///   interval gives it, `r = −1/a ∈ [−2⁻⁶⁶, 0]`, `|r·s| < 2⁻¹⁹⁰`, and
 ///   `hi − ((r·s − lo) − r) = hi + lo − |r|` rounds to `hi` (`lo − |r|` is positive and below
 ///   half an ulp of `hi`), also for `a = ∞` (`r = −0`).
 /// - **One numerator and denominator**, `(a·k₁ − k₂) / (k₁ + a·k₂)` with `(k₁, k₂)` = (2, 1),

@@ -2,9 +2,9 @@
 //! of AVX-512 (the foundation instructions, `avx512f`): the scalar functions on registers
 //! twice as wide as [`avx2`](super::avx2)'s, operation for operation, so that every lane is
 //! bit for bit the scalar result. The sine and cosine are the four-lane kernel's steps; the
-//! arctangent keeps a selection for each of the scalar code's branches, which the four-lane
-//! `atan4` has since merged (a masked blend costs little here, and this kernel cannot be
-//! timed or tested on the AVX2 machines where that change was made).
+//! arctangent keeps a selection for each of the scalar code's branches, some of which the
+//! four-lane `atan4` has since merged (this kernel could not be timed or tested on the AVX2
+//! machine where that change was made).
 //!
 //! The per-lane conditions are mask registers instead of vectors of all-ones lanes, and the
 //! selections masked blends; the arithmetic is the same `mul` and `add` in the scalar order
