@@ -718,11 +718,10 @@ mod tests {
             let nan = f64::from_bits(0x7ff << 52 | payload);
             xs.extend([nan, -nan, f64::INFINITY, f64::NEG_INFINITY]);
         }
-        check_atan_slice(&xs);
-        // The same values again, shifted by one lane to meet every lane position.
-        check_atan_slice(&xs[1..]);
-        check_atan_slice(&xs[2..]);
-        check_atan_slice(&xs[3..]);
+        // The same values again, shifted lane by lane to meet every position of eight lanes.
+        for shift in 0..8 {
+            check_atan_slice(&xs[shift..]);
+        }
     }
 
     proptest! {

@@ -277,7 +277,9 @@ fn horner(w: __m256d, c: &[f64]) -> __m256d {
 #[target_feature(enable = "avx2")]
 #[inline]
 fn atan4(x: __m256d) -> __m256d {
-    use super::{AT, ATAN_BOUND_0, ATAN_BOUND_1, ATAN_BOUND_2, ATAN_BOUND_3, ATAN_HI, ATAN_LO};
+    use super::{
+        AT, ATAN_BOUND_0, ATAN_BOUND_1, ATAN_BOUND_2, ATAN_BOUND_3, ATAN_HI, ATAN_HUGE, ATAN_LO,
+    };
     let bound = |high: u32| splat(f64::from_bits(u64::from(high) << 32));
     let sign = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MIN));
     let a = _mm256_andnot_pd(sign, x);
@@ -295,7 +297,7 @@ fn atan4(x: __m256d) -> __m256d {
         lt1,
     );
     let k2 = _mm256_blendv_pd(splat(1.0), splat(1.5), _mm256_andnot_pd(lt2, lt3));
-    let bounded = _mm256_min_pd(a, bound(super::ATAN_HUGE));
+    let bounded = _mm256_min_pd(a, bound(ATAN_HUGE));
     let num = sub(mul(bounded, k1), k2);
     let den = add(k1, mul(a, k2));
     let pick = |v: [f64; 4]| {
