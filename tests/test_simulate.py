@@ -580,15 +580,16 @@ def test_integer_too_large_for_toml_is_a_value_error() -> None:
         auv.Scenario.from_dict(d)
 
 
-def test_simulate_is_the_same_on_one_core_and_two(book43: auv.Scenario) -> None:
-    """Whether a call integrates beside its samples (back to back, or 1000 samples and more)
-    or on the calling thread only (an isolated call with fewer, or simulate_many) changes no
-    bit."""
-    fine = np.linspace(0.0, 10.0, 5001)  # always beside, on a machine with two cores
-    coarse = np.linspace(0.0, 10.0, 201)  # beside only back to back
+def test_simulate_is_the_same_after_a_pause_back_to_back_and_in_a_batch(
+    book43: auv.Scenario,
+) -> None:
+    """A call after a pause, calls back to back and a run of simulate_many give the same
+    bits."""
+    fine = np.linspace(0.0, 10.0, 5001)
+    coarse = np.linspace(0.0, 10.0, 201)
     arrays = ("t", "q", "v", "x", "u", "q_ref", "v_ref", "x_ref", "u_ref", "q_error")
     for t_eval in (None, fine, coarse):
-        time.sleep(0.01)  # the first call after a pause runs on one thread if it has fewer
+        time.sleep(0.01)
         first = auv.simulate(book43, t_eval=t_eval)
         runs = [auv.simulate(book43, t_eval=t_eval) for _ in range(3)]  # back to back
         (single,) = auv.simulate_many([book43], threads=1, t_eval=t_eval)
@@ -626,7 +627,7 @@ def ctrl_c_after(seconds: float) -> Iterator[None]:
     assert time.perf_counter() - start < 5.0
 
 
-@pytest.mark.parametrize("t_eval", [None, [0.0, 10.0]], ids=["samples beside", "one thread"])
+@pytest.mark.parametrize("t_eval", [None, [0.0, 10.0]], ids=["grid", "end points"])
 def test_ctrl_c_stops_a_run_whose_step_size_collapsed(t_eval: list[float] | None) -> None:
     # Stopped within milliseconds, as a KeyboardInterrupt carrying what was computed.
     with ctrl_c_after(0.5), pytest.raises(KeyboardInterrupt) as info:

@@ -24,7 +24,6 @@ __all__ = [
     "ScenarioError",
     "SingularityError",
     "__version__",
-    "_last_run_seconds",
     "body_inputs",
     "chained_inputs",
     "from_chained",
@@ -232,7 +231,6 @@ def simulate(
     reference: Callable[[float], Any] | None = None,
     ignore_errors: bool = False,
 ) -> Result: ...
-def _last_run_seconds() -> float: ...
 
 @final
 class MonteCarloResult:

@@ -184,12 +184,9 @@ def simulate(
     """Run a closed loop of chapter 4: the vehicle kinematics (eq. 3.6) under a controller.
 
     The real kinematics ``q̇ = G(q) F(q)⁻¹ u`` (eqs. 3.6-3.25) are integrated with the
-    controller in the loop (RK45, as :func:`auv.integrate`), with the GIL released unless
-    the reference is a Python callable. On a machine with two or more cores (and without a
-    Python reference), the integration may run on a second core while this thread computes
-    the recorded samples: for calls that follow one another within a millisecond (a loop over
-    runs), or for 1000 samples or more, when waking the other core costs less than it saves.
-    The results are the same bit for bit either way (docs/benchmarks.md).
+    controller in the loop (RK45, as :func:`auv.integrate`), on the calling thread, with the
+    GIL released unless the reference is a Python callable. For many runs at once use
+    :func:`simulate_many`, which runs one per core.
 
     Parameters
     ----------

@@ -1,23 +1,16 @@
-//! The latency of one run of book-4.3 as a caller sees it, sequential and with
-//! [`parallel_samples`](auv_core::simulate::SimulationOptions::parallel_samples): the samples
-//! collected into a `Vec` (what `Scenario::run` and the Python `Result` do with them), with the
-//! scenario's 1001 output times and with only the two end points, back to back and after a
-//! busy gap of 1 or 20 ms (a caller's own work between two runs, during which the pool's worker
-//! falls asleep). Minimum, median, 99th percentile and the number of runs over 2 ms (a scheduler
-//! tick lost: see `integrate_beside` in `simulate.rs`).
-//!
-//! The Python side of the same table is `python bench/bench.py --only edge`; the difference
-//! is the cost of the Python edge (issue #4: "the Rust run plus ~20 µs").
+//! The latency of one run of book-4.3 as a caller sees it: the samples collected into a `Vec`
+//! (what `Scenario::run` and the Python `Result` do with them), with the scenario's 1001 output
+//! times and with only the two end points, back to back and after a busy gap of 1 or 20 ms (a
+//! caller's own work between two runs). Minimum, median, 99th percentile and the number of runs
+//! over 2 ms.
 //!
 //! `cargo bench -p auv-core --bench call_latency` (a plain main, not criterion).
 //!
 //! With `-- --serve` it prints no table but answers requests on stdin, one per line,
-//! `runs gap_seconds parallel(0|1) output(all|ends) [scenario]` (a built-in scenario, book-4.3
-//! when left out), with the latencies of those runs in seconds on one line of stdout.
-//! `bench/bench.py --only edge` drives it so that the Rust runs
-//! and the `auv.simulate` calls alternate in blocks, and both sides see the same machine: on a
-//! host whose speed drifts by tens of percent from minute to minute, two tables taken one
-//! after the other cannot resolve a 20 µs difference.
+//! `runs gap_seconds output(all|ends) [scenario]` (a built-in scenario, book-4.3 when left
+//! out), with the latencies of those runs in seconds on one line of stdout:
+//! `bench/bench.py --only edge` drives it so that the Rust runs and the `auv.simulate` calls
+//! alternate in blocks and both sides see the same machine.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -57,19 +50,15 @@ fn collect_run(scenario: &Scenario, o: &RunOverrides<'_>) {
     black_box((end.is_ok(), samples));
 }
 
-/// The `--serve` mode: answers `runs gap parallel output [scenario]` requests until stdin
-/// closes.
+/// The `--serve` mode: answers `runs gap output [scenario]` requests until stdin closes.
 fn serve(default: &Scenario) {
     use std::io::{BufRead, Write};
     let mut out = std::io::stdout().lock();
     for line in std::io::stdin().lock().lines() {
         let Ok(line) = line else { return };
         let words: Vec<&str> = line.split_whitespace().collect();
-        let (&[runs, gap, parallel, output], name) = (&words[..words.len().min(4)], words.get(4))
-        else {
-            eprintln!(
-                "call_latency --serve: expected `runs gap parallel output [scenario]`, got {line:?}"
-            );
+        let (&[runs, gap, output], name) = (&words[..words.len().min(3)], words.get(3)) else {
+            eprintln!("call_latency --serve: expected `runs gap output [scenario]`, got {line:?}");
             return;
         };
         let (Ok(runs), Ok(gap)) = (runs.parse::<usize>(), gap.parse::<f64>()) else {
@@ -93,7 +82,6 @@ fn serve(default: &Scenario) {
         let ends = [scenario.spec().time.start, scenario.spec().time.end];
         let o = RunOverrides {
             t_eval: (output == "ends").then_some(&ends[..]),
-            parallel_samples: parallel == "1",
             ..RunOverrides::default()
         };
         let gap = Duration::from_secs_f64(gap);
@@ -130,28 +118,19 @@ fn main() {
         return;
     }
     println!(
-        "\n| book-4.3 in Rust, samples collected | output | between runs | runs | min | median | \
-         p99 | over 2 ms |"
+        "\n| book-4.3 in Rust, output | between runs | runs | min | median | p99 | over 2 ms |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
-    for parallel in [false, true] {
-        for (output, t_eval) in [("1001 samples", None), ("2 end points", Some(&ends[..]))] {
-            for (between, gap, reps) in GAPS {
-                let o = RunOverrides {
-                    t_eval,
-                    parallel_samples: parallel,
-                    ..RunOverrides::default()
-                };
-                let (min, med, p99, slow) = latency(reps, gap, || collect_run(&scenario, &o));
-                println!(
-                    "| {} | {output} | {between} | {reps} | {min:.0} µs | {med:.0} µs | {p99:.0} µs | {slow} |",
-                    if parallel {
-                        "parallel samples"
-                    } else {
-                        "sequential"
-                    },
-                );
-            }
+    println!("|---|---|---|---|---|---|---|");
+    for (output, t_eval) in [("1001 samples", None), ("2 end points", Some(&ends[..]))] {
+        for (between, gap, reps) in GAPS {
+            let o = RunOverrides {
+                t_eval,
+                ..RunOverrides::default()
+            };
+            let (min, med, p99, slow) = latency(reps, gap, || collect_run(&scenario, &o));
+            println!(
+                "| {output} | {between} | {reps} | {min:.0} µs | {med:.0} µs | {p99:.0} µs | {slow} |"
+            );
         }
     }
 }

@@ -258,22 +258,14 @@ fn bench(c: &mut Criterion) {
     println!(
         "\n| scenario | nfev | samples | run | run, end points only | one RHS, independent / \
          chained | floor nfev × RHS, independent / chained | overhead over the floor, independent \
-         / chained | one sample | run, parallel_samples | end points only, parallel_samples |"
+         / chained | one sample |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (i, scenario) in scenarios.iter().enumerate() {
         let run = scenario.run().expect("the scenario runs");
         let ends = RunOverrides {
             t_eval: Some(&ends[i]),
             ..RunOverrides::default()
-        };
-        let parallel = RunOverrides {
-            parallel_samples: true,
-            ..RunOverrides::default()
-        };
-        let parallel_ends = RunOverrides {
-            parallel_samples: true,
-            ..ends
         };
         let timed = |o: &RunOverrides<'_>| {
             time_once(|| {
@@ -286,14 +278,12 @@ fn bench(c: &mut Criterion) {
         // the floor and the run it is compared with are bests of the same stretch of time (on
         // a host whose speed varies from one minute to the next, bests taken a minute apart
         // are not of the same machine).
-        let mut best = [f64::INFINITY; 7];
+        let mut best = [f64::INFINITY; 5];
         for _ in 0..61 {
             let [rhs, chained, sample] = plains[i]();
             let round = [
                 timed(&RunOverrides::default()),
                 timed(&ends),
-                timed(&parallel),
-                timed(&parallel_ends),
                 rhs,
                 chained,
                 sample,
@@ -302,11 +292,11 @@ fn bench(c: &mut Criterion) {
                 *b = b.min(r);
             }
         }
-        let [full, bare, beside, beside_bare, rhs, rhs_chain, sample] = best;
+        let [full, bare, rhs, rhs_chain, sample] = best;
         let floor = run.stats.nfev as f64 * rhs;
         let floor_chained = run.stats.nfev as f64 * rhs_chain;
         println!(
-            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} / {:.0} ns | {:.0} / {:.0} µs | {:+.0} / {:+.0} % | {:.0} ns | {:.0} µs | {:.0} µs |",
+            "| {} | {} | {} | {:.0} µs | {:.0} µs | {:.0} / {:.0} ns | {:.0} / {:.0} µs | {:+.0} / {:+.0} % | {:.0} ns |",
             NAMES[i],
             run.stats.nfev,
             run.samples.len(),
@@ -319,8 +309,6 @@ fn bench(c: &mut Criterion) {
             100.0 * (bare - floor) / floor,
             100.0 * (bare - floor_chained) / floor_chained,
             sample * 1e9,
-            beside * 1e6,
-            beside_bare * 1e6,
         );
     }
 }

@@ -25,6 +25,7 @@
 //! | ch. 6 | disturbances and input uncertainty θ (bias, sinusoid, band-limited random) | [`disturbance`] |
 //! | §5.2, §6.1–6.2, eqs. 5.23–5.39, 6.5–6.64 | backstepping, Lyapunov redesign, robust backstepping | [`controllers`] |
 //! | ch. 6 | Monte Carlo studies (parallel, deterministic per seed) | [`monte_carlo`] |
+//! | — | many runs at once, one sequential run per thread | [`parallel`] |
 //! | — | scenario files (TOML) and the book's scenarios | [`scenario`] |
 //! | — | sine, cosine and arctangent within 1 ulp, fast, one or many at a time (the hot paths' trigonometry) | [`trig`] |
 //!
@@ -45,6 +46,7 @@ pub mod geometry;
 pub mod integrate;
 pub mod models;
 pub mod monte_carlo;
+pub mod parallel;
 #[cfg(feature = "mcap")]
 pub mod record;
 pub mod reference;

@@ -296,15 +296,7 @@ impl MonteCarlo {
                          scenario's model is not [model] kind = \"remus100\"",
             });
         }
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = self.threads {
-            builder = builder.num_threads(n);
-        }
-        let pool = builder.build().map_err(|_| Error::InvalidParameter {
-            name: "threads",
-            value: self.threads.map_or(f64::NAN, |n| n as f64),
-            reason: "the thread pool could not be created",
-        })?;
+        let pool = crate::parallel::pool(self.threads)?;
         Ok(pool.install(|| {
             (0..self.runs)
                 .into_par_iter()

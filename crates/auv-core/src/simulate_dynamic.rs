@@ -58,9 +58,7 @@ use crate::geometry::so2::wrap_angle;
 use crate::integrate::{Stats, Status};
 use crate::models::MarineCraft;
 use crate::reference::{FlatTrajectory, ReferencePoint};
-use crate::simulate::{
-    RunSummary, SimulationOptions, TerminalEvents, check_margin, drive, failed, with_time,
-};
+use crate::simulate::{Loop, RunSummary, SimulationOptions, TerminalEvents, collect, drive};
 use crate::transforms::chained_form::{to_chained, to_chained_unchecked};
 use crate::transforms::chained_input::body_inputs_unchecked;
 use crate::{Error, Failed, Result};
@@ -427,39 +425,25 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         options: &DynamicSimulationOptions,
         on_sample: impl FnMut(&DynamicSample<NC>),
     ) -> Result<RunSummary, Failed<RunSummary>> {
-        let summary = RunSummary::start(t_span.0);
-        let margin = options.simulation.singularity_margin;
-        if let Err(e) = check_margin(margin) {
-            return failed(summary, e);
-        }
         let feedforward = options.feedforward;
-        if let CommandFeedforward::AlongMotion { step } = feedforward
-            && !(step.is_finite() && step > 0.0)
-        {
-            let e = Error::InvalidParameter {
-                name: "feedforward.step",
-                value: step,
-                reason: "the difference step of the command derivative must be finite and positive",
-            };
-            return failed(summary, e);
-        }
-        let s0 = match self.initial_state(t_span.0, q0, nu0) {
-            Ok(s0) => s0,
-            Err(e) => return failed(summary, with_time(e, t_span.0)),
+        let start = || {
+            if let CommandFeedforward::AlongMotion { step } = feedforward
+                && !(step.is_finite() && step > 0.0)
+            {
+                return Err(Error::InvalidParameter {
+                    name: "feedforward.step",
+                    value: step,
+                    reason: "the difference step of the command derivative must be finite and \
+                             positive",
+                });
+            }
+            self.initial_state(t_span.0, q0, nu0)
         };
-        drive(
-            &self.terminal(),
-            |t, s| self.rhs(t, s, feedforward),
-            |t, s, _: Option<&ReferencePoint>, out: &mut Option<DynamicSample<NC>>| {
-                *out = Some(self.sample(t, s, feedforward)?);
-                Ok(())
-            },
-            None,
-            (t_span, s0),
-            &options.simulation,
-            summary,
-            on_sample,
-        )
+        let driven = WithFeedforward {
+            cl: self,
+            feedforward,
+        };
+        drive(&driven, t_span, &options.simulation, start, on_sample)
     }
 
     /// Runs the closed loop and collects every sample.
@@ -474,39 +458,57 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         nu0: Option<&Vector6<f64>>,
         options: &DynamicSimulationOptions,
     ) -> Result<DynamicRun<NC>, Failed<DynamicRun<NC>>> {
-        let capacity = options
-            .simulation
-            .solve
-            .t_eval
-            .as_ref()
-            .map_or(256, crate::integrate::OutputTimes::len);
-        let mut samples = Vec::with_capacity(capacity);
-        let result = self.run_streaming(t_span, q0, nu0, options, |s| samples.push(*s));
-        match result {
-            Ok(s) => Ok(DynamicRun {
+        collect(
+            options.simulation.solve.t_eval.as_ref(),
+            |on_sample| self.run_streaming(t_span, q0, nu0, options, on_sample),
+            |samples, summary| DynamicRun {
                 samples,
-                stats: s.stats,
-                status: s.status,
-                message: s.message,
-            }),
-            Err(Failed { error, partial }) => Err(Failed {
-                error,
-                partial: DynamicRun {
-                    samples,
-                    stats: partial.stats,
-                    status: partial.status,
-                    message: partial.message,
-                },
-            }),
+                stats: summary.stats,
+                status: summary.status,
+                message: summary.message,
+            },
+        )
+    }
+}
+
+/// The loop as [`drive`] runs it: with the run's feedforward.
+struct WithFeedforward<'l, 'a, C, const N: usize, const NC: usize> {
+    cl: &'l DynamicClosedLoop<'a, C, N, NC>,
+    feedforward: CommandFeedforward,
+}
+
+impl<C: Controller<NC>, const N: usize, const NC: usize> Loop<N, NC>
+    for WithFeedforward<'_, '_, C, N, NC>
+{
+    type Controller = C;
+    type Sample = DynamicSample<NC>;
+
+    /// ζ at entries `12..`.
+    fn terminal(&self) -> TerminalEvents<'_, C, NC> {
+        TerminalEvents {
+            controller: self.cl.controller,
+            reference: self.cl.reference,
+            zeta_at: 12,
         }
     }
 
-    /// The terminal events of this loop (ζ at entries `12..`).
-    fn terminal(&self) -> TerminalEvents<'_, C, NC> {
-        TerminalEvents {
-            controller: self.controller,
-            reference: self.reference,
-            zeta_at: 12,
-        }
+    /// None: each sample evaluates its command, reference included.
+    fn reference_ahead(&self) -> Option<&dyn FlatTrajectory> {
+        None
+    }
+
+    fn rhs_fn(&self) -> impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>> {
+        |t, s| self.cl.rhs(t, s, self.feedforward)
+    }
+
+    fn sample_into(
+        &self,
+        t: f64,
+        s: &SVector<f64, N>,
+        _prepared: Option<&ReferencePoint>,
+        out: &mut Option<DynamicSample<NC>>,
+    ) -> Result<()> {
+        *out = Some(self.cl.sample(t, s, self.feedforward)?);
+        Ok(())
     }
 }

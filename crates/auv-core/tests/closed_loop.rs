@@ -251,45 +251,39 @@ fn rhs_failure(error: &Error) -> (f64, &Error) {
 fn a_reference_that_turns_nan_ends_the_run_at_that_time_and_keeps_the_data() {
     // Non-finite flat outputs from t = 2 on: the run fails there with the time and the
     // invalid value as its source (not as a bad argument without a time), and every sample
-    // before it is kept. With the samples on a second core as on one.
+    // before it is kept.
     let nan_after_2 = sinusoid_breaking_where(|t| t > 2.0);
     let ctrl =
         ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
     let cl = ClosedLoop::<_, 6, 0>::new(&ctrl, Some(&nan_after_2 as &dyn FlatTrajectory)).unwrap();
     let q0 = book_start();
-    for parallel_samples in [false, true] {
-        let options = SimulationOptions {
-            parallel_samples,
-            ..options(10.0, 100)
-        };
-        let failed = cl.run((0.0, 10.0), &q0, &options).unwrap_err();
-        let (t, source) = rhs_failure(&failed.error);
-        assert!(t > 2.0 && t < 2.2, "failed at t = {t}");
-        assert!(
-            matches!(
-                source,
-                Error::InvalidParameter {
-                    name: "flat outputs",
-                    ..
-                }
-            ),
-            "{source}"
-        );
-        assert!(
-            failed.error.to_string().contains("at t = 2."),
-            "{}",
-            failed.error
-        );
-        // The grid's samples in order up to the last accepted step, which ends before t = 2
-        // (the step across it never is accepted).
-        let samples = &failed.partial.samples;
-        assert!(samples.len() >= 19, "{} samples", samples.len());
-        let grid = grid(0.0, 10.0, 100);
-        assert!(samples.iter().zip(&grid).all(|(s, &t)| s.t == t));
-        assert!(samples.last().unwrap().t <= 2.0);
-        assert!(samples.iter().all(|s| s.q.iter().all(|c| c.is_finite())));
-        assert_eq!(failed.partial.status, Status::Failed);
-    }
+    let failed = cl.run((0.0, 10.0), &q0, &options(10.0, 100)).unwrap_err();
+    let (t, source) = rhs_failure(&failed.error);
+    assert!(t > 2.0 && t < 2.2, "failed at t = {t}");
+    assert!(
+        matches!(
+            source,
+            Error::InvalidParameter {
+                name: "flat outputs",
+                ..
+            }
+        ),
+        "{source}"
+    );
+    assert!(
+        failed.error.to_string().contains("at t = 2."),
+        "{}",
+        failed.error
+    );
+    // The grid's samples in order up to the last accepted step, which ends before t = 2
+    // (the step across it never is accepted).
+    let samples = &failed.partial.samples;
+    assert!(samples.len() >= 19, "{} samples", samples.len());
+    let grid = grid(0.0, 10.0, 100);
+    assert!(samples.iter().zip(&grid).all(|(s, &t)| s.t == t));
+    assert!(samples.last().unwrap().t <= 2.0);
+    assert!(samples.iter().all(|s| s.q.iter().all(|c| c.is_finite())));
+    assert_eq!(failed.partial.status, Status::Failed);
 }
 
 #[test]
@@ -300,38 +294,34 @@ fn a_reference_that_fails_only_at_a_sample_time_ends_the_run_there() {
     let ctrl =
         ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
     let cl = ClosedLoop::<_, 6, 0>::new(&ctrl, Some(&nan_at_5 as &dyn FlatTrajectory)).unwrap();
-    for parallel_samples in [false, true] {
-        let options = SimulationOptions {
-            parallel_samples,
-            ..options(10.0, 100)
-        };
-        let failed = cl.run((0.0, 10.0), &book_start(), &options).unwrap_err();
-        // The sample's failure, not the right-hand side's: the right-hand side never met it.
-        let Error::Integration(IntegrationError::Sample { t, source }) = &failed.error else {
-            panic!("expected the sample's failure, got {}", failed.error);
-        };
-        assert_eq!(*t, 5.0);
-        assert!(
-            matches!(**source, Error::InvalidParameter { .. }),
-            "{source}"
-        );
-        assert!(
-            failed
-                .error
-                .to_string()
-                .starts_with("the sample at t = 5 failed: "),
-            "{}",
-            failed.error
-        );
-        assert_eq!(failed.partial.samples.len(), 50, "the samples before t = 5");
-    }
+    let failed = cl
+        .run((0.0, 10.0), &book_start(), &options(10.0, 100))
+        .unwrap_err();
+    // The sample's failure, not the right-hand side's: the right-hand side never met it.
+    let Error::Integration(IntegrationError::Sample { t, source }) = &failed.error else {
+        panic!("expected the sample's failure, got {}", failed.error);
+    };
+    assert_eq!(*t, 5.0);
+    assert!(
+        matches!(**source, Error::InvalidParameter { .. }),
+        "{source}"
+    );
+    assert!(
+        failed
+            .error
+            .to_string()
+            .starts_with("the sample at t = 5 failed: "),
+        "{}",
+        failed.error
+    );
+    assert_eq!(failed.partial.samples.len(), 50, "the samples before t = 5");
 }
 
 #[test]
 fn an_interrupt_ends_the_run_where_it_asked_and_keeps_the_samples_up_to_there() {
     // The interrupt is asked every `KEEP_GOING_EVERY` accepted steps; this one says yes on
     // its second question. The samples delivered are those of the uninterrupted run up to
-    // that time, with the samples on a second core as on one.
+    // that time.
     let reference = Sinusoid::book();
     let ctrl =
         ApproxLinearization::new(ApproxLinearizationGains::from_repeated_pole(-2.0).unwrap());
@@ -344,40 +334,35 @@ fn an_interrupt_ends_the_run_where_it_asked_and_keeps_the_samples_up_to_there() 
         "{} steps",
         whole.stats.naccept
     );
-    for parallel_samples in [false, true] {
-        let asked = Arc::new(AtomicUsize::new(0));
-        let count = Arc::clone(&asked);
-        let options = SimulationOptions {
-            parallel_samples,
-            interrupt: Some(Interrupt::new(move || {
-                count.fetch_add(1, Ordering::Relaxed) >= 1
-            })),
-            ..options(60.0, 600)
-        };
-        let failed = cl.run((0.0, 60.0), &book_start(), &options).unwrap_err();
-        let t = match failed.error {
-            Error::Integration(IntegrationError::Interrupted { t }) => t,
-            other => panic!("expected an interruption, got {other}"),
-        };
-        assert!(t > 0.0 && t < 60.0, "interrupted at {t}");
-        assert!(failed.error.to_string().contains("interrupted at t = "));
-        if !parallel_samples {
-            // Asked after step 1024 (no), after step 2048 (yes).
-            assert_eq!(asked.load(Ordering::Relaxed), 2);
-            assert_eq!(failed.partial.stats.naccept, 2 * KEEP_GOING_EVERY);
-        }
-        let samples = &failed.partial.samples;
-        assert!(!samples.is_empty() && samples.len() < whole.samples.len());
-        assert!(samples.last().unwrap().t <= t);
-        assert_eq!(samples[..], whole.samples[..samples.len()]);
-        assert_eq!(failed.partial.status, Status::Failed);
-    }
+    let asked = Arc::new(AtomicUsize::new(0));
+    let count = Arc::clone(&asked);
+    let asks_twice = SimulationOptions {
+        interrupt: Some(Interrupt::new(move || {
+            count.fetch_add(1, Ordering::Relaxed) >= 1
+        })),
+        ..options(60.0, 600)
+    };
+    let failed = cl.run((0.0, 60.0), &book_start(), &asks_twice).unwrap_err();
+    let t = match failed.error {
+        Error::Integration(IntegrationError::Interrupted { t }) => t,
+        other => panic!("expected an interruption, got {other}"),
+    };
+    assert!(t > 0.0 && t < 60.0, "interrupted at {t}");
+    assert!(failed.error.to_string().contains("interrupted at t = "));
+    // Asked after step 1024 (no), after step 2048 (yes).
+    assert_eq!(asked.load(Ordering::Relaxed), 2);
+    assert_eq!(failed.partial.stats.naccept, 2 * KEEP_GOING_EVERY);
+    let samples = &failed.partial.samples;
+    assert!(!samples.is_empty() && samples.len() < whole.samples.len());
+    assert!(samples.last().unwrap().t <= t);
+    assert_eq!(samples[..], whole.samples[..samples.len()]);
+    assert_eq!(failed.partial.status, Status::Failed);
     // One that never asks to stop changes nothing.
-    let options = SimulationOptions {
+    let never = SimulationOptions {
         interrupt: Some(Interrupt::new(|| false)),
         ..options(60.0, 600)
     };
-    assert_eq!(cl.run((0.0, 60.0), &book_start(), &options).unwrap(), whole);
+    assert_eq!(cl.run((0.0, 60.0), &book_start(), &never).unwrap(), whole);
 }
 
 #[test]

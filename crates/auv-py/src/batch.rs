@@ -1,10 +1,12 @@
-//! Row-by-row application of a core map to a batch, with the GIL released for large batches.
+//! numpy arrays in and out of the core's maps over a batch of rows, with the GIL released for
+//! large batches; the core shares a large batch over the cores
+//! ([`auv_core::transforms::rows::in_ranges`]).
 //!
 //! The loop stops at the first failing row and reports its index. A row whose result is not
 //! finite (a float64 overflow, e.g. `to_power` of components near 1e308) is reported as well,
 //! so no NaN or infinity ever reaches Python.
 
-use auv_core::transforms::rows::RowFailure;
+use auv_core::transforms::rows::{RowFailure, in_ranges};
 use nalgebra::SVector;
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -113,9 +115,6 @@ fn at(i: usize, batched: bool, error: RowError) -> BatchError {
         error,
     }
 }
-
-/// Batches with at least this many rows are split over the machine's cores.
-const PARALLEL_ROWS: usize = 32_768;
 
 /// A C-contiguous float64 argument of shape `(N,)` or `(rows, N)`, read in place (no copy).
 pub(crate) struct Contiguous<'py> {
@@ -359,8 +358,8 @@ impl RowPairMap<6, 4, 4> for BatchRowPairs {
 
 /// [`map_rows`] on a contiguous argument, written straight into a new numpy array: no
 /// intermediate vectors, the map monomorphized into the row loop (no indirect call), the GIL
-/// released from [`DETACH_ROWS`] rows, and the rows split over the cores from
-/// [`PARALLEL_ROWS`]. The error is the first failing row's, as in [`map_rows`].
+/// released from [`DETACH_ROWS`] rows, a large batch shared over the cores by the core's
+/// [`in_ranges`]. The error is the first failing row's, as in [`map_rows`].
 ///
 /// # Errors
 /// The first failing row, as a Python exception.
@@ -410,9 +409,9 @@ pub(crate) fn map_contiguous_pairs<
     Ok(Some(out.into_any()))
 }
 
-/// Writes the rows of `out` by `write(x_range, y_range, first_row)` over [`split`] ranges of
-/// the rows of `x` (`n_in` values a row; `n_out` out), the GIL released from [`DETACH_ROWS`]
-/// rows; a failing row's index in its range becomes its index in the batch.
+/// Writes the rows of `out` by `write(x_range, y_range, first_row)` over the [`in_ranges`]
+/// ranges of the rows of `x` (`n_in` values a row; `n_out` out), the GIL released from
+/// [`DETACH_ROWS`] rows.
 ///
 /// # Errors
 /// [`writeable`]'s, and the first failing row, as a Python exception.
@@ -430,175 +429,7 @@ fn fill<'py>(
     let y = w
         .as_slice_mut()
         .map_err(|_| PyValueError::new_err("internal: a new array is not contiguous"))?;
-    run(py, rows, move || {
-        split(rows, x, y, n_in, n_out, |x, y, first| {
-            write(x, y, first).map_err(|(i, error)| at(first + i, batched, error))
-        })
-    })
-    .map_err(PyAuvErr::from)?;
+    run(py, rows, move || in_ranges(x, n_in, y, n_out, write))
+        .map_err(|(i, error)| PyAuvErr::from(at(i, batched, error)))?;
     Ok(())
-}
-
-/// Rows a thread of [`split`] takes at a time.
-const RANGE_ROWS: usize = 8192;
-
-/// Runs `work(x_range, y_range, first_row)` over consecutive row ranges of `x` (`n_in` values
-/// per row) and `y` (`n_out` per row): all at once in this thread below [`PARALLEL_ROWS`] rows;
-/// else in ranges of [`RANGE_ROWS`] rows, which this thread takes from the front and one scoped
-/// thread per core from the back, until none is left. A thread stops at its first error, and
-/// the first error in row order is returned (every range before this thread's error was its
-/// own, so that one also ends the others' work).
-///
-/// Why not one fixed part per core: a core that has been idle for a while (here, a virtual CPU
-/// the host has descheduled) can take milliseconds to start a thread, and the call waited for
-/// it. After 120 ms of other work in the calling thread, `to_chained` of 10⁶ rows took
-/// 14–18 ms instead of 9–10 with halves on two new threads (docs/benchmarks.md). Now the
-/// calling thread starts at once, and the others go on into the ranges a late thread has not
-/// taken. One thread per core besides the calling one: after the calling thread slept, the
-/// scheduler sees its core as idle and may place a new thread there, where it waits behind
-/// the calling thread; the second one then lands on the other core. Each thread's ranges are
-/// consecutive, front to back or back to front, which keeps its accesses sequential (taking
-/// ranges in turn, tried earlier, was slower).
-fn split<W>(
-    rows: usize,
-    x: &[f64],
-    y: &mut [f64],
-    n_in: usize,
-    n_out: usize,
-    work: W,
-) -> Result<(), BatchError>
-where
-    W: Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync,
-{
-    let cores = crate::available_cores();
-    let threads = if rows >= PARALLEL_ROWS && cores > 1 {
-        cores
-    } else {
-        0
-    };
-    split_among(threads, x, y, n_in, n_out, work)
-}
-
-/// [`split`] with this thread and `threads` more (none: `work` on everything, in this thread).
-fn split_among<W>(
-    threads: usize,
-    x: &[f64],
-    y: &mut [f64],
-    n_in: usize,
-    n_out: usize,
-    work: W,
-) -> Result<(), BatchError>
-where
-    W: Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync,
-{
-    if threads == 0 {
-        return work(x, y, 0);
-    }
-    let ranges: std::collections::VecDeque<_> = x
-        .chunks(RANGE_ROWS * n_in)
-        .zip(y.chunks_mut(RANGE_ROWS * n_out))
-        .enumerate()
-        .map(|(k, (x, y))| (k * RANGE_ROWS, x, y))
-        .collect();
-    let ranges = std::sync::Mutex::new(ranges);
-    // A poisoned lock (a thread panicked while holding it) ends a thread's work; the panic
-    // itself is reported by `join`.
-    let take = |front: bool| {
-        let mut r = ranges.lock().ok()?;
-        if front { r.pop_front() } else { r.pop_back() }
-    };
-    let thread = |front: bool| {
-        while let Some((first, x, y)) = take(front) {
-            if let Err(e) = work(x, y, first) {
-                if front && let Ok(mut r) = ranges.lock() {
-                    // Every row left is beyond the batch's first failing row.
-                    r.clear();
-                }
-                return Err(e);
-            }
-        }
-        Ok(())
-    };
-    let thread = &thread;
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| scope.spawn(move || thread(false)))
-            .collect();
-        let own = thread(true);
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join().unwrap_or(Err(BatchError {
-                    index: None,
-                    error: RowError::Core(auv_core::Error::InvalidParameter {
-                        name: "batch",
-                        value: f64::NAN,
-                        reason: "a worker thread failed",
-                    }),
-                }))
-            })
-            .chain([own])
-            .filter_map(Result::err)
-            .min_by_key(|e| e.index.unwrap_or(0))
-            .map_or(Ok(()), Err)
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `work` for [`split`]: `y = x₀ + x₁` per row of two values, failing at the rows `bad`.
-    fn sum_failing_at(
-        bad: Vec<usize>,
-    ) -> impl Fn(&[f64], &mut [f64], usize) -> Result<(), BatchError> + Sync {
-        move |x, y, first| {
-            for (i, (x, y)) in x.chunks_exact(2).zip(y.iter_mut()).enumerate() {
-                if bad.contains(&(first + i)) {
-                    let error = RowError::Core(auv_core::Error::InvalidParameter {
-                        name: "test",
-                        value: f64::NAN,
-                        reason: "a failing row",
-                    });
-                    return Err(at(first + i, true, error));
-                }
-                *y = x[0] + x[1];
-            }
-            Ok(())
-        }
-    }
-
-    /// The rows are shared among the threads in ranges; with any number of threads every row
-    /// is computed once, and the error is still the first failing row of the whole batch,
-    /// wherever the failing rows are (in the first thread's ranges or the others').
-    #[test]
-    fn split_covers_every_row_and_reports_the_first_failing_one() {
-        let rows = 3 * PARALLEL_ROWS + 7;
-        let x: Vec<f64> = (0..rows * 2).map(|i| i as f64).collect();
-        assert!(rows > 10 * RANGE_ROWS);
-        for threads in [0, 1, 2, 3] {
-            let mut y = vec![-1.0; rows];
-            assert!(split_among(threads, &x, &mut y, 2, 1, sum_failing_at(vec![])).is_ok());
-            assert!(y.iter().enumerate().all(|(i, &v)| v == (4 * i + 1) as f64));
-            for bad in [
-                vec![rows - 1],
-                vec![2 * PARALLEL_ROWS, rows - 1],
-                vec![rows - 1, 5],
-                vec![6 * RANGE_ROWS + 3],
-                vec![10 * RANGE_ROWS, 3 * RANGE_ROWS + 1, 9 * RANGE_ROWS + 2],
-                vec![RANGE_ROWS - 1, RANGE_ROWS],
-            ] {
-                let first = bad.iter().min().copied();
-                let result = split_among(threads, &x, &mut y, 2, 1, sum_failing_at(bad));
-                assert_eq!(
-                    result.map_err(|e| e.index),
-                    Err(first),
-                    "{threads} more threads"
-                );
-            }
-        }
-        let mut y = vec![0.0; rows];
-        assert!(split(rows, &x, &mut y, 2, 1, sum_failing_at(vec![])).is_ok());
-        assert_eq!(y[rows - 1], (4 * (rows - 1) + 1) as f64);
-    }
 }

@@ -8,46 +8,40 @@
 //! |------|------|
 //! | `lib.rs` | the single export list of the module |
 //! | `convert.rs` | numpy ↔ nalgebra vectors, shape and dtype checks |
-//! | `batch.rs` | the row loop over a batch, GIL released |
+//! | `batch.rs` | numpy arrays in and out of the core's batch maps, GIL released |
 //! | `errors.rs` | the exception tree and the one conversion of core errors |
 //! | `transforms.rs` | chained form, input map, power form |
 //! | `scenario.rs` | `Scenario`: TOML / dict ↔ the core's validated scenario; built-ins |
-//! | `simulate.rs` | `simulate`, `simulate_many`, the run's `Result`; a Python-callable reference |
+//! | `simulate.rs` | `simulate`, `simulate_many` |
+//! | `result.rs` | the run's `Result`: arrays, `to_mcap`, pickling |
+//! | `columns.rs` | a run's samples into the `Result`'s arrays |
+//! | `reference.rs` | a Python callable as the core's reference trajectory |
+//! | `interrupt.rs` | Ctrl-C while the GIL is released |
 //! | `monte_carlo.rs` | `monte_carlo`: the core's parallel Monte Carlo study, metrics as arrays |
 //! | `integrate.rs` | `integrate`: the core's RK45 on a Python callable, any state length |
 
 mod batch;
+mod columns;
 mod convert;
 mod errors;
 mod integrate;
+mod interrupt;
 mod monte_carlo;
+mod reference;
+mod result;
 mod scenario;
 mod simulate;
 mod transforms;
 
 use pyo3::prelude::*;
 
-/// The allocator of what this extension allocates, on Linux: jemalloc (Python and numpy keep
-/// their own allocators; numpy frees the columns we move into it through this one).
-///
-/// A `Result` of book-4.3 is 13 columns, 456 kB. With glibc's allocator they come from the top
-/// of the heap, and when the previous `Result` is dropped glibc trims that memory back to the
-/// kernel, so every call faulted its columns in again: 79 page faults per call, which on a
-/// virtual machine cost 3.4 µs each (the EPYC machine of docs/benchmarks.md), ≈ 0.3 ms of a
-/// 0.6 ms run. jemalloc keeps freed pages for reuse (for seconds, then returns them): no page
-/// faults after the first call. This is what polars does for its Python module.
+/// The allocator of what this extension allocates, on Linux: jemalloc, which keeps freed pages
+/// for reuse, so the columns of one `Result` after another are not faulted in afresh from the
+/// kernel (Python and numpy keep their own allocators; numpy frees the columns moved into it
+/// through this one). polars does the same for its Python module; see docs/dependencies.md.
 #[cfg(target_os = "linux")]
 #[global_allocator]
 static ALLOCATOR: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
-
-/// The number of cores this process may run on, asked once: `available_parallelism` reads the
-/// affinity mask and the cgroup quota files at every call (≈ 16 µs here, as much as the whole
-/// Python edge of a `simulate` call is allowed); like rayon's pool, the count is fixed at its
-/// first use.
-pub(crate) fn available_cores() -> usize {
-    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get))
-}
 
 /// The compiled extension module `auv._auv`.
 #[pymodule]
@@ -62,9 +56,11 @@ mod extension {
     #[pymodule_export]
     use crate::monte_carlo::{MonteCarloResult, monte_carlo};
     #[pymodule_export]
+    use crate::result::SimResult;
+    #[pymodule_export]
     use crate::scenario::{Scenario, scenarios};
     #[pymodule_export]
-    use crate::simulate::{SimResult, last_run_seconds, simulate, simulate_many};
+    use crate::simulate::{simulate, simulate_many};
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,

@@ -179,18 +179,11 @@ pub fn monte_carlo(
     )
     .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let inner = &scenario.inner;
-    // One worker that runs the study on its pool; this thread watches for Ctrl-C.
-    let done = std::sync::Mutex::new(None);
-    let interrupted = crate::simulate::with_ctrl_c(py, 1, |interrupt, _| {
-        let metrics = study.run_interruptible(inner, Some(interrupt), |_| {});
-        if let Ok(mut d) = done.lock() {
-            *d = Some(metrics);
-        }
+    // A worker runs the study on its pool; this thread watches for Ctrl-C.
+    let (metrics, interrupted) = crate::interrupt::with_ctrl_c(py, |interrupt| {
+        study.run_interruptible(inner, Some(interrupt), |_| {})
     });
-    let metrics = done
-        .into_inner()
-        .ok()
-        .flatten()
+    let metrics = metrics
         .ok_or_else(|| PyValueError::new_err("internal: the Monte Carlo worker failed"))?
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let result = MonteCarloResult {

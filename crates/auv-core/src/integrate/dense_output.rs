@@ -99,48 +99,6 @@ where
     }
 }
 
-/// The interpolant of an accepted step as [`Observer::points_in_step`] receives it: built
-/// already, or still the stages it is built from, so that an observer can build it later or
-/// on another thread ([`build`](Self::build)).
-///
-/// [`Observer::points_in_step`]: super::Observer::points_in_step
-#[derive(Debug, Clone, Copy)]
-pub enum StepInterpolant<'a, D: Dim>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    /// The interpolant (with dense output or after an event, the step's is built already).
-    Built(&'a DenseSegment<D>),
-    /// A Dormand–Prince step from `(t_old, y_old)` to `t` with stages `k`
-    /// ([`DenseSegment::from_stages`]).
-    Stages {
-        /// Start of the step.
-        t_old: f64,
-        /// End of the step.
-        t: f64,
-        /// State at `t_old`.
-        y_old: &'a OVector<f64, D>,
-        /// The seven stage derivatives.
-        k: &'a [OVector<f64, D>; 7],
-    },
-}
-
-impl<D: Dim> StepInterpolant<'_, D>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    /// The interpolant.
-    #[must_use]
-    pub fn build(&self) -> DenseSegment<D> {
-        match *self {
-            Self::Built(segment) => segment.clone(),
-            Self::Stages { t_old, t, y_old, k } => {
-                DenseSegment::from_stages(t_old, t, y_old.clone(), k)
-            }
-        }
-    }
-}
-
 /// A continuous solution: the chain of the per-step interpolants (scipy's `OdeSolution`).
 ///
 /// Segment `i` is used on `[ts[i], ts[i+1]]`; at a breakpoint the segment with the lower index

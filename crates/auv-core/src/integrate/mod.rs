@@ -68,7 +68,7 @@ pub mod solver;
 pub mod step_control;
 pub mod tableau;
 
-pub use dense_output::{DenseSegment, OdeSolution, StepInterpolant};
+pub use dense_output::{DenseSegment, OdeSolution};
 pub use error::IntegrationError;
 pub use events::{Direction, Event};
 pub use failed::Failed;

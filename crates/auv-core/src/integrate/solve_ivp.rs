@@ -8,11 +8,11 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};
 
-use super::dense_output::{DenseSegment, OdeSolution, StepInterpolant};
+use super::dense_output::{DenseSegment, OdeSolution};
 use super::error::IntegrationError;
 use super::events::{Event, brentq, is_active};
 use super::failed::Failed;
-use super::options::{OutputTimes, SolveOptions};
+use super::options::SolveOptions;
 use super::solver::{Rk45, Stats, StepStatus};
 use crate::Error;
 
@@ -47,24 +47,6 @@ where
     /// terminal event). Called only with `dense_output`, before the step's points.
     fn segment(&mut self, segment: &DenseSegment<D>, t_end: f64) {
         let _ = (segment, t_end);
-    }
-
-    /// The output times `t_eval[indices]` (consecutive, at least one) that the step just
-    /// accepted reached, with that step's interpolant. By default the interpolant is built
-    /// and each point interpolated here and handed to [`point`](Self::point); an observer may
-    /// instead keep the interpolant and evaluate the points later or elsewhere (the
-    /// closed-loop simulations' sampling thread does, so that the interpolation leaves the
-    /// integrating thread). Either way the points are `(t, interpolant.build().evaluate(t))`.
-    fn points_in_step(
-        &mut self,
-        interpolant: &StepInterpolant<'_, D>,
-        t_eval: &OutputTimes,
-        indices: std::ops::Range<usize>,
-    ) {
-        let segment = interpolant.build();
-        for t in indices.filter_map(|i| t_eval.get(i)) {
-            self.point(t, &segment.evaluate(t));
-        }
     }
 
     /// Whether the integration is to go on, asked every [`KEEP_GOING_EVERY`] accepted steps
@@ -515,15 +497,11 @@ where
                     te_i += 1;
                 }
                 if te_i > first {
-                    // The interpolant as built for the events, or else the step's stages (an
-                    // observer may build it elsewhere).
-                    let interpolant = match (&segment, solver.stages()) {
-                        (None, Some(stages)) => stages,
-                        _ => StepInterpolant::Built(
-                            segment.get_or_insert_with(|| step_segment(&solver, t_old)),
-                        ),
-                    };
-                    observer.points_in_step(&interpolant, te, first..te_i);
+                    // The interpolant as built for the events, or else built now.
+                    let seg = segment.get_or_insert_with(|| step_segment(&solver, t_old));
+                    for t_out in (first..te_i).filter_map(|i| te.get(i)) {
+                        observer.point(t_out, &seg.evaluate(t_out));
+                    }
                 }
             }
         }

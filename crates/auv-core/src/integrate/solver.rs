@@ -9,7 +9,7 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
-use super::dense_output::{DenseSegment, StepInterpolant};
+use super::dense_output::DenseSegment;
 use super::error::IntegrationError;
 use super::options::SolveOptions;
 use super::step_control::{scaled_error_norm, select_initial_step, step_factor};
@@ -465,20 +465,6 @@ where
         }
         k[6] = eval(rhs, nfev, t + h, &y_new)?;
         Ok(y_new)
-    }
-
-    /// The stages of the last accepted step, from which [`dense_output`](Self::dense_output)
-    /// builds its interpolant ([`StepInterpolant::Stages`]); `None` before the first step and
-    /// for the degenerate step of an empty span (whose interpolant is constant).
-    #[must_use]
-    pub(crate) fn stages(&self) -> Option<StepInterpolant<'_, D>> {
-        let t_old = self.t_old?;
-        (!self.degenerate && self.t != t_old).then_some(StepInterpolant::Stages {
-            t_old,
-            t: self.t,
-            y_old: &self.y_old,
-            k: &self.k[self.accepted],
-        })
     }
 
     /// The interpolant over the last accepted step (`None` before the first step).

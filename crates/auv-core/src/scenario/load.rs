@@ -271,7 +271,6 @@ impl Scenario {
             options: SimulationOptions {
                 solve,
                 singularity_margin: margin,
-                parallel_samples: false,
                 interrupt: None,
             },
             disturbance,

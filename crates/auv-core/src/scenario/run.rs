@@ -9,9 +9,10 @@ use super::load::{Built, BuiltController};
 use super::schema::ControllerSpec;
 use crate::controllers::Controller;
 use crate::disturbance::UncertainInputs;
+use crate::integrate::OutputTimes;
 use crate::integrate::{Stats, Status};
 use crate::reference::FlatTrajectory;
-use crate::simulate::{ClosedLoop, Interrupt, RunSummary, Sample};
+use crate::simulate::{ClosedLoop, Interrupt, RunSummary, Sample, collect, failed};
 use crate::simulate_dynamic::{
     CommandFeedforward, DynamicClosedLoop, DynamicSample, DynamicSimulationOptions,
 };
@@ -115,10 +116,6 @@ pub struct RunOverrides<'a> {
     /// A reference trajectory that replaces the scenario's `[reference]` (for a tracking
     /// controller; ignored by a point stabilizer), e.g. one implemented outside this crate.
     pub reference: Option<&'a dyn FlatTrajectory>,
-    /// Integrate on a second thread while this one computes the samples
-    /// ([`SimulationOptions::parallel_samples`](crate::simulate::SimulationOptions); the
-    /// results are the same bit for bit).
-    pub parallel_samples: bool,
     /// A request to stop the run ([`SimulationOptions::interrupt`](crate::simulate::SimulationOptions)).
     pub interrupt: Option<&'a Interrupt>,
 }
@@ -130,7 +127,6 @@ impl std::fmt::Debug for RunOverrides<'_> {
             .field("atol", &self.atol)
             .field("t_eval", &self.t_eval)
             .field("reference", &self.reference.map(|_| "dyn FlatTrajectory"))
-            .field("parallel_samples", &self.parallel_samples)
             .field("interrupt", &self.interrupt)
             .finish()
     }
@@ -213,17 +209,7 @@ impl Scenario {
         let mut built = match self.build() {
             Ok(b) => b,
             Err(e) => {
-                let summary = RunSummary {
-                    t: self.spec.time.start,
-                    samples: 0,
-                    stats: Stats::default(),
-                    status: Status::Failed,
-                    message: e.to_string(),
-                };
-                return Err(Failed {
-                    error: Error::Scenario(e),
-                    partial: summary,
-                });
+                return failed(RunSummary::start(self.spec.time.start), Error::Scenario(e));
             }
         };
         let solve = &mut built.options.solve;
@@ -236,7 +222,6 @@ impl Scenario {
         if let Some(t_eval) = overrides.t_eval {
             solve.t_eval = Some(t_eval.into());
         }
-        built.options.parallel_samples |= overrides.parallel_samples;
         if let Some(interrupt) = overrides.interrupt {
             built.options.interrupt = Some(interrupt.clone());
         }
@@ -264,22 +249,31 @@ impl Scenario {
     /// As [`run_streaming`](Self::run_streaming), with the partial [`ScenarioRun`].
     #[allow(clippy::result_large_err)]
     pub fn run(&self) -> Result<ScenarioRun, Failed<ScenarioRun>> {
-        let mut samples = Vec::new();
         let compensator_dim = self.compensator_dim();
-        let into_run = |s: RunSummary, samples: Vec<ScenarioSample>| ScenarioRun {
-            samples,
-            compensator_dim,
-            stats: s.stats,
-            status: s.status,
-            message: s.message,
-        };
-        match self.run_streaming(|s| samples.push(*s)) {
-            Ok(s) => Ok(into_run(s, samples)),
-            Err(Failed { error, partial }) => Err(Failed {
-                error,
-                partial: into_run(partial, samples),
-            }),
+        let t_eval = self.output_times(&RunOverrides::default());
+        collect(
+            t_eval.as_ref(),
+            |on_sample| self.run_streaming(on_sample),
+            |samples, s| ScenarioRun {
+                samples,
+                compensator_dim,
+                stats: s.stats,
+                status: s.status,
+                message: s.message,
+            },
+        )
+    }
+
+    /// The output times of a run with `overrides`: the `t_eval` override, else the grid of
+    /// the scenario's `time.step`; `None` without either (the run then samples every step).
+    #[must_use]
+    pub fn output_times(&self, overrides: &RunOverrides<'_>) -> Option<OutputTimes> {
+        if let Some(t) = overrides.t_eval {
+            return Some(OutputTimes::Points(t.to_vec()));
         }
+        let time = &self.spec.time;
+        time.step
+            .map(|step| OutputTimes::uniform(time.start, time.end, step))
     }
 }
 
@@ -313,21 +307,17 @@ fn run_with<C: Controller<NC>, const N: usize, const ND: usize, const NC: usize>
     reference: Option<&dyn FlatTrajectory>,
     on_sample: &mut impl FnMut(&ScenarioSample),
 ) -> Result<RunSummary, Failed<RunSummary>> {
-    let failed = |error: Error| Failed {
-        partial: RunSummary {
-            t: built.t_span.0,
-            samples: 0,
-            stats: Stats::default(),
-            status: Status::Failed,
-            message: error.to_string(),
-        },
-        error,
-    };
+    let not_started = |e| failed(RunSummary::start(built.t_span.0), e);
     if let Some(remus) = &built.remus100 {
-        let cl =
-            DynamicClosedLoop::<C, ND, NC>::new(controller, reference, &remus.plant, &remus.inner)
-                .map_err(failed)?
-                .with_disturbance(built.disturbance);
+        let cl = match DynamicClosedLoop::<C, ND, NC>::new(
+            controller,
+            reference,
+            &remus.plant,
+            &remus.inner,
+        ) {
+            Ok(cl) => cl.with_disturbance(built.disturbance),
+            Err(e) => return not_started(e),
+        };
         let options = DynamicSimulationOptions {
             simulation: built.options.clone(),
             feedforward: CommandFeedforward::default(),
@@ -336,9 +326,10 @@ fn run_with<C: Controller<NC>, const N: usize, const ND: usize, const NC: usize>
             on_sample(&pad_dynamic(s));
         });
     }
-    let cl = ClosedLoop::<C, N, NC>::new(controller, reference)
-        .map_err(failed)?
-        .with_disturbance(built.disturbance);
+    let cl = match ClosedLoop::<C, N, NC>::new(controller, reference) {
+        Ok(cl) => cl.with_disturbance(built.disturbance),
+        Err(e) => return not_started(e),
+    };
     cl.run_streaming(built.t_span, &built.q0, &built.options, |s| {
         on_sample(&pad(s))
     })
@@ -429,7 +420,6 @@ mod tests {
             atol: Some(1e-12),
             t_eval: Some(&grid),
             reference: None,
-            parallel_samples: false,
             interrupt: None,
         };
         let (samples, summary) = collect(&s, &o);

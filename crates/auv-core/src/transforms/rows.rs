@@ -19,8 +19,9 @@
 //!    computed, any other row (outside the domain, at a singularity, not finite) through the
 //!    one-state map, which gives its value or its error.
 //!
-//! Against the one-state map row by row this is 1.5–2× faster per row on one core
-//! (docs/benchmarks.md).
+//! A batch of [`PARALLEL_ROWS`] rows or more is shared over rayon's pool in ranges of
+//! [`RANGE_ROWS`] rows by [`in_ranges`], which the Python module uses for every batch map
+//! (`benches/kinematics.rs` measures both).
 
 use nalgebra::{Vector4, Vector6};
 
@@ -33,6 +34,7 @@ use super::chained_input::{
 use crate::Result;
 use crate::simd::with_avx2;
 use crate::trig::{atan_slice, sin_cos_slice};
+use rayon::prelude::*;
 
 /// Rows whose half angles are evaluated together (small enough for the buffers to stay in L1).
 pub const BLOCK: usize = 64;
@@ -377,4 +379,108 @@ fn from_chained_blocks(x: &[f64], out: &mut [f64]) -> core::result::Result<(), R
         }
     }
     Ok(())
+}
+
+/// Batches with at least this many rows are shared over the cores by [`in_ranges`].
+pub const PARALLEL_ROWS: usize = 32_768;
+
+/// Rows of a range of [`in_ranges`].
+pub const RANGE_ROWS: usize = 8192;
+
+/// `write(x_range, y_range, first_row)` over the rows of `x` (`n_in` values a row) and `y`
+/// (`n_out` a row): in one call below [`PARALLEL_ROWS`] rows, else in ranges of
+/// [`RANGE_ROWS`] rows over rayon's pool, each range's first row given. A range stops at its
+/// first failing row, `Err((row in the range, error))`; the result is the first failing row
+/// of the whole batch, `Err((row in the batch, error))`.
+///
+/// `write` is a batch map of this module (e.g. [`to_chained_into`]) or any row loop.
+///
+/// # Errors
+/// The first failing row, with `write`'s error.
+///
+/// # Example
+/// ```
+/// use auv_core::transforms::rows::{in_ranges, to_chained_into};
+/// let q = vec![0.1; 6 * 100_000];
+/// let mut x = vec![0.0; 6 * 100_000];
+/// in_ranges(&q, 6, &mut x, 6, |q, x, _| to_chained_into(q, x).map_err(|f| (f.row, f.error)))?;
+/// assert_eq!(x[..6], x[6 * 99_999..]);
+/// # Ok::<(), (usize, auv_core::Error)>(())
+/// ```
+pub fn in_ranges<E: Send>(
+    x: &[f64],
+    n_in: usize,
+    y: &mut [f64],
+    n_out: usize,
+    write: impl Fn(&[f64], &mut [f64], usize) -> core::result::Result<(), (usize, E)> + Sync,
+) -> core::result::Result<(), (usize, E)> {
+    let rows = (x.len() / n_in.max(1)).min(y.len() / n_out.max(1));
+    let (x, y) = (&x[..rows * n_in], &mut y[..rows * n_out]);
+    if rows < PARALLEL_ROWS {
+        return write(x, y, 0);
+    }
+    x.par_chunks(RANGE_ROWS * n_in)
+        .zip(y.par_chunks_mut(RANGE_ROWS * n_out))
+        .enumerate()
+        .filter_map(|(k, (x, y))| {
+            let first = k * RANGE_ROWS;
+            write(x, y, first).err().map(|(i, e)| (first + i, e))
+        })
+        .min_by_key(|(row, _)| *row)
+        .map_or(Ok(()), Err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `write` for [`in_ranges`]: `y = x₀ + x₁` per row of two values, failing at the rows
+    /// `bad` (indices in the batch).
+    fn sum_failing_at(
+        bad: Vec<usize>,
+    ) -> impl Fn(&[f64], &mut [f64], usize) -> core::result::Result<(), (usize, usize)> + Sync {
+        move |x, y, first| {
+            for (i, (x, y)) in x.chunks_exact(2).zip(y.iter_mut()).enumerate() {
+                if bad.contains(&(first + i)) {
+                    return Err((i, first + i));
+                }
+                *y = x[0] + x[1];
+            }
+            Ok(())
+        }
+    }
+
+    /// Every row is computed once, and the error is the first failing row of the whole
+    /// batch, wherever the failing rows are; a small batch is one call.
+    #[test]
+    fn in_ranges_covers_every_row_and_reports_the_first_failing_one() {
+        let rows = 3 * PARALLEL_ROWS + 7;
+        let x: Vec<f64> = (0..rows * 2).map(|i| i as f64).collect();
+        let mut y = vec![-1.0; rows];
+        assert!(in_ranges(&x, 2, &mut y, 1, sum_failing_at(vec![])).is_ok());
+        assert!(y.iter().enumerate().all(|(i, &v)| v == (4 * i + 1) as f64));
+        for bad in [
+            vec![rows - 1],
+            vec![2 * PARALLEL_ROWS, rows - 1],
+            vec![rows - 1, 5],
+            vec![6 * RANGE_ROWS + 3],
+            vec![10 * RANGE_ROWS, 3 * RANGE_ROWS + 1, 9 * RANGE_ROWS + 2],
+            vec![RANGE_ROWS - 1, RANGE_ROWS],
+        ] {
+            let first = *bad.iter().min().unwrap();
+            let result = in_ranges(&x, 2, &mut y, 1, sum_failing_at(bad.clone()));
+            // The row in the batch, and the error `write` gave for it (its own row index).
+            assert_eq!(result, Err((first, first)), "{bad:?}");
+        }
+        let calls = std::sync::atomic::AtomicUsize::new(0);
+        let small = vec![1.0; 2 * (PARALLEL_ROWS - 1)];
+        let mut out = vec![0.0; PARALLEL_ROWS - 1];
+        let counted = |x: &[f64], y: &mut [f64], first| {
+            calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            sum_failing_at(vec![])(x, y, first)
+        };
+        assert!(in_ranges(&small, 2, &mut out, 1, counted).is_ok());
+        assert_eq!(calls.into_inner(), 1);
+        assert!(out.iter().all(|&v| v == 2.0));
+    }
 }

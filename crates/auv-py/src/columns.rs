@@ -1,0 +1,177 @@
+//! The columns of a `Result`, filled one sample at a time as the run delivers them, then
+//! moved into numpy arrays without a copy.
+
+use auv_core::integrate::Status;
+use auv_core::reference::{FlatOutputs, ReferencePoint};
+use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, ScenarioSample};
+use auv_core::simulate::RunSummary;
+use nalgebra::{Vector4, Vector6};
+use numpy::ndarray::Array2;
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::result::SimResult;
+
+fn zero_reference(t: f64) -> ReferencePoint {
+    ReferencePoint {
+        t,
+        flat: FlatOutputs::new(Vector4::zeros(), Vector4::zeros(), Vector4::zeros()),
+        x: Vector6::zeros(),
+        u: Vector4::zeros(),
+        q: Vector6::zeros(),
+        v: Vector4::zeros(),
+    }
+}
+
+// The compensator's columns hold at most six values a row.
+const _: () = assert!(MAX_COMPENSATOR <= 6);
+
+/// The columns of a `Result`, filled one sample at a time, each column written once into its
+/// own buffer: 13 arrays of n rows, and the 6-DOF ones when the model has them.
+pub(crate) struct Columns {
+    compensator_dim: usize,
+    dynamic: bool,
+    tracking: Option<bool>,
+    t: Vec<f64>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    x: Vec<f64>,
+    u: Vec<f64>,
+    zeta: Vec<f64>,
+    q_ref: Vec<f64>,
+    v_ref: Vec<f64>,
+    x_ref: Vec<f64>,
+    u_ref: Vec<f64>,
+    q_error: Vec<f64>,
+    x_error: Vec<f64>,
+    u_error: Vec<f64>,
+    nu: Vec<f64>,
+    tau: Vec<f64>,
+    sideslip: Vec<f64>,
+    angle_of_attack: Vec<f64>,
+}
+
+impl Columns {
+    pub(crate) fn new(n: usize, compensator_dim: usize, dynamic: bool) -> Self {
+        let col = |k: usize| Vec::<f64>::with_capacity(n * k);
+        let dyn_col = |k: usize| if dynamic { col(k) } else { Vec::new() };
+        Self {
+            compensator_dim,
+            dynamic,
+            tracking: None,
+            t: col(1),
+            q: col(6),
+            v: col(4),
+            x: col(6),
+            u: col(4),
+            zeta: col(compensator_dim),
+            q_ref: col(6),
+            v_ref: col(4),
+            x_ref: col(6),
+            u_ref: col(4),
+            q_error: col(6),
+            x_error: col(6),
+            u_error: col(4),
+            nu: dyn_col(6),
+            tau: dyn_col(6),
+            sideslip: dyn_col(1),
+            angle_of_attack: dyn_col(1),
+        }
+    }
+
+    pub(crate) fn push(&mut self, sample: &ScenarioSample) {
+        let s = &sample.base;
+        self.tracking.get_or_insert(s.reference.is_some());
+        // A point stabilizer has no reference: it is the origin (zeros) in every column, and
+        // the errors are taken against it. The sample is read in place (it is 592 bytes).
+        let origin;
+        let r = match &s.reference {
+            Some(r) => r,
+            None => {
+                origin = zero_reference(s.t);
+                &origin
+            }
+        };
+        self.t.push(s.t);
+        self.q.extend_from_slice(s.q.as_slice());
+        self.v.extend_from_slice(s.v.as_slice());
+        self.x.extend_from_slice(s.x.as_slice());
+        self.u.extend_from_slice(s.u.as_slice());
+        self.zeta.extend(s.zeta.iter().take(self.compensator_dim));
+        self.q_ref.extend_from_slice(r.q.as_slice());
+        self.v_ref.extend_from_slice(r.v.as_slice());
+        self.x_ref.extend_from_slice(r.x.as_slice());
+        self.u_ref.extend_from_slice(r.u.as_slice());
+        self.q_error.extend_from_slice(r.q_error(&s.q).as_slice());
+        self.x_error.extend_from_slice(r.x_error(&s.x).as_slice());
+        self.u_error.extend_from_slice(r.u_error(&s.u).as_slice());
+        if self.dynamic {
+            // The 6-DOF quantities (NaN in a sample without them, which a 6-DOF run does not
+            // have).
+            let d = sample.dynamics.unwrap_or(DynamicState {
+                nu: Vector6::from_element(f64::NAN),
+                tau: Vector6::from_element(f64::NAN),
+                sideslip: f64::NAN,
+                angle_of_attack: f64::NAN,
+            });
+            self.nu.extend_from_slice(d.nu.as_slice());
+            self.tau.extend_from_slice(d.tau.as_slice());
+            self.sideslip.push(d.sideslip);
+            self.angle_of_attack.push(d.angle_of_attack);
+        }
+    }
+
+    /// The `Result` holding these columns as numpy arrays (moved, not copied).
+    pub(crate) fn into_result(
+        self,
+        py: Python<'_>,
+        name: &str,
+        summary: &RunSummary,
+    ) -> PyResult<SimResult> {
+        let n = self.t.len();
+        let dynamic = self.dynamic;
+        // One numpy array on the column's buffer (no copy, and no reshaped view of a flat
+        // array: one Python object fewer per column).
+        let array = |flat: Vec<f64>, k: usize| -> PyResult<Py<PyAny>> {
+            let a = Array2::from_shape_vec((n, k), flat)
+                .map_err(|e| PyValueError::new_err(format!("internal: a column's shape: {e}")))?;
+            Ok(PyArray2::from_owned_array(py, a).into_any().unbind())
+        };
+        let optional = |flat: Vec<f64>, k: usize| dynamic.then(|| array(flat, k)).transpose();
+        let vector =
+            |flat: Vec<f64>| dynamic.then(|| PyArray1::from_vec(py, flat).into_any().unbind());
+        let status = match summary.status {
+            Status::Failed => -1,
+            Status::Finished => 0,
+            Status::TerminalEvent => 1,
+        };
+        Ok(SimResult {
+            name: name.to_owned(),
+            t: PyArray1::from_vec(py, self.t).into_any().unbind(),
+            q: array(self.q, 6)?,
+            v: array(self.v, 4)?,
+            x: array(self.x, 6)?,
+            u: array(self.u, 4)?,
+            zeta: array(self.zeta, self.compensator_dim)?,
+            q_ref: array(self.q_ref, 6)?,
+            v_ref: array(self.v_ref, 4)?,
+            x_ref: array(self.x_ref, 6)?,
+            u_ref: array(self.u_ref, 4)?,
+            q_error: array(self.q_error, 6)?,
+            x_error: array(self.x_error, 6)?,
+            u_error: array(self.u_error, 4)?,
+            nu: optional(self.nu, 6)?,
+            tau: optional(self.tau, 6)?,
+            sideslip: vector(self.sideslip),
+            angle_of_attack: vector(self.angle_of_attack),
+            tracking: self.tracking.unwrap_or(true),
+            status,
+            message: summary.message.clone(),
+            nfev: summary.stats.nfev,
+            naccept: summary.stats.naccept,
+            nreject: summary.stats.nreject,
+            recording: None,
+        })
+    }
+}

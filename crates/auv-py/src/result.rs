@@ -1,0 +1,359 @@
+//! The `Result` of a closed-loop run (`auv.simulate`): numpy arrays, and what it takes to
+//! record the run again (`to_mcap`) and to pickle it.
+
+use std::path::PathBuf;
+
+use auv_core::reference::FlatTrajectory;
+use auv_core::scenario::RunOverrides;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::reference::PyReference;
+
+/// The response of a closed-loop run (`auv.simulate`).
+#[pyclass(module = "auv", frozen, name = "Result")]
+pub struct SimResult {
+    /// Scenario name.
+    #[pyo3(get)]
+    pub(crate) name: String,
+    /// Times, shape (n,).
+    #[pyo3(get)]
+    pub(crate) t: Py<PyAny>,
+    /// Configuration q = [x, y, z, φ, θ, ψ], shape (n, 6).
+    #[pyo3(get)]
+    pub(crate) q: Py<PyAny>,
+    /// Body inputs v = [v_x, ω_x, ω_y, ω_z], shape (n, 4).
+    #[pyo3(get)]
+    pub(crate) v: Py<PyAny>,
+    /// Chained state x = T(q) (eq. 3.23), shape (n, 6).
+    #[pyo3(get)]
+    pub(crate) x: Py<PyAny>,
+    /// Chained inputs u (eq. 3.25), shape (n, 4).
+    #[pyo3(get)]
+    pub(crate) u: Py<PyAny>,
+    /// Compensator state ζ, shape (n, k) (k = 2 for dynamic feedback, else 0).
+    #[pyo3(get)]
+    pub(crate) zeta: Py<PyAny>,
+    /// Reference configuration q_d, shape (n, 6) (zeros for a point stabilizer).
+    #[pyo3(get)]
+    pub(crate) q_ref: Py<PyAny>,
+    /// Reference body inputs v_d, shape (n, 4).
+    #[pyo3(get)]
+    pub(crate) v_ref: Py<PyAny>,
+    /// Reference chained state x_d, shape (n, 6).
+    #[pyo3(get)]
+    pub(crate) x_ref: Py<PyAny>,
+    /// Reference chained inputs u_d, shape (n, 4).
+    #[pyo3(get)]
+    pub(crate) u_ref: Py<PyAny>,
+    /// q − q_d with the angle differences wrapped to (−π, π], shape (n, 6).
+    #[pyo3(get)]
+    pub(crate) q_error: Py<PyAny>,
+    /// x − x_d, shape (n, 6).
+    #[pyo3(get)]
+    pub(crate) x_error: Py<PyAny>,
+    /// u − u_d, shape (n, 4).
+    #[pyo3(get)]
+    pub(crate) u_error: Py<PyAny>,
+    /// On the REMUS 100 model (`[model] kind = "remus100"`): body velocity
+    /// ν = [u, v, w, p, q, r], shape (n, 6); None for the other models.
+    #[pyo3(get)]
+    pub(crate) nu: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: generalized force τ = [X, 0, 0, K, M, N] (N, N m), shape (n, 6);
+    /// None for the other models.
+    #[pyo3(get)]
+    pub(crate) tau: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: sideslip β = atan2(v, u) (rad), shape (n,); None otherwise.
+    #[pyo3(get)]
+    pub(crate) sideslip: Option<Py<PyAny>>,
+    /// On the REMUS 100 model: angle of attack α = atan2(w, u) (rad), shape (n,); None
+    /// otherwise.
+    #[pyo3(get)]
+    pub(crate) angle_of_attack: Option<Py<PyAny>>,
+    /// Whether the scenario tracks a reference (False for a point stabilizer).
+    #[pyo3(get)]
+    pub(crate) tracking: bool,
+    /// -1 failed (singularity, integrator failure), 0 reached the end of the time span.
+    #[pyo3(get)]
+    pub(crate) status: i32,
+    /// Why the run stopped.
+    #[pyo3(get)]
+    pub(crate) message: String,
+    pub(crate) nfev: usize,
+    pub(crate) naccept: usize,
+    pub(crate) nreject: usize,
+    /// What `to_mcap` needs to record the run again: the scenario and the settings of the
+    /// call (absent in a `Result` restored from a pickle of a run with a Python reference).
+    pub(crate) recording: Option<Recording>,
+}
+
+/// How a run was made, to record it: the core is deterministic, so running the same scenario
+/// with the same settings streams the same samples, bit for bit, straight into the recorder
+/// (no copy of the samples is kept beside the arrays).
+pub(crate) struct Recording {
+    pub(crate) scenario: std::sync::Arc<auv_core::scenario::Scenario>,
+    pub(crate) overrides: Overrides,
+    /// The Python reference callable, if the run had one.
+    pub(crate) reference: Option<Py<PyAny>>,
+}
+
+#[pymethods]
+impl SimResult {
+    /// Records the run to an MCAP file that opens in Foxglove (the recorder of the ``auv run``
+    /// command: ``/tf``, ``/auv/pose``, ``/auv/path``, ``/auv/reference_path``, ``/auv/events``,
+    /// ``/auv/state``; times are simulation time in ns; see ``docs/foxglove.md``).
+    ///
+    /// The run is made again with the same scenario and settings, straight into the recorder:
+    /// the core is deterministic, so the file holds exactly this Result's numbers (a Result
+    /// keeps no copy of the samples beside its arrays). This works on an unpickled Result
+    /// too, except for a run with a Python ``reference`` callable.
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file to write (overwritten).
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``{"path": str, "samples": int, "messages": int}``.
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     The file cannot be written.
+    /// ValueError
+    ///     The ``Result`` was restored from a pickle of a run with a Python ``reference``
+    ///     callable, or that callable returned other values when called again.
+    fn to_mcap<'py>(&self, py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+        let rec = self.recording.as_ref().ok_or_else(|| {
+            PyValueError::new_err(
+                "this Result was restored from a pickle of a run with a Python reference \
+                 callable, which cannot be pickled with it; run auv.simulate again to record it",
+            )
+        })?;
+        let record = |reference: Option<&dyn FlatTrajectory>| {
+            let settings = auv_core::record::RecordSettings::default();
+            let mut recorder = auv_core::record::Recorder::create(&path, &rec.scenario, settings)?;
+            let mut failed = None;
+            let result = rec
+                .scenario
+                .run_streaming_with(&rec.overrides.as_core(reference), |s| {
+                    if failed.is_none() {
+                        failed = recorder.sample(s).err();
+                    }
+                });
+            match failed {
+                Some(e) => Err(e),
+                None => recorder.finish(&auv_core::record::Outcome::of_streaming(&result)),
+            }
+        };
+        let written = match &rec.reference {
+            None => py.detach(|| record(None)),
+            Some(fun) => {
+                let pyref = PyReference::new(fun.clone_ref(py));
+                let written = record(Some(&pyref));
+                if let Some(e) = pyref.take_error() {
+                    return Err(e);
+                }
+                written
+            }
+        };
+        let summary = written.map_err(|e| match e {
+            auv_core::record::RecordError::Io { .. } => {
+                pyo3::exceptions::PyOSError::new_err(e.to_string())
+            }
+            other => PyValueError::new_err(other.to_string()),
+        })?;
+        let n = self.t.bind(py).len()?;
+        if summary.samples != n {
+            return Err(PyValueError::new_err(format!(
+                "the recording has {} samples where this Result has {n}: the reference \
+                 callable did not return the same values when called again",
+                summary.samples
+            )));
+        }
+        let d = PyDict::new(py);
+        d.set_item("path", path.display().to_string())?;
+        d.set_item("samples", summary.samples)?;
+        d.set_item("messages", summary.messages)?;
+        Ok(d)
+    }
+
+    /// Whether the run reached the end of its time span.
+    #[getter]
+    fn success(&self) -> bool {
+        self.status >= 0
+    }
+
+    /// Integrator work: a dict with ``nfev``, ``naccept``, ``nreject``.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("nfev", self.nfev)?;
+        d.set_item("naccept", self.naccept)?;
+        d.set_item("nreject", self.nreject)?;
+        Ok(d)
+    }
+
+    /// Pickling: the arrays and fields as a dict, rebuilt by `Result._from_state`.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let py = slf.py();
+        let r = slf.get();
+        let d = PyDict::new(py);
+        for (k, v) in r.arrays() {
+            d.set_item(k, v)?;
+        }
+        for (k, v) in r.dynamic_arrays() {
+            d.set_item(k, v)?;
+        }
+        d.set_item("name", &r.name)?;
+        d.set_item("tracking", r.tracking)?;
+        d.set_item("status", r.status)?;
+        d.set_item("message", &r.message)?;
+        d.set_item("nfev", r.nfev)?;
+        d.set_item("naccept", r.naccept)?;
+        d.set_item("nreject", r.nreject)?;
+        // How to record the run again (not for a Python reference callable, which need not
+        // pickle).
+        if let Some(rec) = r.recording.as_ref().filter(|rec| rec.reference.is_none()) {
+            d.set_item("_scenario_toml", rec.scenario.to_toml())?;
+            d.set_item("_rtol", rec.overrides.rtol)?;
+            d.set_item("_atol", rec.overrides.atol)?;
+            d.set_item("_t_eval", rec.overrides.t_eval.clone())?;
+        }
+        let ctor = py.get_type::<Self>().getattr("_from_state")?;
+        let args = pyo3::types::PyTuple::new(py, [d])?;
+        pyo3::types::PyTuple::new(py, [ctor, args.into_any()])
+    }
+
+    /// Rebuilds a `Result` from the dict of `__reduce__` (pickling only).
+    #[staticmethod]
+    fn _from_state(state: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+            state
+                .get_item(k)?
+                .ok_or_else(|| PyValueError::new_err(format!("Result state lacks {k:?}")))
+        };
+        let arr = |k: &str| -> PyResult<Py<PyAny>> { Ok(get(k)?.unbind()) };
+        // The 6-DOF arrays: None, or absent from a state pickled before they existed.
+        let optional = |k: &str| -> PyResult<Option<Py<PyAny>>> {
+            Ok(state
+                .get_item(k)?
+                .filter(|v| !v.is_none())
+                .map(Bound::unbind))
+        };
+        let recording = match state.get_item("_scenario_toml")? {
+            None => None,
+            Some(toml) => {
+                let toml: String = toml.extract()?;
+                let scenario = auv_core::scenario::Scenario::from_toml_str(&toml)
+                    .map_err(|e| PyValueError::new_err(format!("Result state: {e}")))?;
+                let opt = |k: &str| -> PyResult<Option<f64>> {
+                    state.get_item(k)?.map_or(Ok(None), |v| v.extract())
+                };
+                let t_eval: Option<Vec<f64>> = state
+                    .get_item("_t_eval")?
+                    .map_or(Ok(None), |v| v.extract())?;
+                Some(Recording {
+                    scenario: scenario.into(),
+                    overrides: Overrides {
+                        rtol: opt("_rtol")?,
+                        atol: opt("_atol")?,
+                        t_eval,
+                    },
+                    reference: None,
+                })
+            }
+        };
+        Ok(Self {
+            name: get("name")?.extract()?,
+            t: arr("t")?,
+            q: arr("q")?,
+            v: arr("v")?,
+            x: arr("x")?,
+            u: arr("u")?,
+            zeta: arr("zeta")?,
+            q_ref: arr("q_ref")?,
+            v_ref: arr("v_ref")?,
+            x_ref: arr("x_ref")?,
+            u_ref: arr("u_ref")?,
+            q_error: arr("q_error")?,
+            x_error: arr("x_error")?,
+            u_error: arr("u_error")?,
+            nu: optional("nu")?,
+            tau: optional("tau")?,
+            sideslip: optional("sideslip")?,
+            angle_of_attack: optional("angle_of_attack")?,
+            tracking: get("tracking")?.extract()?,
+            status: get("status")?.extract()?,
+            message: get("message")?.extract()?,
+            nfev: get("nfev")?.extract()?,
+            naccept: get("naccept")?.extract()?,
+            nreject: get("nreject")?.extract()?,
+            recording,
+        })
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let n = self.t.bind(py).len().unwrap_or(0);
+        format!(
+            "Result(name={:?}, samples={n}, status={}, message={:?})",
+            self.name, self.status, self.message
+        )
+    }
+}
+
+impl SimResult {
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 13] {
+        [
+            ("t", &self.t),
+            ("q", &self.q),
+            ("v", &self.v),
+            ("x", &self.x),
+            ("u", &self.u),
+            ("zeta", &self.zeta),
+            ("q_ref", &self.q_ref),
+            ("v_ref", &self.v_ref),
+            ("x_ref", &self.x_ref),
+            ("u_ref", &self.u_ref),
+            ("q_error", &self.q_error),
+            ("x_error", &self.x_error),
+            ("u_error", &self.u_error),
+        ]
+    }
+
+    /// The 6-DOF arrays (each None for a kinematic run).
+    fn dynamic_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 4] {
+        [
+            ("nu", &self.nu),
+            ("tau", &self.tau),
+            ("sideslip", &self.sideslip),
+            ("angle_of_attack", &self.angle_of_attack),
+        ]
+    }
+}
+
+/// Settings of one `simulate` call, read from Python.
+#[derive(Clone)]
+pub(crate) struct Overrides {
+    pub(crate) rtol: Option<f64>,
+    pub(crate) atol: Option<f64>,
+    pub(crate) t_eval: Option<Vec<f64>>,
+}
+
+impl Overrides {
+    pub(crate) fn as_core<'a>(
+        &'a self,
+        reference: Option<&'a dyn FlatTrajectory>,
+    ) -> RunOverrides<'a> {
+        RunOverrides {
+            rtol: self.rtol,
+            atol: self.atol,
+            t_eval: self.t_eval.as_deref(),
+            reference,
+            interrupt: None,
+        }
+    }
+}
