@@ -14,7 +14,7 @@
 
 use nalgebra::{SVector, Vector4, Vector6};
 
-use crate::controllers::Controller;
+use crate::controllers::{Controller, SingularSet};
 use crate::models::check_finite;
 use crate::reference::ReferencePoint;
 use crate::{Error, Result};
@@ -263,13 +263,9 @@ impl<C> UncertainInputs<C> {
 }
 
 impl<const NC: usize, C: Controller<NC>> Controller<NC> for UncertainInputs<C> {
-    fn name(&self) -> &'static str {
-        self.controller.name()
-    }
-
-    fn tracks_reference(&self) -> bool {
-        self.controller.tracks_reference()
-    }
+    const NAME: &'static str = C::NAME;
+    const TRACKS_REFERENCE: bool = C::TRACKS_REFERENCE;
+    const SINGULAR_SET: Option<SingularSet<NC>> = C::SINGULAR_SET;
 
     fn initial_compensator(
         &self,
@@ -278,14 +274,6 @@ impl<const NC: usize, C: Controller<NC>> Controller<NC> for UncertainInputs<C> {
         r0: Option<&ReferencePoint>,
     ) -> Result<SVector<f64, NC>> {
         self.controller.initial_compensator(t0, x0, r0)
-    }
-
-    fn singularity(&self) -> Option<crate::SingularityKind> {
-        self.controller.singularity()
-    }
-
-    fn singularity_indicator(&self, zeta: &SVector<f64, NC>) -> f64 {
-        self.controller.singularity_indicator(zeta)
     }
 
     fn control(

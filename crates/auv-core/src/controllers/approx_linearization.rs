@@ -107,8 +107,7 @@ impl ApproxLinearization {
 }
 
 /// Rejects a stopped (or non-finite) reference speed `u_d1`: the gains divide by it.
-// Inlined, with the error built out of line: called on every right-hand side, where the
-// function with its error path inside took 28 instructions a call.
+// Inlined into every right-hand side; the error is built out of line.
 #[inline]
 fn check_ud1(u_d1: f64, r: Option<&ReferencePoint>) -> Result<()> {
     if u_d1.abs() < SINGULARITY_TOL || !u_d1.is_finite() {
@@ -126,17 +125,11 @@ fn stopped_reference(u_d1: f64, r: Option<&ReferencePoint>) -> crate::Error {
 }
 
 impl Controller<0> for ApproxLinearization {
-    fn name(&self) -> &'static str {
-        "approximate-linearization"
-    }
+    const NAME: &'static str = "approximate-linearization";
+    const TRACKS_REFERENCE: bool = true;
 
-    fn tracks_reference(&self) -> bool {
-        true
-    }
-
-    // Inlined into the closed loop's right-hand side: called out of line, its result came
-    // back through memory, stored in scalars and reloaded in pairs before the stores had
-    // landed (a store-forwarding stall on every evaluation; book-4.3 integration −9 %).
+    // Inlined into the closed loop's right-hand side, which keeps its result in registers
+    // (`benches/closed_loop.rs`).
     #[inline(always)]
     fn control(
         &self,

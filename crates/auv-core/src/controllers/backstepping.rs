@@ -231,13 +231,8 @@ impl Backstepping {
 }
 
 impl Controller<4> for Backstepping {
-    fn name(&self) -> &'static str {
-        "backstepping"
-    }
-
-    fn tracks_reference(&self) -> bool {
-        false
-    }
+    const NAME: &'static str = "backstepping";
+    const TRACKS_REFERENCE: bool = false;
 
     fn initial_compensator(
         &self,

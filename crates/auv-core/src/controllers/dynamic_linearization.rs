@@ -2,7 +2,7 @@
 
 use nalgebra::{SVector, Vector2, Vector4, Vector6};
 
-use super::{Controller, require_reference};
+use super::{Controller, SingularSet, require_reference};
 use crate::error::{SINGULARITY_TOL, SingularityError, SingularityKind};
 use crate::reference::ReferencePoint;
 use crate::{Error, Result};
@@ -90,21 +90,9 @@ impl DynamicLinearization {
 }
 
 impl Controller<2> for DynamicLinearization {
-    fn name(&self) -> &'static str {
-        "dynamic-feedback-linearization"
-    }
-
-    fn tracks_reference(&self) -> bool {
-        true
-    }
-
-    fn singularity(&self) -> Option<SingularityKind> {
-        Some(SingularityKind::Zeta1Zero)
-    }
-
-    fn singularity_indicator(&self, zeta: &SVector<f64, 2>) -> f64 {
-        zeta[0]
-    }
+    const NAME: &'static str = "dynamic-feedback-linearization";
+    const TRACKS_REFERENCE: bool = true;
+    const SINGULAR_SET: Option<SingularSet<2>> = Some(SingularSet::ZETA1_ZERO);
 
     fn initial_compensator(
         &self,
@@ -118,9 +106,8 @@ impl Controller<2> for DynamicLinearization {
         Ok(zeta)
     }
 
-    // Inlined into the closed loop's right-hand side: called out of line, its result came
-    // back through memory, stored in scalars and reloaded in pairs before the stores had
-    // landed (a store-forwarding stall on every evaluation; book-4.4 integration −5 %).
+    // Inlined into the closed loop's right-hand side, which keeps its result in registers
+    // (`benches/closed_loop.rs`).
     #[inline(always)]
     fn control(
         &self,

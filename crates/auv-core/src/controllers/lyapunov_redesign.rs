@@ -38,11 +38,9 @@ use nalgebra::{Matrix2, SVector, Vector2, Vector4, Vector6};
 
 use super::dynamic_linearization::{DynamicLinearization, check_zeta1};
 use super::time_varying::TimeVaryingStabilizer;
-use super::{Controller, require_reference};
-use crate::error::SingularityKind;
+use super::{Controller, SingularSet, power_form_control, require_reference};
 use crate::reference::ReferencePoint;
 use crate::scalar::Real;
-use crate::transforms::power_form::to_power;
 use crate::{Error, Result};
 
 /// `φ^{−5/2}`: the largest value of `wᵀ(v + θ)/ε` under the smooth redesign term.
@@ -187,13 +185,8 @@ impl PointStabilizerRedesign {
 }
 
 impl Controller<0> for PointStabilizerRedesign {
-    fn name(&self) -> &'static str {
-        "lyapunov-redesign-point-stabilization"
-    }
-
-    fn tracks_reference(&self) -> bool {
-        false
-    }
+    const NAME: &'static str = "lyapunov-redesign-point-stabilization";
+    const TRACKS_REFERENCE: bool = false;
 
     fn control(
         &self,
@@ -202,7 +195,7 @@ impl Controller<0> for PointStabilizerRedesign {
         _zeta: &SVector<f64, 0>,
         _r: Option<&ReferencePoint>,
     ) -> Result<(Vector4<f64>, SVector<f64, 0>)> {
-        Ok((self.law(t, &to_power(x)?), SVector::zeros()))
+        power_form_control(x, |p| self.law(t, p))
     }
 }
 
@@ -324,21 +317,9 @@ impl TrackingRedesign {
 }
 
 impl Controller<2> for TrackingRedesign {
-    fn name(&self) -> &'static str {
-        "lyapunov-redesign-tracking"
-    }
-
-    fn tracks_reference(&self) -> bool {
-        true
-    }
-
-    fn singularity(&self) -> Option<SingularityKind> {
-        Some(SingularityKind::Zeta1Zero)
-    }
-
-    fn singularity_indicator(&self, zeta: &SVector<f64, 2>) -> f64 {
-        zeta[0]
-    }
+    const NAME: &'static str = "lyapunov-redesign-tracking";
+    const TRACKS_REFERENCE: bool = true;
+    const SINGULAR_SET: Option<SingularSet<2>> = DynamicLinearization::SINGULAR_SET;
 
     fn initial_compensator(
         &self,

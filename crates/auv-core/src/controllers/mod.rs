@@ -30,20 +30,53 @@ use nalgebra::{SVector, Vector4, Vector6};
 use crate::Result;
 use crate::error::SingularityKind;
 use crate::reference::ReferencePoint;
+use crate::transforms::power_form::to_power;
 
 /// A kinematic controller with `NC` compensator states (0 for static feedback).
 ///
 /// The closed loop integrates the vehicle configuration q (6 states) together with the
 /// compensator state ζ (`NC` states); the controller sees the chained coordinates `x = T(q)`.
 ///
-/// A controller is a function of its inputs (`Sync`): a run may evaluate it on two threads
-/// ([`SimulationOptions::parallel_samples`](crate::simulate::SimulationOptions)).
+/// An implementation states what is its own: its [`NAME`](Self::NAME), whether it
+/// [tracks a reference](Self::TRACKS_REFERENCE), its [singular set](Self::SINGULAR_SET) if it
+/// has one, its initial compensator if that is not zero, and its law
+/// ([`control`](Self::control)). The other methods are provided from these and are not meant
+/// to be overridden.
+///
+/// A controller is a function of its inputs, with no state of its own between calls, so one
+/// may be shared by runs on several threads (`Sync`).
 pub trait Controller<const NC: usize>: Sync {
     /// A short name, e.g. `"approximate-linearization"`.
-    fn name(&self) -> &'static str;
+    const NAME: &'static str;
 
     /// Whether the controller tracks a reference (`false` for point stabilization).
-    fn tracks_reference(&self) -> bool;
+    const TRACKS_REFERENCE: bool;
+
+    /// The controller's own singular set, if it has one (e.g. ζ₁ = 0,
+    /// [`SingularSet::ZETA1_ZERO`]).
+    const SINGULAR_SET: Option<SingularSet<NC>> = None;
+
+    /// [`NAME`](Self::NAME).
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    /// [`TRACKS_REFERENCE`](Self::TRACKS_REFERENCE).
+    fn tracks_reference(&self) -> bool {
+        Self::TRACKS_REFERENCE
+    }
+
+    /// The kind of the controller's singular set ([`SINGULAR_SET`](Self::SINGULAR_SET)), if it
+    /// has one.
+    fn singularity(&self) -> Option<SingularityKind> {
+        Self::SINGULAR_SET.map(|s| s.kind)
+    }
+
+    /// The indicator of the controller's singular set at `zeta` (1 without one). The closed loop
+    /// stops when its magnitude falls to the singularity margin.
+    fn singularity_indicator(&self, zeta: &SVector<f64, NC>) -> f64 {
+        Self::SINGULAR_SET.map_or(1.0, |s| (s.indicator)(zeta))
+    }
 
     /// The compensator state at the start of a run, for the vehicle at chained coordinates
     /// `x0` and the reference `r0` at `t0`.
@@ -62,18 +95,6 @@ pub trait Controller<const NC: usize>: Sync {
         Ok(SVector::zeros())
     }
 
-    /// The controller's own singular set, if it has one (e.g. ζ₁ = 0).
-    fn singularity(&self) -> Option<SingularityKind> {
-        None
-    }
-
-    /// A smooth indicator of the controller's singular set: zero on it (e.g. ζ₁). The closed
-    /// loop stops when its magnitude falls to the singularity margin.
-    fn singularity_indicator(&self, zeta: &SVector<f64, NC>) -> f64 {
-        let _ = zeta;
-        1.0
-    }
-
     /// The chained inputs `u` and the compensator rates `ζ̇` at time `t`.
     ///
     /// # Errors
@@ -87,10 +108,32 @@ pub trait Controller<const NC: usize>: Sync {
     ) -> Result<(Vector4<f64>, SVector<f64, NC>)>;
 }
 
+/// A controller's singular set: its kind, and a smooth indicator of the compensator state that
+/// is zero on the set.
+#[derive(Debug, Clone, Copy)]
+pub struct SingularSet<const NC: usize> {
+    /// What the set is.
+    pub kind: SingularityKind,
+    /// The indicator, e.g. ζ₁.
+    pub indicator: fn(&SVector<f64, NC>) -> f64,
+}
+
+impl SingularSet<2> {
+    /// `ζ₁ = 0`, where the decoupling matrix of dynamic feedback linearization (determinant ζ₁²,
+    /// eqs. 4.27–4.29) is singular; the indicator is ζ₁.
+    pub const ZETA1_ZERO: Self = Self {
+        kind: SingularityKind::Zeta1Zero,
+        indicator: zeta1,
+    };
+}
+
+fn zeta1(zeta: &SVector<f64, 2>) -> f64 {
+    zeta[0]
+}
+
 /// The reference a tracking controller needs, or a typed error.
 pub(crate) fn require_reference(r: Option<&ReferencePoint>) -> Result<&ReferencePoint> {
-    // A match, not `ok_or(error)`: that built and dropped the error on every call (2 % of the
-    // instructions of a run).
+    // A match, not `ok_or(error)`, which would build and drop the error on every call.
     match r {
         Some(r) => Ok(r),
         None => Err(crate::Error::InvalidParameter {
@@ -99,4 +142,16 @@ pub(crate) fn require_reference(r: Option<&ReferencePoint>) -> Result<&Reference
             reason: "a tracking controller needs a reference trajectory",
         }),
     }
+}
+
+/// [`Controller::control`] of a static law `u = H(p, t)` on the power form `p` of the chained
+/// coordinates `x` (eqs. 4.37–4.38): the point stabilizers of §4.5 and §6.1.2.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] for a non-finite `x`.
+pub(crate) fn power_form_control(
+    x: &Vector6<f64>,
+    law: impl FnOnce(&Vector6<f64>) -> Vector4<f64>,
+) -> Result<(Vector4<f64>, SVector<f64, 0>)> {
+    Ok((law(&to_power(x)?), SVector::zeros()))
 }

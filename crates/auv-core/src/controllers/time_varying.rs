@@ -2,11 +2,10 @@
 
 use nalgebra::{SVector, Vector4, Vector6};
 
-use super::Controller;
 use super::saturation::Saturation;
+use super::{Controller, power_form_control};
 use crate::reference::ReferencePoint;
 use crate::scalar::Real;
-use crate::transforms::power_form::to_power;
 use crate::{Error, Result};
 
 /// Which sign of the oscillating terms of (4.40) to use.
@@ -124,13 +123,8 @@ impl TimeVaryingStabilizer {
 }
 
 impl Controller<0> for TimeVaryingStabilizer {
-    fn name(&self) -> &'static str {
-        "time-varying-point-stabilization"
-    }
-
-    fn tracks_reference(&self) -> bool {
-        false
-    }
+    const NAME: &'static str = "time-varying-point-stabilization";
+    const TRACKS_REFERENCE: bool = false;
 
     fn control(
         &self,
@@ -139,6 +133,6 @@ impl Controller<0> for TimeVaryingStabilizer {
         _zeta: &SVector<f64, 0>,
         _r: Option<&ReferencePoint>,
     ) -> Result<(Vector4<f64>, SVector<f64, 0>)> {
-        Ok((self.law(t, &to_power(x)?), SVector::zeros()))
+        power_form_control(x, |p| self.law(t, p))
     }
 }
