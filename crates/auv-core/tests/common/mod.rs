@@ -1,6 +1,8 @@
 //! Shared proptest strategies and helpers for the integration tests.
 #![allow(dead_code)]
 
+pub mod geometry;
+
 use auv_core::scalar::{Real, cst};
 use nalgebra::{Vector4, Vector6};
 use proptest::prelude::*;
