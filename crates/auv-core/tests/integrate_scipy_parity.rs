@@ -8,10 +8,13 @@
 //! The script counts accepted and rejected steps by instrumenting `RK45` and checks the relation
 //! `nfev = 2 + 6 (naccept + nreject)` (`1 + …` when `first_step` is given).
 
+mod common;
+
 use auv_core::Error;
 use auv_core::integrate::{
     Direction, Event, IntegrationError, Solution, SolveOptions, Status, solve_ivp,
 };
+use common::ode::{ARENSTORF_T, ARENSTORF_Y0, R, arenstorf, oscillator};
 use nalgebra::SVector;
 
 struct Reference<const N: usize> {
@@ -160,31 +163,8 @@ const BLOWUP_NREJECT: usize = 39;
 const BLOWUP_T_FAIL: f64 = 0.9999286400563745;
 const BLOWUP_Y_FAIL: f64 = 491075941256903.06;
 
-const MU: f64 = 0.012277471;
-// The literature values (Hairer, Nørsett & Wanner, §II.0), digits as published.
-#[allow(clippy::excessive_precision)]
-const ARENSTORF_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_522_405_378_622_24];
-#[allow(clippy::excessive_precision)]
-const ARENSTORF_T: f64 = 17.065_216_560_157_962_558_891_720_624_9;
-
-type R<const N: usize> = Result<SVector<f64, N>, auv_core::Error>;
-
-fn arenstorf(_t: f64, y: &SVector<f64, 4>) -> R<4> {
-    let (x, yy, vx, vy) = (y[0], y[1], y[2], y[3]);
-    let mu1 = 1.0 - MU;
-    let d1 = ((x + MU).powi(2) + yy.powi(2)).powf(1.5);
-    let d2 = ((x - mu1).powi(2) + yy.powi(2)).powf(1.5);
-    let ax = x + 2.0 * vy - mu1 * (x + MU) / d1 - MU * (x - mu1) / d2;
-    let ay = yy - 2.0 * vx - mu1 * yy / d1 - MU * yy / d2;
-    Ok(SVector::from([vx, vy, ax, ay]))
-}
-
 fn decay(_t: f64, y: &SVector<f64, 1>) -> R<1> {
     Ok(-y)
-}
-
-fn oscillator(_t: f64, y: &SVector<f64, 2>) -> R<2> {
-    Ok(SVector::from([y[1], -y[0]]))
 }
 
 fn check<const N: usize>(

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod geometry;
+pub mod ode;
 
 use auv_core::scalar::{Real, cst};
 use nalgebra::{Vector4, Vector6};
