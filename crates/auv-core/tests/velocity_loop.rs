@@ -1,40 +1,27 @@
 //! The inner velocity loop (computed torque on the actuated rows of eqs. 5.4–5.5) and the
-//! book's chapter-4 controllers on the REMUS 100 6-DOF model through it.
+//! book's chapter-4 scenarios run on the REMUS 100 6-DOF model through it
+//! (`[model] kind = "remus100"`).
 
 use auv_core::Error;
 use auv_core::controllers::{
-    ACTUATED, ApproxLinearization, ApproxLinearizationGains, Controller, DynamicLinearization,
-    PdGains, Pole, Saturation, StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams,
-    UNACTUATED, VelocityLoop, VelocityLoopGains, place_chained,
+    ACTUATED, ApproxLinearization, ApproxLinearizationGains, UNACTUATED, VelocityLoop,
+    VelocityLoopGains,
 };
 use auv_core::integrate::{SolveOptions, solve_ivp};
-use auv_core::models::{MarineCraft, MarineCraftParams, Remus100Set, remus100};
-use auv_core::reference::{FlatTrajectory, Sinusoid};
-use auv_core::scenario::schema::{ControllerSpec, FormSpec, ReferenceSpec};
-use auv_core::scenario::{Scenario, ScenarioRun};
+use auv_core::models::{MarineCraft, Remus100Set, remus100};
+use auv_core::reference::Sinusoid;
+use auv_core::scenario::schema::{Gains4, ModelSpec, Remus100SetSpec};
+use auv_core::scenario::{Scenario, ScenarioRun, ScenarioSample};
 use auv_core::simulate::SimulationOptions;
-use auv_core::simulate_dynamic::{
-    CommandFeedforward, DynamicClosedLoop, DynamicRun, DynamicSample, DynamicSimulationOptions,
-};
-use nalgebra::{Matrix2, Matrix4, SVector, Vector3, Vector4, Vector6};
+use auv_core::simulate_dynamic::{CommandFeedforward, DynamicClosedLoop, DynamicSimulationOptions};
+use nalgebra::{Matrix2, Matrix4, SVector, Vector2, Vector3, Vector4, Vector6};
 use proptest::prelude::*;
 
 const K: f64 = 10.0;
 
-fn measured() -> MarineCraftParams {
-    remus100(Remus100Set::FieldAdjusted).unwrap()
-}
-
 /// Prestero's REMUS 100 as measured: CG 1.96 cm below the CB, 7 N positively buoyant.
 fn craft() -> MarineCraft {
-    MarineCraft::new(measured()).unwrap()
-}
-
-/// The same vehicle trimmed to neutral buoyancy (B = W), CG still below the CB.
-fn trimmed() -> MarineCraft {
-    let mut p = measured();
-    p.buoyancy = p.weight;
-    MarineCraft::new(p).unwrap()
+    MarineCraft::new(remus100(Remus100Set::FieldAdjusted).unwrap()).unwrap()
 }
 
 fn inner(c: &MarineCraft) -> VelocityLoop {
@@ -320,53 +307,7 @@ fn inner_loop_tracks_a_sinusoidal_command() {
 // ---------------------------------------------------------------------------------------------
 // The book's scenarios on REMUS 100.
 
-/// The kinematic controller of a book scenario, built from its spec.
-enum Outer {
-    Approx(ApproxLinearization),
-    Dynamic(DynamicLinearization),
-    TimeVarying(TimeVaryingStabilizer),
-}
-
-fn outer(spec: &ControllerSpec) -> Outer {
-    match spec {
-        ControllerSpec::ApproximateLinearization { poles, .. } => {
-            let p = poles.unwrap();
-            let k = place_chained(
-                p[0],
-                &[Pole::Real(p[1]), Pole::Real(p[2])],
-                &[Pole::Real(p[3]), Pole::Real(p[4])],
-                p[5],
-            )
-            .unwrap();
-            Outer::Approx(ApproxLinearization::new(
-                ApproxLinearizationGains::new(k).unwrap(),
-            ))
-        }
-        ControllerSpec::DynamicFeedbackLinearization { kv, kp, .. } => Outer::Dynamic(
-            DynamicLinearization::new(PdGains::new(kv.expand(), kp.expand()).unwrap()),
-        ),
-        ControllerSpec::TimeVaryingPointStabilization {
-            c1,
-            c2,
-            epsilon,
-            delta,
-            form,
-            ..
-        } => {
-            let form = match form {
-                FormSpec::Corrected => StabilizerForm::Corrected,
-                FormSpec::Printed => StabilizerForm::Printed,
-            };
-            let sat = Saturation::new(*epsilon, *delta).unwrap();
-            Outer::TimeVarying(TimeVaryingStabilizer::new(
-                TimeVaryingStabilizerParams::new(*c1, *c2, sat, form).unwrap(),
-            ))
-        }
-        ControllerSpec::Backstepping { .. } => panic!("not a chapter-4 scenario"),
-    }
-}
-
-/// Per-sample quantities of a 6-DOF run, independent of the compensator size.
+/// Per-sample quantities of a 6-DOF run.
 struct Trace {
     t: Vec<f64>,
     error: Vec<f64>,
@@ -378,78 +319,58 @@ struct Trace {
     failure: Option<Error>,
 }
 
-fn trace<const NC: usize>(
-    result: Result<DynamicRun<NC>, auv_core::Failed<DynamicRun<NC>>>,
-) -> Trace {
+/// `|p − p_d|` for a tracking controller, `|p|` (the point stabilizer's target is the origin)
+/// without a reference.
+fn position_error(s: &ScenarioSample) -> f64 {
+    let p = s.q.fixed_rows::<3>(0);
+    s.reference
+        .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
+}
+
+fn trace(result: Result<ScenarioRun, auv_core::Failed<ScenarioRun>>) -> Trace {
     let (run, failure) = match result {
         Ok(run) => (run, None),
         Err(f) => (f.partial, Some(f.error)),
     };
     let s = &run.samples;
+    let d = |s: &ScenarioSample| s.dynamics.expect("a remus100 sample has the 6-DOF state");
     Trace {
         t: s.iter().map(|s| s.t).collect(),
-        error: s.iter().map(DynamicSample::position_error).collect(),
-        lateral: s.iter().map(|s| s.lateral_velocity().norm()).collect(),
-        sideslip: s.iter().map(|s| s.sideslip).collect(),
-        u: s.iter().map(|s| s.nu[0]).collect(),
+        error: s.iter().map(position_error).collect(),
+        lateral: s
+            .iter()
+            .map(|s| Vector2::new(d(s).nu[1], d(s).nu[2]).norm())
+            .collect(),
+        sideslip: s.iter().map(|s| d(s).sideslip).collect(),
+        u: s.iter().map(|s| d(s).nu[0]).collect(),
         depth: s.iter().map(|s| s.q[2]).collect(),
-        velocity_error: s.iter().map(|s| s.velocity_error().amax()).collect(),
+        // The inner loop's error ν_a − v_c (a sample's `v` is the command v_c).
+        velocity_error: s
+            .iter()
+            .map(|s| (VelocityLoop::actuated(&d(s).nu) - s.v).amax())
+            .collect(),
         failure,
     }
 }
 
-fn run_dynamic<C: Controller<NC>, const N: usize, const NC: usize>(
-    c: &C,
-    reference: Option<&dyn FlatTrajectory>,
-    plant: &MarineCraft,
-    kinematic: &ScenarioRun,
-    scenario: &Scenario,
-) -> Trace {
-    let l = inner(plant);
-    let spec = scenario.spec();
-    let cl = DynamicClosedLoop::<C, N, NC>::new(c, reference, plant, &l).unwrap();
-    let options = DynamicSimulationOptions {
-        simulation: SimulationOptions {
-            solve: SolveOptions::default()
-                .rtol(spec.solver.rtol)
-                .atol(spec.solver.atol)
-                .t_eval(kinematic.samples.iter().map(|s| s.t).collect()),
-            singularity_margin: spec.solver.singularity_margin,
-            ..SimulationOptions::default()
-        },
-        feedforward: CommandFeedforward::default(),
-    };
-    let q0 = kinematic.samples[0].q;
-    trace(cl.run((spec.time.start, spec.time.end), &q0, None, &options))
-}
-
 /// The kinematic run of a book scenario, its final position error, and the 6-DOF run of the
-/// same controller, reference, start and grid on `plant`.
-fn book(name: &str, plant: &MarineCraft) -> (f64, Trace) {
+/// same scenario with its `[model]` set to REMUS 100 (field-adjusted, inner gains K), trimmed to
+/// `B = W` or as measured.
+fn book(name: &str, trim: bool) -> (f64, Trace) {
     let scenario = Scenario::builtin(name).unwrap();
     let kinematic = scenario.run().unwrap();
-    let last = kinematic.samples.last().unwrap();
-    let p = last.q.fixed_rows::<3>(0);
-    let kin_final = last
-        .reference
-        .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm());
-    let reference = match scenario.spec().reference {
-        Some(ReferenceSpec::Sinusoid {
-            amplitude,
-            omega,
-            speed,
-            origin,
-        }) => Some(Sinusoid::new(amplitude, omega, speed, Vector3::from(origin)).unwrap()),
-        None => None,
-        Some(_) => unreachable!("the book's scenarios track the sinusoid"),
+    let kin_final = position_error(kinematic.samples.last().unwrap());
+    let mut spec = scenario.spec().clone();
+    spec.model = ModelSpec::Remus100 {
+        set: Remus100SetSpec::FieldAdjusted,
+        current: [0.0; 3],
+        trim,
+        inner_gains: Gains4::Uniform(K),
+        added_mass_scale: 1.0,
+        damping_scale: 1.0,
     };
-    let r = reference.as_ref().map(|r| r as &dyn FlatTrajectory);
-    let t = match outer(&scenario.spec().controller) {
-        Outer::Approx(c) => run_dynamic::<_, 12, 0>(&c, r, plant, &kinematic, &scenario),
-        Outer::Dynamic(c) => run_dynamic::<_, 14, 2>(&c, r, plant, &kinematic, &scenario),
-        Outer::TimeVarying(c) => run_dynamic::<_, 12, 0>(&c, r, plant, &kinematic, &scenario),
-    };
-    (kin_final, t)
+    let remus = Scenario::from_spec(spec).unwrap();
+    (kin_final, trace(remus.run()))
 }
 
 fn max_after(t: &[f64], x: &[f64], t0: f64) -> f64 {
@@ -474,8 +395,8 @@ fn max_after(t: &[f64], x: &[f64], t0: f64) -> f64 {
 /// half's transient has decayed by e^{−10}). It is far above the kinematic run's, which is at
 /// the integrator's level: the degradation is the sideslip's.
 fn check_tracking(name: &str) {
-    for plant in [craft(), trimmed()] {
-        let (kin_final, t) = book(name, &plant);
+    for trim in [false, true] {
+        let (kin_final, t) = book(name, trim);
         assert!(t.failure.is_none(), "{name}: {:?}", t.failure);
         let half = 0.5 * t.t.last().unwrap();
         let final_error = *t.error.last().unwrap();
@@ -520,7 +441,7 @@ fn dynamic_feedback_linearization_tracks_on_remus100() {
 #[test]
 fn point_stabilization_on_remus100() {
     let name = "book-4.5-point-stabilization";
-    let (_, t) = book(name, &trimmed());
+    let (_, t) = book(name, true);
     assert!(t.failure.is_none(), "{:?}", t.failure);
     assert!(
         *t.error.last().unwrap() < 1.0,
@@ -529,9 +450,9 @@ fn point_stabilization_on_remus100() {
     );
     assert!((t.error[0] - 5.0).abs() < 1e-9, "{}", t.error[0]);
 
-    let c = craft();
-    let (_, t) = book(name, &c);
+    let (_, t) = book(name, false);
     assert!(t.failure.is_none(), "{:?}", t.failure);
+    let c = craft();
     let p = c.params();
     let w_inf = ((p.buoyancy - p.weight) / -p.hydrodynamics.zww).sqrt();
     assert!((w_inf - 0.231).abs() < 1e-3);
