@@ -50,8 +50,8 @@ impl From<auv_core::scenario::ScenarioError> for CliError {
     }
 }
 
-impl From<auv_core::record::RecordError> for CliError {
-    fn from(e: auv_core::record::RecordError) -> Self {
+impl From<auv_record::RecordError> for CliError {
+    fn from(e: auv_record::RecordError) -> Self {
         Self::new(e.to_string())
     }
 }

@@ -199,8 +199,7 @@ fn the_foxglove_layout_plots_fields_that_exist() {
         &std::fs::read_to_string(common::root().join("examples/foxglove/auv-layout.json")).unwrap(),
     )
     .unwrap();
-    let schema: serde_json::Value =
-        serde_json::from_str(auv_core::record::schemas::STATE.data).unwrap();
+    let schema: serde_json::Value = serde_json::from_str(auv_record::schemas::STATE.data).unwrap();
     let mut n = 0;
     for (id, panel) in layout["configById"].as_object().unwrap() {
         let Some(paths) = panel["paths"].as_array() else {
@@ -222,7 +221,7 @@ fn the_foxglove_layout_plots_fields_that_exist() {
     }
     assert!(n >= 10);
     // Every topic the layout names is recorded.
-    let topics = auv_core::record::topics::ALL;
+    let topics = auv_record::topics::ALL;
     for t in layout["configById"]["3D!auv"]["topics"]
         .as_object()
         .unwrap()

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use auv_core::record::topics;
 use auv_core::scenario::{BUILTIN, Scenario};
+use auv_record::topics;
 use common::{Scratch, auv, check_messages, read, root, run_in, scratch, stderr, stdout};
 
 /// Number of points of the scenario's output grid.

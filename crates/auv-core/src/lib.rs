@@ -47,8 +47,6 @@ pub mod integrate;
 pub mod models;
 pub mod monte_carlo;
 pub mod parallel;
-#[cfg(feature = "mcap")]
-pub mod record;
 pub mod reference;
 pub mod scalar;
 pub mod scenario;

@@ -134,8 +134,8 @@ impl SimResult {
             )
         })?;
         let record = |reference: Option<&dyn FlatTrajectory>| {
-            let settings = auv_core::record::RecordSettings::default();
-            let mut recorder = auv_core::record::Recorder::create(&path, &rec.scenario, settings)?;
+            let settings = auv_record::RecordSettings::default();
+            let mut recorder = auv_record::Recorder::create(&path, &rec.scenario, settings)?;
             let mut failed = None;
             let result = rec
                 .scenario
@@ -146,7 +146,7 @@ impl SimResult {
                 });
             match failed {
                 Some(e) => Err(e),
-                None => recorder.finish(&auv_core::record::Outcome::of_streaming(&result)),
+                None => recorder.finish(&auv_record::Outcome::of_streaming(&result)),
             }
         };
         let written = match &rec.reference {
@@ -161,7 +161,7 @@ impl SimResult {
             }
         };
         let summary = written.map_err(|e| match e {
-            auv_core::record::RecordError::Io { .. } => {
+            auv_record::RecordError::Io { .. } => {
                 pyo3::exceptions::PyOSError::new_err(e.to_string())
             }
             other => PyValueError::new_err(other.to_string()),

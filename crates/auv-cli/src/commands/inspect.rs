@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-use auv_core::record::{ATTACHMENT_SCENARIO, METADATA_RESULT, METADATA_SCENARIO};
+use auv_record::{ATTACHMENT_SCENARIO, METADATA_RESULT, METADATA_SCENARIO};
 
 use crate::args::InspectArgs;
 use crate::error::CliError;

@@ -12,8 +12,8 @@ use std::time::Instant;
 use auv_core::Error;
 use auv_core::controllers::VelocityLoop;
 use auv_core::integrate::IntegrationError;
-use auv_core::record::{Outcome, RecordSettings, RecordSummary, Recorder};
 use auv_core::scenario::{RunOverrides, ScenarioSample};
+use auv_record::{Outcome, RecordSettings, RecordSummary, Recorder};
 
 use crate::args::RunArgs;
 use crate::error::{CliError, report};
@@ -103,7 +103,7 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
             Ok(ExitStatus::Success)
         }
         Err(failed) => {
-            let t = auv_core::record::failure_time(&failed.error)
+            let t = auv_record::failure_time(&failed.error)
                 .or(summary.last.as_ref().map(|s| s.t))
                 .unwrap_or(time.start);
             printer.summary(&summary_line(

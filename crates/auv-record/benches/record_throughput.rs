@@ -1,7 +1,7 @@
 //! Throughput of the MCAP recorder alone (no simulation): 360,000 synthetic samples, i.e.
 //! 3600 s at 100 Hz. A measurement, not a test:
 //!
-//! `cargo bench -p auv-core --bench record_throughput`
+//! `cargo bench -p auv-record --bench record_throughput`
 //!
 //! It prints the messages per second (wall clock), the CPU time of the process (user +
 //! system, from `/proc/self/stat`, on Linux; on a shared machine it varies less than the
@@ -14,8 +14,8 @@
 
 use std::time::Instant;
 
-use auv_core::record::{Outcome, RecordSettings, Recorder};
 use auv_core::scenario::{Scenario, ScenarioSample};
+use auv_record::{Outcome, RecordSettings, Recorder};
 
 /// Synthetic samples: a helix-like motion (no simulation cost).
 fn synthetic(k: usize, template: &ScenarioSample) -> ScenarioSample {

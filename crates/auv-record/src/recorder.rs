@@ -8,18 +8,18 @@ use std::path::{Path, PathBuf};
 use mcap::Attachment;
 use mcap::records::{MessageHeader, Metadata};
 
-use super::error::RecordError;
-use super::json::WriteJson;
-use super::mcap_writer::{McapWriter, WriterOptions};
-use super::messages::{
+use crate::error::RecordError;
+use crate::json::WriteJson;
+use crate::mcap_writer::{McapWriter, WriterOptions};
+use crate::messages::{
     self, FrameTransform, Log, Pose, PoseInFrame, PoseJson, PosesInFrame, State, Time,
 };
-use super::path::DecimatedPath;
-use super::schemas::{self, MESSAGE_ENCODING, SchemaDef};
-use super::writer_thread::{Stopped, WriterThread};
-use super::{Level, Outcome, RecordSettings, RecordSummary, frames, topics};
-use crate::Error;
-use crate::scenario::{Scenario, ScenarioSample};
+use crate::path::DecimatedPath;
+use crate::schemas::{self, MESSAGE_ENCODING, SchemaDef};
+use crate::writer_thread::{Stopped, WriterThread};
+use crate::{Level, Outcome, RecordSettings, RecordSummary, frames, topics};
+use auv_core::Error;
+use auv_core::scenario::{Scenario, ScenarioSample};
 
 /// Channel ids, in the order the channels are added.
 #[derive(Debug, Clone, Copy)]
@@ -143,8 +143,8 @@ impl<W: Write + Seek + Send + 'static> Sink<W> {
 /// (memory stays flat however long the run).
 ///
 /// Log and publish times are simulation time in nanoseconds (`t = 0` is time 0; a scenario
-/// starting before 0 is shifted so that its start is time 0). See the [module
-/// documentation](super) for the channels.
+/// starting before 0 is shifted so that its start is time 0). See the [crate
+/// documentation](crate) for the channels.
 ///
 /// Call [`finish`](Self::finish) on every exit path: it writes the run's end event and the
 /// summary section. A recorder dropped without `finish` (a panic) still finalizes the file
@@ -152,8 +152,8 @@ impl<W: Write + Seek + Send + 'static> Sink<W> {
 ///
 /// # Example
 /// ```
-/// use auv_core::record::{Outcome, RecordSettings, Recorder};
 /// use auv_core::scenario::Scenario;
+/// use auv_record::{Outcome, RecordSettings, Recorder};
 ///
 /// let scenario = Scenario::builtin("book-4.3")?;
 /// let mut out = std::io::Cursor::new(Vec::new());
@@ -397,7 +397,7 @@ impl<W: Write + Seek> Recorder<W> {
             m.insert(k.clone(), v.clone());
         }
         let metadata = Metadata {
-            name: super::METADATA_SCENARIO.to_owned(),
+            name: crate::METADATA_SCENARIO.to_owned(),
             metadata: m,
         };
         let written = self.sink.writer()?.write_metadata(&metadata);
@@ -405,7 +405,7 @@ impl<W: Write + Seek> Recorder<W> {
         let attachment = Attachment {
             log_time: start,
             create_time: start,
-            name: super::ATTACHMENT_SCENARIO.to_owned(),
+            name: crate::ATTACHMENT_SCENARIO.to_owned(),
             media_type: "application/toml".to_owned(),
             data: std::borrow::Cow::Owned(toml.into_bytes()),
         };
@@ -468,7 +468,7 @@ impl<W: Write + Seek> Recorder<W> {
         let len = self.path.len().max(self.reference_path.len()) as f64;
         // Token bucket: each sample earns PATH_POSES_PER_SAMPLE poses, a path message costs
         // its length (capped, so a long wait cannot buy a burst).
-        self.path_credit = (self.path_credit + super::PATH_POSES_PER_SAMPLE)
+        self.path_credit = (self.path_credit + crate::PATH_POSES_PER_SAMPLE)
             .min(2.0 * self.settings.path_max_poses as f64);
         let due = self
             .last_path_t
@@ -624,7 +624,7 @@ impl<W: Write + Seek> Recorder<W> {
             m.insert("final_chained_error".to_owned(), e.chained_norm.to_string());
         }
         Metadata {
-            name: super::METADATA_RESULT.to_owned(),
+            name: crate::METADATA_RESULT.to_owned(),
             metadata: m,
         }
     }
@@ -633,7 +633,7 @@ impl<W: Write + Seek> Recorder<W> {
 /// The time of a failure, when the error knows it.
 #[must_use]
 pub fn failure_time(error: &Error) -> Option<f64> {
-    use crate::integrate::IntegrationError as E;
+    use auv_core::integrate::IntegrationError as E;
     match error {
         Error::Singularity(e) => e.t,
         Error::Integration(

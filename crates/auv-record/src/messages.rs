@@ -7,8 +7,8 @@ use nalgebra::{UnitQuaternion, Vector4, Vector6};
 #[cfg(test)]
 use serde::Serialize;
 
-use super::json::{WriteJson, object};
-use crate::scenario::ScenarioSample;
+use crate::json::{WriteJson, object};
+use auv_core::scenario::ScenarioSample;
 
 /// Foxglove's `time`: seconds and nanoseconds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -340,8 +340,8 @@ pub(crate) struct Dynamics {
     pub angle_of_attack: f64,
 }
 
-impl From<&crate::scenario::DynamicState> for Dynamics {
-    fn from(d: &crate::scenario::DynamicState) -> Self {
+impl From<&auv_core::scenario::DynamicState> for Dynamics {
+    fn from(d: &auv_core::scenario::DynamicState) -> Self {
         let (n, t) = (&d.nu, &d.tau);
         Self {
             nu: BodyVelocity {
@@ -416,7 +416,7 @@ pub(crate) fn errors(s: &ScenarioSample) -> Errors {
         _ => {
             let mut eq = s.q;
             for i in 3..6 {
-                eq[i] = crate::geometry::so2::wrap_angle(eq[i]);
+                eq[i] = auv_core::geometry::so2::wrap_angle(eq[i]);
             }
             (eq, s.x)
         }
@@ -616,7 +616,7 @@ impl WriteJson for State<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::Scenario;
+    use auv_core::scenario::Scenario;
 
     fn json(v: &impl WriteJson) -> String {
         let mut out = Vec::new();

@@ -16,8 +16,8 @@ use std::thread::JoinHandle;
 
 use mcap::records::MessageHeader;
 
-use super::json::WriteJson;
-use super::mcap_writer::{Chunk, McapWriter as Writer};
+use crate::json::WriteJson;
+use crate::mcap_writer::{Chunk, McapWriter as Writer};
 
 /// The writer thread stopped on an error: the error, and the writer when it came back (it
 /// finalizes the file when dropped).

@@ -32,15 +32,15 @@
 //!
 //! # Example
 //! ```no_run
-//! use auv_core::record::{self, RecordSettings};
 //! use auv_core::scenario::Scenario;
+//! use auv_record::RecordSettings;
 //!
 //! let scenario = Scenario::builtin("book-4.3")?;
 //! let (run, error) = match scenario.run() {
 //!     Ok(run) => (run, None),
 //!     Err(failed) => (failed.partial, Some(failed.error)),
 //! };
-//! record::write_run("book-4.3.mcap", &scenario, &run, error.as_ref(), RecordSettings::default())?;
+//! auv_record::write_run("book-4.3.mcap", &scenario, &run, error.as_ref(), RecordSettings::default())?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -60,10 +60,10 @@ use std::path::Path;
 pub use error::RecordError;
 pub use recorder::{Recorder, failure_time};
 
-use crate::integrate::Stats;
-use crate::scenario::{Scenario, ScenarioRun, ScenarioSample};
-use crate::simulate::RunSummary;
-use crate::{Error, Failed};
+use auv_core::integrate::Stats;
+use auv_core::scenario::{Scenario, ScenarioRun, ScenarioSample};
+use auv_core::simulate::RunSummary;
+use auv_core::{Error, Failed};
 
 /// The topics of a recording.
 pub mod topics {

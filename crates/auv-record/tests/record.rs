@@ -1,12 +1,10 @@
 //! The MCAP recorder as a library (what the Python binding calls): `write_run_to` of a
 //! computed run, the streaming recorder, bounded paths, and the recorder's throughput.
 
-#![cfg(feature = "mcap")]
-
 use std::io::Cursor;
 
-use auv_core::record::{self, Outcome, RecordSettings, Recorder, schemas, topics};
 use auv_core::scenario::{Scenario, ScenarioSample};
+use auv_record::{Outcome, RecordSettings, Recorder, schemas, topics};
 use mcap::MessageStream;
 use serde_json::Value;
 
@@ -35,7 +33,7 @@ fn messages(bytes: &[u8]) -> Vec<(String, String, u64, Value)> {
 fn write_run_to_records_a_computed_run() {
     let scenario = Scenario::builtin("book-4.4").unwrap();
     let run = scenario.run().unwrap();
-    let (summary, out) = record::write_run_to(
+    let (summary, out) = auv_record::write_run_to(
         Cursor::new(Vec::new()),
         &scenario,
         &run,
@@ -79,7 +77,7 @@ fn failed_runs_record_the_error_event() {
     );
     let scenario = Scenario::from_path(path).unwrap();
     let failed = scenario.run().unwrap_err();
-    let (_, out) = record::write_run_to(
+    let (_, out) = auv_record::write_run_to(
         Cursor::new(Vec::new()),
         &scenario,
         &failed.partial,
@@ -91,7 +89,7 @@ fn failed_runs_record_the_error_event() {
     let event = msgs.iter().rfind(|m| m.0 == topics::EVENTS).unwrap();
     assert_eq!(event.3["level"], 4);
     assert!(event.3["message"].as_str().unwrap().contains("zeta1_zero"));
-    let t_fail = record::failure_time(&failed.error).unwrap();
+    let t_fail = auv_record::failure_time(&failed.error).unwrap();
     assert_eq!(event.2, (t_fail * 1e9).round() as u64);
 }
 
@@ -99,7 +97,7 @@ fn failed_runs_record_the_error_event() {
 fn write_run_reports_unwritable_paths() {
     let scenario = Scenario::builtin("book-4.3").unwrap();
     let run = scenario.run().unwrap();
-    let e = record::write_run(
+    let e = auv_record::write_run(
         "/proc/nope/x.mcap",
         &scenario,
         &run,
@@ -112,8 +110,8 @@ fn write_run_reports_unwritable_paths() {
             .starts_with("cannot write `/proc/nope/x.mcap`"),
         "{e}"
     );
-    let e =
-        record::write_run("/tmp", &scenario, &run, None, RecordSettings::default()).unwrap_err();
+    let e = auv_record::write_run("/tmp", &scenario, &run, None, RecordSettings::default())
+        .unwrap_err();
     assert!(e.to_string().contains("is a directory"), "{e}");
 }
 
@@ -161,7 +159,7 @@ fn paths_stay_bounded_on_long_runs() {
     }
     // Paths cost at most PATH_POSES_PER_SAMPLE poses per sample, plus the initial credit
     // and the final message.
-    let budget = record::PATH_POSES_PER_SAMPLE * n as f64 + 64.0 * 3.0;
+    let budget = auv_record::PATH_POSES_PER_SAMPLE * n as f64 + 64.0 * 3.0;
     assert!(poses as f64 <= budget, "{poses} poses for {n} samples");
     let last = paths.last().unwrap().3["poses"]
         .as_array()
@@ -178,7 +176,8 @@ fn compression_settings_change_the_chunks_not_the_messages() {
     let run = scenario.run().unwrap();
     let record = |settings: RecordSettings| {
         let (_, out) =
-            record::write_run_to(Cursor::new(Vec::new()), &scenario, &run, None, settings).unwrap();
+            auv_record::write_run_to(Cursor::new(Vec::new()), &scenario, &run, None, settings)
+                .unwrap();
         out.into_inner()
     };
     let default = record(RecordSettings::default());
@@ -358,7 +357,7 @@ fn the_file_passes_every_check_of_the_mcap_readers() {
                 .unwrap()
                 .1
         } else {
-            record::write_run_to(Cursor::new(Vec::new()), &scenario, &run, None, settings)
+            auv_record::write_run_to(Cursor::new(Vec::new()), &scenario, &run, None, settings)
                 .unwrap()
                 .1
         };

@@ -119,10 +119,10 @@ macro_rules! object {
     ($out:expr; $first:ident : $value:expr $(, $key:ident : $v:expr)* $(,)?) => {{
         let out: &mut Vec<u8> = $out;
         out.extend_from_slice(concat!("{\"", stringify!($first), "\":").as_bytes());
-        $crate::record::json::WriteJson::write_json(&$value, out);
+        $crate::json::WriteJson::write_json(&$value, out);
         $(
             out.extend_from_slice(concat!(",\"", stringify!($key), "\":").as_bytes());
-            $crate::record::json::WriteJson::write_json(&$v, out);
+            $crate::json::WriteJson::write_json(&$v, out);
         )*
         out.push(b'}');
     }};

@@ -1,7 +1,7 @@
 //! A path of bounded size: every `stride`-th pose, the stride doubling when the list is full.
 
-use super::json::WriteJson;
-use super::messages::{Pose, PoseJson};
+use crate::json::WriteJson;
+use crate::messages::{Pose, PoseJson};
 
 /// The poses of a path, decimated so that at most `max` are kept (memory stays flat).
 ///
