@@ -9,8 +9,8 @@
 //! per second, the file size, and the peak RSS while recording. `AUV_BENCH_SAMPLES` changes
 //! the number of samples (to check that memory stays flat).
 //!
-//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL`, `AUV_BENCH_ZSTD_THREADS`, `AUV_BENCH_WRITER_THREAD` (0 or 1) and
-//! `AUV_BENCH_CHUNK_SIZE` (bytes) vary the settings.
+//! `AUV_BENCH_PATH_MAX_POSES`, `AUV_BENCH_ZSTD_LEVEL`, `AUV_BENCH_ZSTD_THREADS`,
+//! `AUV_BENCH_WRITER_THREAD` (0 or 1) and `AUV_BENCH_CHUNK_SIZE` (bytes) vary the settings.
 
 use std::time::Instant;
 

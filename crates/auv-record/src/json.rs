@@ -113,6 +113,17 @@ impl<T: WriteJson> WriteJson for [T] {
     }
 }
 
+/// JSON text already rendered, copied as it is.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Raw<'a>(pub &'a [u8]);
+
+impl WriteJson for Raw<'_> {
+    #[inline]
+    fn write_json(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(self.0);
+    }
+}
+
 /// Writes a JSON object whose keys are the given identifiers, in order:
 /// `object!(out; x: self.x, y: self.y)` writes `{"x":…,"y":…}`.
 macro_rules! object {

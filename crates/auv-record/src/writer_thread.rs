@@ -4,8 +4,8 @@
 //! Chunks go to the writer thread through a channel one chunk deep and come back empty for
 //! reuse, so memory is flat (at most four chunks exist) and nothing is allocated per message.
 //! When a full chunk finds the writer thread still busy with the one before, the recording
-//! thread compresses it itself before handing it over: the two cores share zstd's work
-//! (the larger part of a recording, docs/benchmarks.md) and chunks stay in order.
+//! thread compresses it itself before handing it over: both threads share zstd's work and
+//! chunks stay in order.
 //!
 //! When the writer fails (a full disk), the thread stops and hands the error and the
 //! writer back; the recording thread sees it at its next chunk, or when it joins.

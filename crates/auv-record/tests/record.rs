@@ -1,5 +1,5 @@
-//! The MCAP recorder as a library (what the Python binding calls): `write_run_to` of a
-//! computed run, the streaming recorder, bounded paths, and the recorder's throughput.
+//! The MCAP recorder as a library: `write_run_to` of a computed run, the streaming recorder,
+//! bounded paths, the writer thread, write errors, and files checked by the `mcap` readers.
 
 use std::io::Cursor;
 

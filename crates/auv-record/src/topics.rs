@@ -1,0 +1,16 @@
+//! The topics of a recording.
+
+/// Frame transforms (`foxglove.FrameTransform`).
+pub const TF: &str = "/tf";
+/// The vehicle's pose (`foxglove.PoseInFrame`).
+pub const POSE: &str = "/auv/pose";
+/// The vehicle's path (`foxglove.PosesInFrame`).
+pub const PATH: &str = "/auv/path";
+/// The reference's path (`foxglove.PosesInFrame`).
+pub const REFERENCE_PATH: &str = "/auv/reference_path";
+/// Events (`foxglove.Log`).
+pub const EVENTS: &str = "/auv/events";
+/// The closed-loop state (`auv.State`).
+pub const STATE: &str = "/auv/state";
+/// Every topic, in the order the channels are added.
+pub const ALL: [&str; 6] = [TF, POSE, PATH, REFERENCE_PATH, EVENTS, STATE];
