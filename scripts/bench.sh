@@ -3,9 +3,9 @@
 # (RK45 on Arenstorf, per-state transforms, the book's closed loops with their RHS floor), then
 # bench/bench.py (auv against a hand-written scipy loop, integrate, simulate_many scaling, cost
 # growth, transforms on 10⁶ states), the latency of one run in Rust and through auv.simulate
-# (the Python edge), and the MCAP recording throughput with the peak memory of `auv run` at two
-# run lengths (crates/auv-cli/benches/record.sh, once each). About 4 minutes on 2 cores once
-# built. CI does not run it.
+# (the Python edge), and the MCAP recording throughput (auv-record's record_throughput bench)
+# with the peak memory of `auv run` at two run lengths (crates/auv-cli/benches/record.sh, once
+# each). CI does not run it.
 #
 # Needs a Python with auv installed in release mode and the test extra (scipy), e.g.
 #   python3 -m venv .venv && .venv/bin/pip install '.[test]'
@@ -49,6 +49,6 @@ step "the Python edge: one run in Rust, then one auv.simulate call (call_latency
 cargo bench -p auv-core --bench call_latency 2>&1 | tee "$out/call_latency.txt" | grep -E '^\|'
 "$PYTHON" bench/bench.py --only edge | tee "$out/edge.txt"
 
-step "MCAP recording: the recorder alone, then auv run for 360 s and 3600 s at 100 Hz (peak RSS flat)"
+step "MCAP recording: the recorder alone (auv-record), then auv run for 360 s and 3600 s at 100 Hz (peak RSS flat)"
 RUNS=1 LONG=0 bash crates/auv-cli/benches/record.sh 2>&1 | tee "$out/record.txt" |
     grep -E 'recorder alone|^==|Elapsed|Maximum resident|file size'

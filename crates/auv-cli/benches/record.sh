@@ -5,9 +5,9 @@
 #   bash crates/auv-cli/benches/record.sh          # RUNS=3 by default
 #   RUNS=5 LONG=0 bash crates/auv-cli/benches/record.sh
 #
-# 1. the recorder alone on 360 000 synthetic samples (3600 s at 100 Hz), no simulation, with
-#    the default settings (zstd level 1, one worker thread, 16 MiB chunks) and single-threaded
-#    (no worker, 4 MiB chunks);
+# 1. the recorder alone (crates/auv-record/benches/record_throughput.rs) on 360 000 synthetic
+#    samples (3600 s at 100 Hz), no simulation, with the default settings (zstd level 1 without
+#    workers, the writer thread, 1 MiB chunks), then with 4 MiB chunks;
 # 2. `auv run` end to end on book-4.3 at 100 Hz for 360 s, 3600 s and (unless LONG=0)
 #    36 000 s, with wall and CPU time and peak RSS (/usr/bin/time -v), to show that memory
 #    stays flat in the run length.
@@ -19,7 +19,7 @@ cd "$(dirname "$0")/../../.."
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-target}"
 runs="${RUNS:-3}"
 cargo build --release -q -p auv-cli
-cargo bench -q -p auv-core --bench record_throughput --no-run
+cargo bench -q -p auv-record --bench record_throughput --no-run
 bin="$CARGO_TARGET_DIR/release/auv"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
@@ -27,9 +27,9 @@ trap 'rm -rf "$out"' EXIT
 echo "== recorder alone (synthetic samples)"
 for _ in $(seq "$runs"); do
     uptime | sed 's/.*load/load/'
-    cargo bench -q -p auv-core --bench record_throughput 2>&1 | grep 'recorder alone'
+    cargo bench -q -p auv-record --bench record_throughput 2>&1 | grep 'recorder alone'
     AUV_BENCH_ZSTD_THREADS=0 AUV_BENCH_CHUNK_SIZE=4194304 \
-        cargo bench -q -p auv-core --bench record_throughput 2>&1 | grep 'recorder alone'
+        cargo bench -q -p auv-record --bench record_throughput 2>&1 | grep 'recorder alone'
 done
 
 ends="360 3600"
