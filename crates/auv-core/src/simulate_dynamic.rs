@@ -236,7 +236,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         inner: &'a VelocityLoop,
     ) -> Result<Self> {
         let () = Self::DIMENSIONS_MATCH;
-        if controller.tracks_reference() && reference.is_none() {
+        if C::TRACKS_REFERENCE && reference.is_none() {
             return Err(Error::InvalidParameter {
                 name: "reference",
                 value: f64::NAN,
@@ -485,11 +485,7 @@ impl<C: Controller<NC>, const N: usize, const NC: usize> Loop<N, NC>
 
     /// ζ at entries `12..`.
     fn terminal(&self) -> TerminalEvents<'_, C, NC> {
-        TerminalEvents {
-            controller: self.cl.controller,
-            reference: self.cl.reference,
-            zeta_at: 12,
-        }
+        TerminalEvents::new(self.cl.reference, 12)
     }
 
     /// None: each sample evaluates its command, reference included.

@@ -40,8 +40,7 @@ use crate::transforms::power_form::to_power;
 /// An implementation states what is its own: its [`NAME`](Self::NAME), whether it
 /// [tracks a reference](Self::TRACKS_REFERENCE), its [singular set](Self::SINGULAR_SET) if it
 /// has one, its initial compensator if that is not zero, and its law
-/// ([`control`](Self::control)). The other methods are provided from these and are not meant
-/// to be overridden.
+/// ([`control`](Self::control)).
 ///
 /// A controller is a function of its inputs, with no state of its own between calls, so one
 /// may be shared by runs on several threads (`Sync`).
@@ -53,30 +52,9 @@ pub trait Controller<const NC: usize>: Sync {
     const TRACKS_REFERENCE: bool;
 
     /// The controller's own singular set, if it has one (e.g. ζ₁ = 0,
-    /// [`SingularSet::ZETA1_ZERO`]).
+    /// [`SingularSet::ZETA1_ZERO`]); the closed loop stops when its indicator's magnitude
+    /// falls to the singularity margin.
     const SINGULAR_SET: Option<SingularSet<NC>> = None;
-
-    /// [`NAME`](Self::NAME).
-    fn name(&self) -> &'static str {
-        Self::NAME
-    }
-
-    /// [`TRACKS_REFERENCE`](Self::TRACKS_REFERENCE).
-    fn tracks_reference(&self) -> bool {
-        Self::TRACKS_REFERENCE
-    }
-
-    /// The kind of the controller's singular set ([`SINGULAR_SET`](Self::SINGULAR_SET)), if it
-    /// has one.
-    fn singularity(&self) -> Option<SingularityKind> {
-        Self::SINGULAR_SET.map(|s| s.kind)
-    }
-
-    /// The indicator of the controller's singular set at `zeta` (1 without one). The closed loop
-    /// stops when its magnitude falls to the singularity margin.
-    fn singularity_indicator(&self, zeta: &SVector<f64, NC>) -> f64 {
-        Self::SINGULAR_SET.map_or(1.0, |s| (s.indicator)(zeta))
-    }
 
     /// The compensator state at the start of a run, for the vehicle at chained coordinates
     /// `x0` and the reference `r0` at `t0`.

@@ -40,7 +40,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// [`Error::InvalidParameter`] when a tracking controller gets no reference.
     pub fn new(controller: &'a C, reference: Option<&'a dyn FlatTrajectory>) -> Result<Self> {
         let () = Self::DIMENSIONS_MATCH;
-        if controller.tracks_reference() && reference.is_none() {
+        if C::TRACKS_REFERENCE && reference.is_none() {
             return Err(Error::InvalidParameter {
                 name: "reference",
                 value: f64::NAN,
@@ -278,11 +278,7 @@ impl<C: Controller<NC>, const N: usize, const NC: usize> Loop<N, NC> for ClosedL
 
     /// ζ at entries `6..`.
     fn terminal(&self) -> TerminalEvents<'_, C, NC> {
-        TerminalEvents {
-            controller: self.controller,
-            reference: self.reference,
-            zeta_at: 6,
-        }
+        TerminalEvents::new(self.reference, 6)
     }
 
     fn reference_ahead(&self) -> Option<&dyn FlatTrajectory> {

@@ -2,6 +2,8 @@
 //! reaching `cos ψ cos θ = 0` or a rotation by π, the controller's own singular set, the
 //! reference stopping.
 
+use std::marker::PhantomData;
+
 use nalgebra::{Const, SVector};
 
 use crate::controllers::Controller;
@@ -15,12 +17,22 @@ use crate::trig::cos;
 /// and the 6-DOF [`DynamicClosedLoop`](crate::simulate_dynamic::DynamicClosedLoop)): the state
 /// holds the attitude `(φ, θ, ψ)` at entries 3–5 and the compensator ζ at `zeta_at..`.
 pub(crate) struct TerminalEvents<'a, C, const NC: usize> {
-    pub(crate) controller: &'a C,
-    pub(crate) reference: Option<&'a dyn FlatTrajectory>,
-    pub(crate) zeta_at: usize,
+    reference: Option<&'a dyn FlatTrajectory>,
+    zeta_at: usize,
+    controller: PhantomData<fn() -> C>,
 }
 
-impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
+impl<'a, C: Controller<NC>, const NC: usize> TerminalEvents<'a, C, NC> {
+    /// The events of a loop of controller `C` tracking `reference`, its compensator at
+    /// entries `zeta_at..` of the state.
+    pub(crate) fn new(reference: Option<&'a dyn FlatTrajectory>, zeta_at: usize) -> Self {
+        Self {
+            reference,
+            zeta_at,
+            controller: PhantomData,
+        }
+    }
+
     fn zeta<const N: usize>(&self, s: &SVector<f64, N>) -> SVector<f64, NC> {
         SVector::from_fn(|i, _| s[self.zeta_at + i])
     }
@@ -28,8 +40,8 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
     /// Kind of each event (`None`: the attitude event, classified when it fires).
     fn kinds(&self) -> Vec<Option<SingularityKind>> {
         let mut kinds = vec![None, Some(SingularityKind::RotationByPi)];
-        if let Some(kind) = self.controller.singularity() {
-            kinds.push(Some(kind));
+        if let Some(set) = C::SINGULAR_SET {
+            kinds.push(Some(set.kind));
         }
         if self.reference.is_some() {
             kinds.push(Some(SingularityKind::StoppedReference));
@@ -68,13 +80,10 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
             }
         });
         let mut events = vec![attitude, by_pi];
-        if self.controller.singularity().is_some() {
-            let sign = self
-                .controller
-                .singularity_indicator(&self.zeta(s0))
-                .signum();
+        if let Some(set) = C::SINGULAR_SET {
+            let sign = (set.indicator)(&self.zeta(s0)).signum();
             events.push(Event::new(move |_t, s: &SVector<f64, N>| {
-                sign * self.controller.singularity_indicator(&self.zeta(s)) - margin
+                sign * (set.indicator)(&self.zeta(s)) - margin
             }));
         }
         if let Some(r) = self.reference {
@@ -121,7 +130,9 @@ impl<C: Controller<NC>, const NC: usize> TerminalEvents<'_, C, NC> {
                     .unwrap_or(f64::NAN),
             ),
             SingularityKind::Zeta1Zero | SingularityKind::SteeringJammed => {
-                ("ζ₁", self.controller.singularity_indicator(&self.zeta(s)))
+                let indicator =
+                    C::SINGULAR_SET.map_or(f64::NAN, |set| (set.indicator)(&self.zeta(s)));
+                ("ζ₁", indicator)
             }
         }
     }
