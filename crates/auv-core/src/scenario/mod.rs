@@ -29,6 +29,7 @@
 //! Unknown keys, missing keys and invalid values are rejected with a [`ScenarioError`] naming
 //! the file, line and key.
 
+mod build;
 mod builtin;
 mod error;
 mod load;

@@ -5,7 +5,7 @@ use std::ops::{Deref, DerefMut};
 use nalgebra::{SVector, Vector6};
 
 use super::Scenario;
-use super::load::{Built, BuiltController};
+use super::build::{Built, BuiltController};
 use super::schema::ControllerSpec;
 use crate::controllers::Controller;
 use crate::disturbance::UncertainInputs;
