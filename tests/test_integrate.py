@@ -79,8 +79,7 @@ def test_steps_and_solution_match_scipy(name: str) -> None:
     same_steps(ours, theirs)
     # scipy's sol.t are the accepted steps: the same times, up to rounding (scipy sums the
     # stages with numpy's dot, in another order, and numpy picks its kernel by CPU), which the
-    # Arenstorf orbit amplifies: up to 3e-9 on an AVX-512 Xeon (rtol 1e-6), below 1e-9 on the
-    # AMD EPYC of earlier sessions.
+    # Arenstorf orbit amplifies (to a few 1e-9 at rtol 1e-6 on some CPUs).
     assert ours.t.shape == theirs.t.shape
     assert ours.y.shape == (theirs.t.size, len(y0))
     tol = 1e-7 if name.startswith("arenstorf") else 1e-9

@@ -105,7 +105,7 @@ def to_chained(
     >>> to_chained(np.zeros((2, 6))).shape
     (2, 6)
     """
-    if out is None:  # keyword parsing costs ~0.3 µs a call
+    if out is None:  # without the keyword: its parsing has a cost
         return _auv.to_chained(q)
     return _auv.to_chained(q, out=out)
 
@@ -154,7 +154,7 @@ def from_chained(
     >>> bool(np.allclose(from_chained(to_chained(q)), q, rtol=0, atol=1e-14))
     True
     """
-    if out is None:  # keyword parsing costs ~0.3 µs a call
+    if out is None:  # without the keyword: its parsing has a cost
         return _auv.from_chained(x)
     return _auv.from_chained(x, out=out)
 
@@ -211,7 +211,7 @@ def chained_inputs(
     >>> chained_inputs(np.zeros(6), [1.0, 0.0, 0.0, 0.0])
     array([1., 0., 0., 0.])
     """
-    if out is None:  # keyword parsing costs ~0.3 µs a call
+    if out is None:  # without the keyword: its parsing has a cost
         return _auv.chained_inputs(q, v)
     return _auv.chained_inputs(q, v, out=out)
 
@@ -261,7 +261,7 @@ def body_inputs(
     >>> bool(np.allclose(body_inputs(q, chained_inputs(q, v)), v, rtol=0, atol=1e-14))
     True
     """
-    if out is None:  # keyword parsing costs ~0.3 µs a call
+    if out is None:  # without the keyword: its parsing has a cost
         return _auv.body_inputs(q, u)
     return _auv.body_inputs(q, u, out=out)
 
@@ -309,7 +309,7 @@ def to_power(
     >>> to_power([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
     array([ 1.,  2.,  4.,  6., -1., -1.])
     """
-    if out is None:  # keyword parsing costs ~0.3 µs a call
+    if out is None:  # without the keyword: its parsing has a cost
         return _auv.to_power(x)
     return _auv.to_power(x, out=out)
 
@@ -354,6 +354,6 @@ def from_power(
     >>> from_power(to_power([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]))
     array([1., 2., 3., 4., 5., 6.])
     """
-    if out is None:  # keyword parsing costs ~0.3 µs a call
+    if out is None:  # without the keyword: its parsing has a cost
         return _auv.from_power(p)
     return _auv.from_power(p, out=out)

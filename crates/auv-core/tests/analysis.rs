@@ -32,7 +32,7 @@ fn fd_jacobian<const N: usize, F: VectorField<N>>(
     j
 }
 
-/// The state at which the bracket check failed in CI (2026-12-17) with an absolute tolerance of
+/// A state at which the bracket check once failed with an absolute tolerance of
 /// 1e-13: θ = −1.505, cos θ = 0.066, where the two products of the formula cancel (1.1e-13
 /// between the sides, products of norm > 100, a bracket of norm 1).
 #[test]

@@ -188,9 +188,9 @@ pub(crate) fn vector(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
 
 /// The values of `obj` when it is a list or tuple of Python floats (exactly `float`, no
 /// subclass), read without numpy: what `numpy.asarray(obj).astype("float64")` gives, without
-/// its ≈ 8 µs (70–90 µs when its code is out of the caches, e.g. for the `t_eval` of an
-/// `auv.simulate` call after other work), or for the list a Python `fun(t, y)` returns to
-/// `auv.integrate`. `None` for anything else, which takes the numpy path.
+/// the cost of a numpy call (for the `t_eval` of an `auv.simulate` call, or the list a Python
+/// `fun(t, y)` returns to `auv.integrate`). `None` for anything else, which takes the numpy
+/// path.
 fn list_of_floats(obj: &Bound<'_, PyAny>) -> Option<Vec<f64>> {
     let float = |item: Bound<'_, PyAny>| Some(item.cast_exact::<PyFloat>().ok()?.value());
     if let Ok(list) = obj.cast_exact::<PyList>() {

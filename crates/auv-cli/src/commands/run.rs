@@ -31,7 +31,7 @@ pub fn run(args: &RunArgs) -> Result<ExitStatus, CliError> {
     let scenario = &settings.scenario;
     // The simulation runs on this thread and encodes the messages straight into chunks; the
     // writer thread compresses and writes them, and this thread compresses a chunk itself
-    // when the writer is still busy (the library's defaults, docs/benchmarks.md).
+    // when the writer is still busy (the library's defaults; benches/record_throughput.rs).
     let mut record = RecordSettings::default();
     record.metadata.insert(
         "source".to_owned(),

@@ -2,9 +2,9 @@
 //!
 //! The factor `SAFETY · norm^(−0.2)` ([`step_factor`](super::step_control::step_factor)) is on
 //! the critical path of an integration: the next step's first stage cannot start before the
-//! new step size is known. In a dependent chain of calls on the AMD EPYC machine libm's `pow`
-//! takes 37–39 ns a call, this function 26–29 ns (2.3 ns of the loop subtracted in neither);
-//! it stays within 1 ulp of `powf` (the tests check it).
+//! new step size is known. This function takes a table lookup and a short polynomial where
+//! libm's `pow` takes a logarithm and an exponential, and stays within 1 ulp of `powf` (the
+//! tests check it).
 //!
 //! # Method
 //! The exponent is the double `0.2 = 1/5 + δ`, `δ ≈ 1.11·10⁻¹⁷`, as in scipy's

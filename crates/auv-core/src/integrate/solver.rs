@@ -58,12 +58,9 @@ where
 
 /// Evaluates the right-hand side, counting the call and checking the result.
 ///
-/// Each stage is checked right after its evaluation. Checking the stages of a step together
-/// instead (one probe of the error estimate and the new state, which every stage enters) made
-/// 5.5 % fewer instructions but was slower where it matters: the check reads the result as
-/// scalars, in the widths the right-hand side stored it, and the stage arithmetic that reads
-/// it first without the check loads pairs that straddle those stores, which stalls store
-/// forwarding on every stage (book-4.3 3–5 % slower, book-4.5 2–4 %; `docs/benchmarks.md`).
+/// Each stage is checked right after its evaluation, while its values are fresh in the store
+/// buffer in the widths the right-hand side wrote them (checking a step's stages together is
+/// slower; `benches/closed_loop.rs`).
 #[inline(always)]
 fn eval<D: Dim, F>(
     rhs: &mut F,
@@ -401,10 +398,9 @@ where
     /// at the new state (FSAL).
     ///
     /// The combinations are written out, in the order of the loops over the stages they
-    /// replace, so every result is bit for bit the same: those loops cost about a hundred
-    /// instructions of iterator bookkeeping a step (book-4.3: 5 % fewer instructions, its
-    /// integration 5 % faster). Only an accepted step makes its stages the accepted set, so a
-    /// failed step leaves the last accepted step's interpolant intact.
+    /// replace, so every result is bit for bit the same without the loops' iterator
+    /// bookkeeping. Only an accepted step makes its stages the accepted set, so a failed step
+    /// leaves the last accepted step's interpolant intact.
     #[inline(always)]
     fn rk_step(
         &mut self,

@@ -53,9 +53,8 @@ impl FlatOutputs {
     /// # Errors
     /// [`SingularityKind::StoppedReference`] when `|ẋ_d1| <` [`SINGULARITY_TOL`];
     /// [`crate::Error::InvalidParameter`] for non-finite outputs.
-    // Always inlined: out of line, `(x_d, u_d)` came back through memory, stored in scalars and
-    // reloaded in pairs at once (a store-forwarding stall on every right-hand side;
-    // book-4.3/4.4 integrations −7 %).
+    // Always inlined into the closed loop's right-hand side, so that `(x_d, u_d)` stay in
+    // registers (benches/closed_loop.rs).
     #[inline(always)]
     pub fn chained(&self) -> Result<(Vector6<f64>, Vector4<f64>)> {
         check_finite("flat outputs", self.value.as_slice())?;
@@ -234,8 +233,7 @@ pub(crate) const POINTS_AHEAD: usize = 16;
 /// meets the error). Returns how many times it took.
 ///
 /// Each point is [`FlatOutputs::reference_point_into`]'s bit for bit, at less than half the
-/// cost (113 → 49–58 ns a point of the book's sinusoid on one core; docs/benchmarks.md):
-/// after the flat outputs, the points are taken in passes over arrays of one quantity each, as
+/// cost (`benches/closed_loop.rs`): after the flat outputs, the points are taken in passes over arrays of one quantity each, as
 /// the batch transforms take their rows ([`crate::transforms::rows`]): the chained reference,
 /// the tangents of the inverse map and its half angles, the body inputs and whether every
 /// check of the one-point computation passes, in loops without branches that the compiler

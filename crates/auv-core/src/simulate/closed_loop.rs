@@ -82,9 +82,8 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// reads and which cost two thirds of a reference point, are computed for the recorded
     /// samples only (see [`rhs`](Self::rhs)); here they are NaN.
     ///
-    /// Written into `slot` (left as it was on an error): returned in a `Result` and moved
-    /// there, the point was reloaded in pairs before its scalar stores had landed (a
-    /// store-forwarding stall on every right-hand side).
+    /// Written into `slot` in place (left as it was on an error), so that the point is not
+    /// moved through a `Result` on every right-hand side.
     #[inline]
     fn rhs_reference_into(&self, t: f64, slot: &mut Option<ReferencePoint>) -> Result<()> {
         let Some(r) = self.reference else {

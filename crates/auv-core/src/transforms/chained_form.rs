@@ -212,14 +212,11 @@ impl HalfAngles {
     /// The half angles of `q`, in one call of [`sin_cos4`]: on AVX2 the three angles (and
     /// a zero) take one pass of the four-lane kernel, which skips the argument reduction when
     /// all are below π/4 (θ/2 and ψ/2 always are in the domain). The same bits as three
-    /// `sin_cos` calls, and 1.5–2 % faster a book-4.3 integration (docs/benchmarks.md); 2–3 %
-    /// more since the angles go to the kernel in registers, not in an array just stored.
+    /// `sin_cos` calls, and cheaper (`benches/closed_loop.rs`).
     ///
     /// The lanes are `[θ/2, ψ/2, φ/2, 0]`: θ and ψ, the last two components of `q`, are read
-    /// as one 16-byte pair, which the integrator's stores of a stage state (in pairs from the
-    /// first component) forward. In the order φ, θ the pair straddled two of those stores,
-    /// which cost a store-forwarding stall on every right-hand side (4 % of a book-4.3
-    /// integration).
+    /// as one 16-byte pair, which lines up with the integrator's paired stores of a stage
+    /// state, so the load is forwarded from them.
     #[inline]
     pub(crate) fn new(q: &Vector6<f64>) -> Self {
         let (s, c) = sin_cos4(0.5 * q[4], 0.5 * q[5], 0.5 * q[3], 0.0);
