@@ -94,6 +94,7 @@ where
 
 /// `result` as a row's outcome: a core error, or a non-finite result. (The batch maps of
 /// [`auv_core::transforms::rows`] check their results themselves.)
+#[inline(always)]
 fn checked<const M: usize>(
     map: &'static str,
     result: auv_core::Result<SVector<f64, M>>,
