@@ -1,6 +1,7 @@
 //! Cost of the per-state maps on the hot path of a closed loop: the AUV kinematics G(q)v, the
-//! chained form and its input maps, the power form, `sin_cos` (the crate's against the
-//! platform's), and the exact-derivative analysis tools.
+//! chained form and its input maps, the power form, `sin_cos` and `atan` (the crate's against
+//! the platform's, one at a time and by the slice), the batch transforms, and the
+//! exact-derivative analysis tools.
 //!
 //! `cargo bench -p auv-core --bench kinematics`
 
@@ -10,8 +11,8 @@ use auv_core::models::{AuvKinematic, DriftlessSystem};
 use auv_core::transforms::chained_form::{from_chained_unchecked, to_chained_unchecked};
 use auv_core::transforms::chained_input::{body_inputs_unchecked, input_matrix_unchecked};
 use auv_core::transforms::{
-    body_inputs, chained_inputs, from_chained as from_chained_checked, from_power, to_chained,
-    to_power,
+    body_inputs, chained_inputs, from_chained as from_chained_checked, from_power, rows,
+    to_chained, to_power,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector4, Vector6};
@@ -149,6 +150,54 @@ fn bench(c: &mut Criterion) {
             auv_core::trig::atan_slice(black_box(&angles), &mut out);
             out.iter().sum::<f64>()
         })
+    });
+    g.finish();
+
+    // The batch transforms (`transforms::rows`, blocks of 64 rows) over 1024 states in the
+    // domain, with roll half angles partly beyond π/4: their trigonometry is `sin_cos_slice`
+    // and `atan_slice`.
+    let n = 1024u32;
+    let rows_q: Vec<f64> = (0..n)
+        .flat_map(|k| {
+            let k = f64::from(k);
+            [
+                k,
+                -0.5 * k,
+                0.1 * k,
+                2.5 * (0.37 * k).sin(),
+                1.2 * (0.23 * k).sin(),
+                1.4 * (0.11 * k).sin(),
+            ]
+        })
+        .collect();
+    let w: Vec<f64> = (0..n)
+        .flat_map(|k| [1.0, 0.1, -0.2, 0.3 * (0.05 * f64::from(k)).cos()])
+        .collect();
+    let rows_x: Vec<f64> = rows_q
+        .chunks_exact(6)
+        .flat_map(|q| {
+            let x = to_chained(&Vector6::from_column_slice(q)).unwrap();
+            x.iter().copied().collect::<Vec<_>>()
+        })
+        .collect();
+    let (mut out6, mut out4) = (vec![0.0; rows_q.len()], vec![0.0; w.len()]);
+    // Every row is in the domain: each map runs its vectorized passes over every block.
+    assert!(rows::to_chained_into(&rows_q, &mut out6).is_ok());
+    assert!(rows::from_chained_into(&rows_x, &mut out6).is_ok());
+    assert!(rows::chained_inputs_into(&rows_q, &w, &mut out4).is_ok());
+    assert!(rows::body_inputs_into(&rows_q, &w, &mut out4).is_ok());
+    let mut g = c.benchmark_group("rows_x1024");
+    g.bench_function("to_chained_into", |b| {
+        b.iter(|| rows::to_chained_into(black_box(&rows_q), &mut out6))
+    });
+    g.bench_function("from_chained_into", |b| {
+        b.iter(|| rows::from_chained_into(black_box(&rows_x), &mut out6))
+    });
+    g.bench_function("chained_inputs_into", |b| {
+        b.iter(|| rows::chained_inputs_into(black_box(&rows_q), black_box(&w), &mut out4))
+    });
+    g.bench_function("body_inputs_into", |b| {
+        b.iter(|| rows::body_inputs_into(black_box(&rows_q), black_box(&w), &mut out4))
     });
     g.finish();
 
