@@ -9,7 +9,8 @@
 //! (structure of arrays):
 //!
 //! 1. the trigonometry: the half angles of all its rows by [`sin_cos_slice`], or the three
-//!    arctangents of the inverse by [`atan_slice`] (four lanes at a time on CPUs with AVX2);
+//!    arctangents of the inverse by [`atan_slice`] (four lanes at a time with AVX2, eight with
+//!    AVX-512);
 //! 2. the rest of the map for every row, in a loop without branches that the compiler
 //!    vectorizes (compiled for AVX2 where the CPU has it, by the crate's `simd` module): the
 //!    same inlined code as the one-state map, so the same operations in the same order, and a
