@@ -81,28 +81,44 @@ def machine() -> list[list[object]]:
     import auv
     import scipy
 
-    cpu = "?"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    try:
-        rustc = subprocess.run(
-            ["rustc", "--version"], capture_output=True, text=True, check=False
-        ).stdout.strip()
-    except OSError:
-        rustc = "?"
     return [
         ["nproc", os.cpu_count()],
-        ["CPU", cpu],
+        ["CPU", cpu_name()],
         ["load average (1, 5, 15 min) at start", load_average()],
         ["python", platform.python_version()],
         ["numpy", np.__version__],
         ["scipy", scipy.__version__],
         ["auv", auv.__version__],
-        ["rustc", rustc or "?"],
+        ["rustc", rustc_version()],
     ]
+
+
+def cpu_name() -> str:
+    """The CPU as /proc/cpuinfo names it, with its family and model and widest vector unit
+    (a virtual machine often shows only "AMD EPYC" or "Intel Xeon Processor")."""
+    fields: dict[str, str] = {}
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if not line.strip():
+                    break
+                key, _, value = line.partition(":")
+                fields[key.strip()] = value.strip()
+    except OSError:
+        return "?"
+    flags = fields.get("flags", "").split()
+    simd = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else "SSE2"
+    return (
+        f"{fields.get('model name', '?')} (family {fields.get('cpu family', '?')}, "
+        f"model {fields.get('model', '?')}, {simd})"
+    )
+
+
+def rustc_version() -> str:
+    try:
+        rustc = subprocess.run(
+            ["rustc", "--version"], capture_output=True, text=True, check=False
+        ).stdout.strip()
+    except OSError:
+        rustc = ""
+    return rustc or "?"

@@ -69,7 +69,7 @@ def scenarios(loops: list[cl.Loop], reps: int) -> None:
     print(
         f"load average before: {load_average()}; CPU pressure {cpu_pressure()}; "
         f"two busy processes each at {pair_speed():.2f}× the speed of one alone (below 1 the "
-        f"host shares the two cores, and `auv.simulate`'s two threads slow down); "
+        f"host shares the two cores); "
         f"{reps} alternating rounds\n"
     )
     rows = []

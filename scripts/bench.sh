@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces the figures of docs/benchmarks.md (issue #7): the criterion benches of auv-core
+# Reproduces the figures of docs/benchmarks.md: the criterion benches of auv-core
 # (RK45 on Arenstorf, per-state transforms, the book's closed loops with their RHS floor), then
 # bench/bench.py (auv against a hand-written scipy loop, integrate, simulate_many scaling, cost
 # growth, transforms on 10⁶ states), the latency of one run in Rust and through auv.simulate
@@ -30,7 +30,11 @@ fi
 step() { printf '\n==> %s\n' "$*"; }
 
 step "machine"
-echo "nproc: $(nproc); CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')"
+cpu_field() { grep -m1 "^$1" /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'; }
+simd=SSE2
+grep -qw avx2 /proc/cpuinfo && simd=AVX2
+grep -qw avx512f /proc/cpuinfo && simd=AVX-512
+echo "nproc: $(nproc); CPU: $(cpu_field 'model name') (family $(cpu_field 'cpu family'), model $(cpu_field 'model\s'), $simd)"
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 rustc --version
 
