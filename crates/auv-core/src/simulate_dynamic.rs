@@ -58,7 +58,9 @@ use crate::geometry::so2::wrap_angle;
 use crate::integrate::{Stats, Status};
 use crate::models::MarineCraft;
 use crate::reference::{FlatTrajectory, ReferencePoint};
-use crate::simulate::{Loop, RunSummary, SimulationOptions, TerminalEvents, collect, drive};
+use crate::simulate::{
+    Loop, RunSummary, SimulationOptions, TerminalEvents, check_reference, collect, drive,
+};
 use crate::transforms::chained_form::{to_chained, to_chained_unchecked};
 use crate::transforms::chained_input::body_inputs_unchecked;
 use crate::{Error, Failed, Result};
@@ -236,13 +238,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         inner: &'a VelocityLoop,
     ) -> Result<Self> {
         let () = Self::DIMENSIONS_MATCH;
-        if C::TRACKS_REFERENCE && reference.is_none() {
-            return Err(Error::InvalidParameter {
-                name: "reference",
-                value: f64::NAN,
-                reason: "this controller tracks a reference trajectory; none was given",
-            });
-        }
+        check_reference::<C, NC>(reference)?;
         Ok(Self {
             controller,
             reference,

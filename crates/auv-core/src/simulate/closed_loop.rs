@@ -4,7 +4,7 @@
 use nalgebra::{SVector, Vector4, Vector6};
 
 use super::driver::{Loop, collect, drive};
-use super::errors::with_time;
+use super::errors::{check_reference, with_time};
 use super::{Run, RunSummary, Sample, SimulationOptions, TerminalEvents};
 use crate::controllers::Controller;
 use crate::disturbance::InputDisturbance;
@@ -12,7 +12,7 @@ use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::transforms::chained_form::{HalfAngles, to_chained_with_half_angles};
 use crate::transforms::chained_input::{body_inputs_with, configuration_rate_with};
 use crate::transforms::to_chained;
-use crate::{Error, Failed, Result};
+use crate::{Failed, Result};
 
 /// The reference of the last right-hand side of a run ([`ClosedLoop::rhs_reusing`]) and the
 /// time it is at (`None` before the first).
@@ -37,16 +37,10 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// The closed loop of `controller` tracking `reference` (or stabilizing, with `None`).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when a tracking controller gets no reference.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when a tracking controller gets no reference.
     pub fn new(controller: &'a C, reference: Option<&'a dyn FlatTrajectory>) -> Result<Self> {
         let () = Self::DIMENSIONS_MATCH;
-        if C::TRACKS_REFERENCE && reference.is_none() {
-            return Err(Error::InvalidParameter {
-                name: "reference",
-                value: f64::NAN,
-                reason: "this controller tracks a reference trajectory; none was given",
-            });
-        }
+        check_reference::<C, NC>(reference)?;
         Ok(Self {
             controller,
             reference,

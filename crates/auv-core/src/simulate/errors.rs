@@ -1,9 +1,28 @@
 //! How the errors met during a run are reported: with the time, as the run's failure.
 
 use super::RunSummary;
+use crate::controllers::Controller;
 use crate::error::{SingularityError, SingularityKind};
 use crate::integrate::{IntegrationError, Status};
+use crate::reference::FlatTrajectory;
 use crate::{Error, Failed};
+
+/// A loop of controller `C` needs a reference if `C` tracks one.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `reference` when a tracking controller gets none.
+pub(crate) fn check_reference<C: Controller<NC>, const NC: usize>(
+    reference: Option<&dyn FlatTrajectory>,
+) -> crate::Result<()> {
+    if C::TRACKS_REFERENCE && reference.is_none() {
+        return Err(Error::InvalidParameter {
+            name: "reference",
+            value: f64::NAN,
+            reason: "this controller tracks a reference trajectory; none was given",
+        });
+    }
+    Ok(())
+}
 
 /// The run ended with `error`: the summary so far, marked failed.
 #[allow(clippy::result_large_err)]

@@ -43,5 +43,5 @@ pub use options::SimulationOptions;
 pub use output::{Run, RunSummary, Sample};
 
 pub(crate) use driver::{Loop, collect, drive};
-pub(crate) use errors::failed;
+pub(crate) use errors::{check_reference, failed};
 pub(crate) use events::TerminalEvents;
