@@ -28,17 +28,11 @@ struct Metrics {
     failure: Option<String>,
 }
 
-/// `|p − p_d|` for a tracking controller, `|p|` (the point stabilizer's target is the origin)
-/// without a reference.
-fn position_error(s: &ScenarioSample) -> f64 {
-    let p = s.q.fixed_rows::<3>(0);
-    s.reference
-        .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
-}
-
 fn metrics(samples: &[ScenarioSample], t_half: f64) -> Metrics {
     let mut m = Metrics {
-        final_error: samples.last().map_or(f64::NAN, position_error),
+        final_error: samples
+            .last()
+            .map_or(f64::NAN, ScenarioSample::position_error),
         max_error_second_half: 0.0,
         max_sideslip_deg: 0.0,
         max_velocity_error: 0.0,
@@ -52,7 +46,7 @@ fn metrics(samples: &[ScenarioSample], t_half: f64) -> Metrics {
     for s in samples {
         let d = s.dynamics.expect("a remus100 sample has the 6-DOF state");
         if s.t >= t_half {
-            m.max_error_second_half = m.max_error_second_half.max(position_error(s));
+            m.max_error_second_half = m.max_error_second_half.max(s.position_error());
         }
         // β over the second half, past the start-up transient (where u may be small and the
         // point stabilizer backs up, β → ±π).
@@ -106,12 +100,15 @@ fn main() -> Result<(), BoxError> {
         let time = scenario.spec().time;
         let half = 0.5 * (time.start + time.end);
         let kinematic = scenario.run().map_err(|f| f.error)?;
-        let kin_final = kinematic.samples.last().map_or(f64::NAN, position_error);
+        let kin_final = kinematic
+            .samples
+            .last()
+            .map_or(f64::NAN, ScenarioSample::position_error);
         let kin_max = kinematic
             .samples
             .iter()
             .filter(|s| s.t >= half)
-            .map(position_error)
+            .map(ScenarioSample::position_error)
             .fold(0.0, f64::max);
         println!(
             "| {name} | kinematic | {kin_final:.3e} | {kin_max:.3e} | 0 | 0 | 0 | 0 | — | — |"

@@ -319,14 +319,6 @@ struct Trace {
     failure: Option<Error>,
 }
 
-/// `|p − p_d|` for a tracking controller, `|p|` (the point stabilizer's target is the origin)
-/// without a reference.
-fn position_error(s: &ScenarioSample) -> f64 {
-    let p = s.q.fixed_rows::<3>(0);
-    s.reference
-        .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
-}
-
 fn trace(result: Result<ScenarioRun, auv_core::Failed<ScenarioRun>>) -> Trace {
     let (run, failure) = match result {
         Ok(run) => (run, None),
@@ -336,7 +328,7 @@ fn trace(result: Result<ScenarioRun, auv_core::Failed<ScenarioRun>>) -> Trace {
     let d = |s: &ScenarioSample| s.dynamics.expect("a remus100 sample has the 6-DOF state");
     Trace {
         t: s.iter().map(|s| s.t).collect(),
-        error: s.iter().map(position_error).collect(),
+        error: s.iter().map(ScenarioSample::position_error).collect(),
         lateral: s
             .iter()
             .map(|s| Vector2::new(d(s).nu[1], d(s).nu[2]).norm())
@@ -359,7 +351,7 @@ fn trace(result: Result<ScenarioRun, auv_core::Failed<ScenarioRun>>) -> Trace {
 fn book(name: &str, trim: bool) -> (f64, Trace) {
     let scenario = Scenario::builtin(name).unwrap();
     let kinematic = scenario.run().unwrap();
-    let kin_final = position_error(kinematic.samples.last().unwrap());
+    let kin_final = kinematic.samples.last().unwrap().position_error();
     let mut spec = scenario.spec().clone();
     spec.model = ModelSpec::Remus100 {
         set: Remus100SetSpec::FieldAdjusted,

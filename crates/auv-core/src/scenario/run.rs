@@ -56,6 +56,17 @@ pub struct ScenarioSample {
     pub dynamics: Option<DynamicState>,
 }
 
+impl ScenarioSample {
+    /// The position error `|p − p_d|` for a tracking controller, and the distance `|p|` to
+    /// the origin (the point stabilizer's target) without a reference.
+    #[must_use]
+    pub fn position_error(&self) -> f64 {
+        let p = self.q.fixed_rows::<3>(0);
+        self.reference
+            .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
+    }
+}
+
 impl Deref for ScenarioSample {
     type Target = Sample<MAX_COMPENSATOR>;
 
