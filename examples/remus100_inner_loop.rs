@@ -30,9 +30,7 @@ struct Metrics {
 
 fn metrics(samples: &[ScenarioSample], t_half: f64) -> Metrics {
     let mut m = Metrics {
-        final_error: samples
-            .last()
-            .map_or(f64::NAN, ScenarioSample::position_error),
+        final_error: samples.last().map_or(f64::NAN, |s| s.position_error()),
         max_error_second_half: 0.0,
         max_sideslip_deg: 0.0,
         max_velocity_error: 0.0,
@@ -103,12 +101,12 @@ fn main() -> Result<(), BoxError> {
         let kin_final = kinematic
             .samples
             .last()
-            .map_or(f64::NAN, ScenarioSample::position_error);
+            .map_or(f64::NAN, |s| s.position_error());
         let kin_max = kinematic
             .samples
             .iter()
             .filter(|s| s.t >= half)
-            .map(ScenarioSample::position_error)
+            .map(|s| s.position_error())
             .fold(0.0, f64::max);
         println!(
             "| {name} | kinematic | {kin_final:.3e} | {kin_max:.3e} | 0 | 0 | 0 | 0 | — | — |"

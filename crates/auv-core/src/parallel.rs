@@ -6,6 +6,7 @@
 //! those not started are the last. [`MonteCarlo`](crate::monte_carlo::MonteCarlo) runs its study
 //! on a [`pool`] too.
 
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -35,12 +36,16 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         .map_err(|_| invalid("the thread pool could not be created"))
 }
 
-/// `run(i)` for every `i` in `0..n`, on a [`pool`] of `threads` workers (at most `n`), each
-/// taking the next index in input order; the results in input order.
+/// What became of one item of [`map_in_order`]: its result, or the panic it raised.
+pub type Outcome<T> = std::thread::Result<T>;
+
+/// `run(i)` for every `i` in `0..n`, on a [`pool`] of `threads` workers (`None`: one per
+/// core; never more than `n`), each taking the next index in input order; the outcomes in
+/// input order.
 ///
 /// Once `interrupt` says to stop (it is asked before each item starts), no further item
 /// starts: those are `None`. An item in progress is the caller's to stop (the same interrupt
-/// in its run's options, say).
+/// in its run's options, say). An item that panics is `Some(Err(panic))`; the others run on.
 ///
 /// # Errors
 /// Those of [`pool`].
@@ -49,7 +54,8 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 /// ```
 /// use auv_core::parallel::map_in_order;
 /// let squares = map_in_order(5, Some(2), None, |i| i * i)?;
-/// assert_eq!(squares, [Some(0), Some(1), Some(4), Some(9), Some(16)]);
+/// let squares: Vec<usize> = squares.into_iter().map(|r| r.unwrap().unwrap()).collect();
+/// assert_eq!(squares, [0, 1, 4, 9, 16]);
 /// # Ok::<(), auv_core::Error>(())
 /// ```
 pub fn map_in_order<T: Send>(
@@ -57,11 +63,12 @@ pub fn map_in_order<T: Send>(
     threads: Option<usize>,
     interrupt: Option<&Interrupt>,
     run: impl Fn(usize) -> T + Sync,
-) -> Result<Vec<Option<T>>> {
-    let pool = pool(threads.map(|t| t.min(n.max(1))))?;
+) -> Result<Vec<Option<Outcome<T>>>> {
+    let cores = || std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let pool = pool(Some(threads.unwrap_or_else(cores).min(n.max(1))))?;
     let workers = pool.current_num_threads().min(n);
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<T>>> = Mutex::new((0..n).map(|_| None).collect());
+    let results: Mutex<Vec<Option<Outcome<T>>>> = Mutex::new((0..n).map(|_| None).collect());
     pool.scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|_| {
@@ -73,11 +80,9 @@ pub fn map_in_order<T: Send>(
                     if i >= n {
                         return;
                     }
-                    let result = run(i);
-                    // A poisoned lock (another item panicked) leaves this result out; the
-                    // panic itself reaches the caller when the scope ends.
+                    let outcome = catch_unwind(AssertUnwindSafe(|| run(i)));
                     if let Ok(mut slots) = results.lock() {
-                        slots[i] = Some(result);
+                        slots[i] = Some(outcome);
                     }
                 }
             });
@@ -102,7 +107,9 @@ mod tests {
             })
             .unwrap();
             assert_eq!(calls.load(Ordering::Relaxed), 100);
-            assert!(out.iter().enumerate().all(|(i, r)| *r == Some(2 * i)));
+            for (i, r) in out.into_iter().enumerate() {
+                assert_eq!(r.unwrap().unwrap(), 2 * i);
+            }
         }
         assert!(map_in_order(0, None, None, |i| i).unwrap().is_empty());
     }
@@ -136,8 +143,26 @@ mod tests {
             i
         })
         .unwrap();
-        let ran: Vec<usize> = out.iter().flatten().copied().collect();
-        assert_eq!(ran, [0, 1, 2, 3]);
         assert!(out[4..].iter().all(Option::is_none));
+        let ran: Vec<usize> = out.into_iter().flatten().map(|r| r.unwrap()).collect();
+        assert_eq!(ran, [0, 1, 2, 3]);
+    }
+
+    /// A panicking item is its own outcome; the others are computed.
+    #[test]
+    fn a_panicking_item_does_not_lose_the_others() {
+        let out = map_in_order(6, Some(2), None, |i| {
+            assert!(i != 2, "item 2 fails");
+            i
+        })
+        .unwrap();
+        for (i, r) in out.into_iter().enumerate() {
+            let r = r.expect("every item ran");
+            if i == 2 {
+                assert!(r.is_err());
+            } else {
+                assert_eq!(r.unwrap(), i);
+            }
+        }
     }
 }

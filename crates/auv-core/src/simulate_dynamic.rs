@@ -54,12 +54,12 @@ use nalgebra::{SVector, Vector4, Vector6};
 
 use crate::controllers::{Controller, VelocityLoop};
 use crate::disturbance::InputDisturbance;
-use crate::geometry::so2::wrap_angle;
 use crate::integrate::{Stats, Status};
 use crate::models::MarineCraft;
 use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::simulate::{
     Loop, RunSummary, SimulationOptions, TerminalEvents, check_reference, collect, drive,
+    initial_compensator, position_error, reference_point,
 };
 use crate::transforms::chained_form::{to_chained, to_chained_unchecked};
 use crate::transforms::chained_input::body_inputs_unchecked;
@@ -126,28 +126,20 @@ impl<const NC: usize> DynamicSample<NC> {
     /// `q − q_d`, with the angle errors wrapped to (−π, π].
     #[must_use]
     pub fn q_error(&self) -> Option<Vector6<f64>> {
-        self.reference.map(|r| {
-            let mut e = self.q - r.q;
-            for i in 3..6 {
-                e[i] = wrap_angle(e[i]);
-            }
-            e
-        })
+        self.reference.as_ref().map(|r| r.q_error(&self.q))
     }
 
     /// The position error `|p − p_d|` for a tracking controller, and the distance `|p|` to the
     /// origin (the target of the point stabilizer) without a reference.
     #[must_use]
     pub fn position_error(&self) -> f64 {
-        let p = self.q.fixed_rows::<3>(0);
-        self.reference
-            .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
+        position_error(&self.q, self.reference.as_ref())
     }
 
     /// `x − x_d` in chained coordinates.
     #[must_use]
     pub fn x_error(&self) -> Option<Vector6<f64>> {
-        self.reference.map(|r| self.x - r.x)
+        self.reference.as_ref().map(|r| r.x_error(&self.x))
     }
 
     /// The inner loop's tracking error `ν_a − v_c` on `[u, p, q, r]`.
@@ -265,18 +257,11 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         )
     }
 
-    fn reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
-        match self.reference {
-            Some(r) => Ok(Some(r.flat_outputs(t)?.reference_point(t)?)),
-            None => Ok(None),
-        }
-    }
-
     /// The kinematic controller at `(t, q, ζ)`, chained coordinates unchecked (a trial stage
     /// may land just across a singular surface; the events catch real crossings).
     fn command(&self, t: f64, q: &Vector6<f64>, zeta: &SVector<f64, NC>) -> Result<Command<NC>> {
         let x = to_chained_unchecked(q);
-        let reference = self.reference_at(t)?;
+        let reference = reference_point(self.reference, t)?;
         let (u, zeta_dot) = self.controller.control(t, &x, zeta, reference.as_ref())?;
         let v_c = body_inputs_unchecked(q, &u);
         let target = self.disturbance.as_ref().map_or(v_c, |d| v_c + d.at(t));
@@ -344,9 +329,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> DynamicClosedLoop<'
         q0: &Vector6<f64>,
         nu0: Option<&Vector6<f64>>,
     ) -> Result<SVector<f64, N>> {
-        let x0 = to_chained(q0)?;
-        let r0 = self.reference_at(t0)?;
-        let zeta0 = self.controller.initial_compensator(t0, &x0, r0.as_ref())?;
+        let zeta0 = initial_compensator(self.controller, self.reference, t0, q0)?;
         let nu0 = match nu0 {
             Some(nu) => {
                 crate::models::check_finite("nu0", nu.as_slice())?;

@@ -328,7 +328,7 @@ fn trace(result: Result<ScenarioRun, auv_core::Failed<ScenarioRun>>) -> Trace {
     let d = |s: &ScenarioSample| s.dynamics.expect("a remus100 sample has the 6-DOF state");
     Trace {
         t: s.iter().map(|s| s.t).collect(),
-        error: s.iter().map(ScenarioSample::position_error).collect(),
+        error: s.iter().map(|s| s.position_error()).collect(),
         lateral: s
             .iter()
             .map(|s| Vector2::new(d(s).nu[1], d(s).nu[2]).norm())

@@ -84,7 +84,7 @@ impl Columns {
         let s = &sample.base;
         self.tracking.get_or_insert(s.reference.is_some());
         // A point stabilizer has no reference: it is the origin (zeros) in every column, and
-        // the errors are taken against it. The sample is read in place (it is 592 bytes).
+        // the errors are taken against it. The sample is read in place, not copied.
         let origin;
         let r = match &s.reference {
             Some(r) => r,

@@ -5,10 +5,11 @@
 //! pool ([`auv_core::parallel::map_in_order`]), one run per thread at a time.
 
 use auv_core::Error;
+use auv_core::integrate::{Stats, Status};
 use auv_core::parallel::map_in_order;
 use auv_core::scenario::RunOverrides;
 use auv_core::scenario::schema::ModelSpec;
-use auv_core::simulate::RunSummary;
+use auv_core::simulate::{RunSummary, expected_samples};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -28,15 +29,9 @@ struct Outcome {
     error: Option<Error>,
 }
 
-/// The columns are reserved for at most this many samples; a longer run grows them.
-const MAX_RESERVE: usize = 1_000_000;
-
 fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
     let dynamic = matches!(scenario.inner.spec().model, ModelSpec::Remus100 { .. });
-    let n = scenario
-        .inner
-        .output_times(overrides)
-        .map_or(256, |t| t.len().min(MAX_RESERVE));
+    let n = expected_samples(scenario.inner.output_times(overrides).as_ref());
     let mut columns = Columns::new(n, scenario.inner.compensator_dim(), dynamic);
     let end = scenario
         .inner
@@ -207,10 +202,28 @@ pub fn simulate_many<'py>(
     };
     let out = PyList::empty(py);
     for (s, outcome) in list.iter().zip(outcomes) {
-        // None: not started, the batch was interrupted before.
-        let Some(outcome) = outcome else {
-            out.append(py.None())?;
-            continue;
+        let outcome = match outcome {
+            Some(Ok(outcome)) => outcome,
+            // Not started: the batch was interrupted before.
+            None => {
+                out.append(py.None())?;
+                continue;
+            }
+            Some(Err(_panic)) => Outcome {
+                columns: Columns::new(0, 0, false),
+                summary: RunSummary {
+                    t: f64::NAN,
+                    samples: 0,
+                    stats: Stats::default(),
+                    status: Status::Failed,
+                    message: "the run panicked".to_owned(),
+                },
+                error: Some(Error::InvalidParameter {
+                    name: "scenario",
+                    value: f64::NAN,
+                    reason: "the run panicked (a bug: please report it)",
+                }),
+            },
         };
         let recording = Recording {
             scenario: s.inner.clone(),

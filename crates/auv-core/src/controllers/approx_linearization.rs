@@ -128,8 +128,7 @@ impl Controller<0> for ApproxLinearization {
     const NAME: &'static str = "approximate-linearization";
     const TRACKS_REFERENCE: bool = true;
 
-    // Inlined into the closed loop's right-hand side, which keeps its result in registers
-    // (`benches/closed_loop.rs`).
+    // Inlined into the closed loop's right-hand side, which keeps its result in registers.
     #[inline(always)]
     fn control(
         &self,

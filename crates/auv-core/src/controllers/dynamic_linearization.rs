@@ -106,8 +106,7 @@ impl Controller<2> for DynamicLinearization {
         Ok(zeta)
     }
 
-    // Inlined into the closed loop's right-hand side, which keeps its result in registers
-    // (`benches/closed_loop.rs`).
+    // Inlined into the closed loop's right-hand side, which keeps its result in registers.
     #[inline(always)]
     fn control(
         &self,

@@ -59,8 +59,7 @@ where
 /// Evaluates the right-hand side, counting the call and checking the result.
 ///
 /// Each stage is checked right after its evaluation, while its values are fresh in the store
-/// buffer in the widths the right-hand side wrote them (checking a step's stages together is
-/// slower; `benches/closed_loop.rs`).
+/// buffer in the widths the right-hand side wrote them.
 #[inline(always)]
 fn eval<D: Dim, F>(
     rhs: &mut F,

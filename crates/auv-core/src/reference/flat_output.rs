@@ -54,7 +54,7 @@ impl FlatOutputs {
     /// [`SingularityKind::StoppedReference`] when `|ẋ_d1| <` [`SINGULARITY_TOL`];
     /// [`crate::Error::InvalidParameter`] for non-finite outputs.
     // Always inlined into the closed loop's right-hand side, so that `(x_d, u_d)` stay in
-    // registers (benches/closed_loop.rs).
+    // registers.
     #[inline(always)]
     pub fn chained(&self) -> Result<(Vector6<f64>, Vector4<f64>)> {
         check_finite("flat outputs", self.value.as_slice())?;
@@ -126,8 +126,8 @@ impl FlatOutputs {
     }
 
     /// [`reference_point`](Self::reference_point) written into `out` field by field (the
-    /// recorded samples fill one point in place: built and moved, the 264 bytes were a
-    /// `memcpy` a sample). On an error `out` is left as it was.
+    /// recorded samples fill one point in place, not a copy a sample). On an error `out` is
+    /// left as it was.
     ///
     /// # Errors
     /// As [`reference_point`](Self::reference_point).
@@ -232,9 +232,9 @@ pub(crate) const POINTS_AHEAD: usize = 16;
 /// [`FlatTrajectory::reference_point`] fails (the caller then computes that point alone and
 /// meets the error). Returns how many times it took.
 ///
-/// Each point is [`FlatOutputs::reference_point_into`]'s bit for bit, at less than half the
-/// cost (`benches/closed_loop.rs`): after the flat outputs, the points are taken in passes over arrays of one quantity each, as
-/// the batch transforms take their rows ([`crate::transforms::rows`]): the chained reference,
+/// Each point is [`FlatOutputs::reference_point_into`]'s bit for bit: after the flat outputs,
+/// the points are taken in passes over arrays of one quantity each, as the batch transforms
+/// take their rows ([`crate::transforms::rows`]): the chained reference,
 /// the tangents of the inverse map and its half angles, the body inputs and whether every
 /// check of the one-point computation passes, in loops without branches that the compiler
 /// vectorizes (for AVX2 where the CPU has it), and the arctangents by [`atan_slice`]. A point

@@ -18,7 +18,7 @@ use crate::controllers::{
     VelocityLoopGains, place_chained,
 };
 use crate::disturbance::{BandLimitedNoise, InputDisturbance};
-use crate::integrate::{OutputTimes, SolveOptions};
+use crate::integrate::SolveOptions;
 use crate::models::{MarineCraft, ReducedDynamics, Remus100Set, remus100};
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine};
 use crate::simulate::SimulationOptions;
@@ -175,8 +175,9 @@ impl Scenario {
                     format!("{step} gives {n} output points; at most 1e8"),
                 ));
             }
-            // Generated on the fly: a long run at a fine rate keeps no list of times.
-            solve = solve.output_times(OutputTimes::uniform(t.start, t.end, step));
+        }
+        if let Some(grid) = t.output_times() {
+            solve = solve.output_times(grid);
         }
         if let Some(m) = s.solver.max_step {
             solve = solve.max_step(m);

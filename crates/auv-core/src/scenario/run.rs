@@ -56,17 +56,6 @@ pub struct ScenarioSample {
     pub dynamics: Option<DynamicState>,
 }
 
-impl ScenarioSample {
-    /// The position error `|p − p_d|` for a tracking controller, and the distance `|p|` to
-    /// the origin (the point stabilizer's target) without a reference.
-    #[must_use]
-    pub fn position_error(&self) -> f64 {
-        let p = self.q.fixed_rows::<3>(0);
-        self.reference
-            .map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
-    }
-}
-
 impl Deref for ScenarioSample {
     type Target = Sample<MAX_COMPENSATOR>;
 
@@ -279,12 +268,10 @@ impl Scenario {
     /// the scenario's `time.step`; `None` without either (the run then samples every step).
     #[must_use]
     pub fn output_times(&self, overrides: &RunOverrides<'_>) -> Option<OutputTimes> {
-        if let Some(t) = overrides.t_eval {
-            return Some(OutputTimes::Points(t.to_vec()));
+        match overrides.t_eval {
+            Some(t) => Some(OutputTimes::Points(t.to_vec())),
+            None => self.spec.time.output_times(),
         }
-        let time = &self.spec.time;
-        time.step
-            .map(|step| OutputTimes::uniform(time.start, time.end, step))
     }
 }
 

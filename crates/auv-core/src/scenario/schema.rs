@@ -287,6 +287,16 @@ pub struct TimeSpec {
     pub step: Option<f64>,
 }
 
+impl TimeSpec {
+    /// The output grid `start, start + step, …, end` of [`step`](Self::step), generated on the
+    /// fly (a long run at a fine rate keeps no list of times); `None` without a step.
+    #[must_use]
+    pub fn output_times(&self) -> Option<crate::integrate::OutputTimes> {
+        self.step
+            .map(|step| crate::integrate::OutputTimes::uniform(self.start, self.end, step))
+    }
+}
+
 /// `[solver]`: integrator settings (scipy's names).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -5,13 +5,13 @@ use nalgebra::{SVector, Vector4, Vector6};
 
 use super::driver::{Loop, collect, drive};
 use super::errors::{check_reference, with_time};
+use super::start::initial_compensator;
 use super::{Run, RunSummary, Sample, SimulationOptions, TerminalEvents};
 use crate::controllers::Controller;
 use crate::disturbance::InputDisturbance;
 use crate::reference::{FlatTrajectory, ReferencePoint};
 use crate::transforms::chained_form::{HalfAngles, to_chained_with_half_angles};
 use crate::transforms::chained_input::{body_inputs_with, configuration_rate_with};
-use crate::transforms::to_chained;
 use crate::{Failed, Result};
 
 /// The reference of the last right-hand side of a run ([`ClosedLoop::rhs_reusing`]) and the
@@ -63,13 +63,6 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
         )
     }
 
-    fn reference_at(&self, t: f64) -> Result<Option<ReferencePoint>> {
-        match self.reference {
-            Some(r) => Ok(Some(r.flat_outputs(t)?.reference_point(t)?)),
-            None => Ok(None),
-        }
-    }
-
     /// The reference as the right-hand side needs it: the flat outputs and the chained
     /// `(x_d, u_d)` (eqs. 4.2–4.3), with the errors of [`FlatTrajectory::reference_point`].
     /// The original-coordinate `q_d = T⁻¹(x_d)` and `v_d = F(q_d)⁻¹u_d`, which no feedback law
@@ -85,7 +78,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             return Ok(());
         };
         // The outputs are read in place, and copied into the slot only after `chained` has
-        // read them: copied at once, they too were reloaded before their stores had landed.
+        // read them, so that their stores have landed.
         let flat = r.flat_outputs(t);
         let Ok(outputs) = &flat else {
             return flat.map(|_| ());
@@ -108,9 +101,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
     /// # Errors
     /// A singular `q₀`, reference or compensator at `t0`.
     pub fn initial_state(&self, t0: f64, q0: &Vector6<f64>) -> Result<SVector<f64, N>> {
-        let x0 = to_chained(q0)?;
-        let r0 = self.reference_at(t0)?;
-        let zeta0 = self.controller.initial_compensator(t0, &x0, r0.as_ref())?;
+        let zeta0 = initial_compensator(self.controller, self.reference, t0, q0)?;
         Ok(SVector::from_fn(
             |i, _| if i < 6 { q0[i] } else { zeta0[i - 6] },
         ))
@@ -207,7 +198,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ClosedLoop<'a, C, N
             last.at = Some(t);
         }
         // The half angles after the reference, so that the point's stores land while they are
-        // computed (see benches/closed_loop.rs).
+        // computed.
         let (q, zeta) = Self::split(s);
         let h = HalfAngles::new(&q);
         let x = h.chained(&q);

@@ -151,14 +151,14 @@ impl<const N: usize, F: FnMut(f64, &SVector<f64, N>)> Observer<Const<N>> for Sam
 
 /// The samples of a streaming run collected, and made into `R` (a [`Run`](super::Run), say)
 /// with the run's summary by `into`, whether the run succeeded or failed. `t_eval` sizes the
-/// buffer.
+/// buffer ([`expected_samples`](super::expected_samples)).
 #[allow(clippy::result_large_err)]
 pub(crate) fn collect<S: Copy, R>(
     t_eval: Option<&OutputTimes>,
     stream: impl FnOnce(&mut dyn FnMut(&S)) -> std::result::Result<RunSummary, Failed<RunSummary>>,
     into: impl FnOnce(Vec<S>, RunSummary) -> R,
 ) -> std::result::Result<R, Failed<R>> {
-    let mut samples = Vec::with_capacity(t_eval.map_or(256, OutputTimes::len));
+    let mut samples = Vec::with_capacity(super::expected_samples(t_eval));
     let end = stream(&mut |s| samples.push(*s));
     match end {
         Ok(summary) => Ok(into(samples, summary)),

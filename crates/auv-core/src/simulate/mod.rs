@@ -24,6 +24,7 @@
 //! | `events.rs` | the terminal singularity events shared by the kinematic and 6-DOF loops |
 //! | `driver.rs` | the one driver of both loops: integrate, sample, turn the end into a summary |
 //! | `points_ahead.rs` | reference points computed a few output times ahead of the samples |
+//! | `start.rs` | the reference point and the start compensator, for both loops |
 //! | `errors.rs` | how errors met during a run are reported |
 //!
 //! The 6-DOF loop, its sibling, is [`crate::simulate_dynamic`].
@@ -36,12 +37,15 @@ mod interrupt;
 mod options;
 mod output;
 mod points_ahead;
+mod start;
 
 pub use closed_loop::ClosedLoop;
 pub use interrupt::Interrupt;
 pub use options::SimulationOptions;
-pub use output::{Run, RunSummary, Sample};
+pub use output::{Run, RunSummary, Sample, expected_samples};
 
 pub(crate) use driver::{Loop, collect, drive};
 pub(crate) use errors::{check_reference, failed};
 pub(crate) use events::TerminalEvents;
+pub(crate) use output::position_error;
+pub(crate) use start::{initial_compensator, reference_point};

@@ -2,8 +2,26 @@
 
 use nalgebra::{SVector, Vector4, Vector6};
 
-use crate::integrate::{Stats, Status};
+use crate::integrate::{OutputTimes, Stats, Status};
 use crate::reference::ReferencePoint;
+
+/// At most this many samples are reserved before a run ([`expected_samples`]).
+const MAX_RESERVE: usize = 1_000_000;
+
+/// The samples to reserve a buffer for before a run with output times `t_eval`: their
+/// number, at most 10⁶ (a longer run grows the buffer as it goes); 256 without output times
+/// (the run then samples every step).
+#[must_use]
+pub fn expected_samples(t_eval: Option<&OutputTimes>) -> usize {
+    t_eval.map_or(256, |t| t.len().min(MAX_RESERVE))
+}
+
+/// The position error `|p − p_d|` against the reference, or the distance `|p|` to the origin
+/// (a point stabilizer's target) without one.
+pub(crate) fn position_error(q: &Vector6<f64>, reference: Option<&ReferencePoint>) -> f64 {
+    let p = q.fixed_rows::<3>(0);
+    reference.map_or_else(|| p.norm(), |r| (p - r.q.fixed_rows::<3>(0)).norm())
+}
 
 /// The closed loop at one output time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,6 +72,13 @@ impl<const NC: usize> Sample<NC> {
     #[must_use]
     pub fn u_error(&self) -> Option<Vector4<f64>> {
         self.reference.as_ref().map(|r| r.u_error(&self.u))
+    }
+
+    /// The position error `|p − p_d|` for a tracking controller, and the distance `|p|` to
+    /// the origin (the point stabilizer's target) without a reference.
+    #[must_use]
+    pub fn position_error(&self) -> f64 {
+        position_error(&self.q, self.reference.as_ref())
     }
 }
 

@@ -212,7 +212,7 @@ impl HalfAngles {
     /// The half angles of `q`, in one call of [`sin_cos4`]: on AVX2 the three angles (and
     /// a zero) take one pass of the four-lane kernel, which skips the argument reduction when
     /// all are below π/4 (θ/2 and ψ/2 always are in the domain). The same bits as three
-    /// `sin_cos` calls, and cheaper (`benches/closed_loop.rs`).
+    /// `sin_cos` calls.
     ///
     /// The lanes are `[θ/2, ψ/2, φ/2, 0]`: θ and ψ, the last two components of `q`, are read
     /// as one 16-byte pair, which lines up with the integrator's paired stores of a stage

@@ -20,9 +20,8 @@
 //!    computed, any other row (outside the domain, at a singularity, not finite) through the
 //!    one-state map, which gives its value or its error.
 //!
-//! A batch of [`PARALLEL_ROWS`] rows or more is shared over rayon's pool in ranges of
-//! [`RANGE_ROWS`] rows by [`in_ranges`], which the Python module uses for every batch map
-//! (`benches/kinematics.rs` measures both).
+//! [`in_ranges`] shares a large batch over rayon's pool in ranges of rows; the Python module
+//! runs its contiguous batch maps through it.
 
 use nalgebra::{Vector4, Vector6};
 
@@ -383,14 +382,14 @@ fn from_chained_blocks(x: &[f64], out: &mut [f64]) -> core::result::Result<(), R
 }
 
 /// Batches with at least this many rows are shared over the cores by [`in_ranges`].
-pub const PARALLEL_ROWS: usize = 32_768;
+const PARALLEL_ROWS: usize = 32_768;
 
 /// Rows of a range of [`in_ranges`].
-pub const RANGE_ROWS: usize = 8192;
+const RANGE_ROWS: usize = 8192;
 
 /// `write(x_range, y_range, first_row)` over the rows of `x` (`n_in` values a row) and `y`
-/// (`n_out` a row): in one call below [`PARALLEL_ROWS`] rows, else in ranges of
-/// [`RANGE_ROWS`] rows over rayon's pool, each range's first row given. A range stops at its
+/// (`n_out` a row), rows beyond the shorter of the two ignored: in one call below 32,768
+/// rows, else in ranges of 8192 rows over rayon's pool, each range's first row given. A range stops at its
 /// first failing row, `Err((row in the range, error))`; the result is the first failing row
 /// of the whole batch, `Err((row in the batch, error))`.
 ///
@@ -417,7 +416,8 @@ pub fn in_ranges<E: Send>(
 ) -> core::result::Result<(), (usize, E)> {
     let rows = (x.len() / n_in.max(1)).min(y.len() / n_out.max(1));
     let (x, y) = (&x[..rows * n_in], &mut y[..rows * n_out]);
-    if rows < PARALLEL_ROWS {
+    // Rows without values (a zero width) cannot be split; they are one call.
+    if rows < PARALLEL_ROWS || n_in == 0 || n_out == 0 {
         return write(x, y, 0);
     }
     x.par_chunks(RANGE_ROWS * n_in)
