@@ -221,12 +221,13 @@ class Loop:
 
 
 def loops() -> list[Loop]:
-    """The three book scenarios of examples/scenarios/ (their [initial] chained states)."""
+    """The three book scenarios of examples/scenarios/ (their [initial] states)."""
     q_a = from_chained((1.0, math.pi, 2.0, 0.0, 3.0, 0.0))
     q_b = from_chained((1.0, 1.0, 2.0, 0.0, -3.0, -2.0))
     _, rate, _ = flat_outputs(0.0)
     zeta_b = np.array([rate[0], rate[3]])  # ζ(0) = (ż_d1(0), ż_d4(0)), eq. (4.32)
-    q_c = from_chained((-5.0, -2.0, 0.0, -7.0, 0.0, -5.0))
+    # The power-form start [y1..y4, z1, z2] = [-5, -2, -7, -5, 0.5, 0.1] (eq. 4.37).
+    q_c = from_chained((-5.0, -2.0, 10.0 - 0.5, -7.0, 35.0 - 0.1, -5.0))
     return [
         Loop("book-4.3-approximate-linearization", "A", rhs_approx, q_a, 10.0, 0.01),
         Loop(

@@ -97,13 +97,17 @@ def test_book_scenarios_run(name: str) -> None:
     np.testing.assert_allclose(r.x_error, r.x - r.x_ref)
     if not r.tracking:
         # point stabilization in power form: slow (|p| shrinks); the printed eq. 4.40 diverges;
-        # the robust designs of chapter 6 end near (not at) the origin under their disturbance
+        # the robust designs of chapter 6 end near (not at) the origin under their disturbance.
+        # §4.5.4 starts 36.65 from the origin and ends at 7.4 (the printed law at 36.4).
         p = auv.transforms.to_power(r.x)
         first, last = np.linalg.norm(p[0]), np.linalg.norm(p[-1])
+        q_first, q_last = np.linalg.norm(r.q[0]), np.linalg.norm(r.q[-1])
         if name.endswith("as-printed"):
-            assert last > 0.5 * first
+            assert last > 0.5 * first and q_last > 0.9 * q_first
+        elif name.startswith("book-4.5"):
+            assert abs(q_first - 36.65) < 0.01 and q_last < 0.25 * q_first, (q_first, q_last)
         else:
-            assert last < (0.15 if name.startswith("book-4.5") else 0.2) * first, name
+            assert last < 0.2 * first, name
     elif name.startswith("book-6"):
         # tracking under input uncertainty: within the redesign's ultimate bound
         assert np.abs(r.x_error[-1]).max() < 0.1, name
@@ -377,7 +381,7 @@ def test_simulate_from_objects_equals_the_file(book43: auv.Scenario) -> None:
     np.testing.assert_allclose(callable_ref.q, r.q, atol=1e-6)
     stab = auv.simulate(
         controller=auv.controllers.TimeVaryingPointStabilization(2.0, 2.0, 0.25, 0.5),
-        chained=[-5.0, -2.0, 0.0, -7.0, 0.0, -5.0],
+        power=[-5.0, -2.0, -7.0, -5.0, 0.5, 0.1],
         t_span=(0.0, 120.0),
         step=0.05,
     )

@@ -59,6 +59,7 @@ def make_scenario(
     reference: Any = None,
     q0: npt.ArrayLike | None = None,
     chained: npt.ArrayLike | None = None,
+    power: npt.ArrayLike | None = None,
     t_span: tuple[float, float] = (0.0, 10.0),
     step: float | None = 0.01,
     rtol: float = 1e-6,
@@ -85,6 +86,8 @@ def make_scenario(
         Initial configuration ``[x, y, z, φ, θ, ψ]``.
     chained : array_like, shape (6,), optional
         Initial chained state (eq. 3.23), instead of `q0`.
+    power : array_like, shape (6,), optional
+        Initial power-form state ``[y1, y2, y3, y4, z1, z2]`` (eq. 4.37), instead of `q0`.
     t_span : pair of float, optional
         ``(start, end)`` of the run (default ``(0, 10)``).
     step : float or None, optional
@@ -115,7 +118,7 @@ def make_scenario(
     auv.ScenarioError
         When the parts do not make a valid scenario (``.key`` names the offending entry).
     ValueError
-        When neither or both of `q0` and `chained` are given.
+        When not exactly one of `q0`, `chained` and `power` is given.
 
     See Also
     --------
@@ -133,13 +136,10 @@ def make_scenario(
     >>> auv.simulate(s).success
     True
     """
-    if (q0 is None) == (chained is None):
-        raise ValueError("give exactly one of q0 and chained")
-    initial = (
-        {"q": np.asarray(q0, dtype=float).tolist()}
-        if q0 is not None
-        else {"chained": np.asarray(chained, dtype=float).tolist()}
-    )
+    given = {k: v for k, v in (("q", q0), ("chained", chained), ("power", power)) if v is not None}
+    if len(given) != 1:
+        raise ValueError("give exactly one of q0, chained and power")
+    initial = {k: np.asarray(v, dtype=float).tolist() for k, v in given.items()}
     spec: dict[str, Any] = {
         "name": name,
         "description": description,
@@ -209,7 +209,7 @@ def simulate(
         ends early (as python-control).
     **parts
         Without `scenario`: the keyword arguments of :func:`make_scenario` (``controller``,
-        ``q0`` or ``chained``, ``t_span``, ``step``, ...).
+        ``q0``, ``chained`` or ``power``, ``t_span``, ``step``, ...).
 
     Returns
     -------

@@ -242,7 +242,8 @@ fn bench(c: &mut Criterion) {
         "C",
         &stabilizer,
         None,
-        [-5.0, -2.0, 0.0, -7.0, 0.0, -5.0],
+        // The book's power-form start [−5, −2, −7, −5, 0.5, 0.1] (eq. 4.37).
+        [-5.0, -2.0, 10.0 - 0.5, -7.0, 35.0 - 0.1, -5.0],
         120.0,
     );
     a.bench(c);

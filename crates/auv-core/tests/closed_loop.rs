@@ -106,7 +106,8 @@ fn stabilizer(form: StabilizerForm) -> TimeVaryingStabilizer {
     TimeVaryingStabilizer::new(TimeVaryingStabilizerParams::new(2.0, 2.0, sat, form).unwrap())
 }
 
-/// The book's start y(0) = [−5, −2, −7, −5], with the vehicle at y = z = 0 (x₃ = x₅ = 0).
+/// The book's y(0) = [−5, −2, −7, −5], with the vehicle at y = z = 0 (x₃ = x₅ = 0): |z(0)| = 36.4,
+/// a start from which the averaged dynamics take over at once.
 fn point_start() -> Vector6<f64> {
     let x = Vector6::new(-5.0, -2.0, 0.0, -7.0, 0.0, -5.0);
     from_chained(&x).unwrap()

@@ -129,12 +129,13 @@ fn erratum_eq_3_25_u3() {
     }
 }
 
-/// Eq. (3.25), u₄ = ẋ₆: the printed
-/// `[(1 + cψcθ)v₂ + (cψsθsφ − sψcφ)v₃ + (sψsθcφ + sψsφ)v₄] / (1 + cψcθ + sψsφ + cψcφ + cθcφ)`
-/// is not the derivative of x₆ = (r₃₂ − r₂₃)/(1 + tr R) (the quotient rule gives a squared
-/// denominator, and the printed denominator even lacks the sin θ of r₂₂; eq. 5.10 has it). It
-/// agrees only at the origin. The crate uses the exact derivative (tested against dual numbers
-/// in `transforms.rs`).
+/// Eq. (3.25), u₄ = ẋ₆, is printed
+/// `[(1 + cψcθ)v₂ + (cψsθsφ − sψcφ)v₃ + (sψsθcφ + sψsφ)v₄] / (1 + cψcθ + sψsφ + cψcφ + cθcφ)`.
+/// It has two typos: the ω_z coefficient is r₁₃ = `cψsθcφ + sψsφ` (the r₁₃ slip of eq. 3.2),
+/// and the denominator's `sψsφ` is r₂₂'s `sψsθsφ`. With those fixed it reads
+/// `u₄ = [(1 + r₁₁)ω_x + r₁₂ω_y + r₁₃ω_z] / (1 + tr R)`, which is exact: the derivative of
+/// x₆ = (r₃₂ − r₂₃)/(1 + tr R) along the motion, and the crate's map. As printed it is wrong
+/// wherever θ ≠ 0 and the attitude is not trivial (it happens to be right at the origin).
 #[test]
 fn erratum_eq_3_25_u4() {
     let v = Vector4::new(0.8, 0.3, -0.5, 0.6);
@@ -142,6 +143,12 @@ fn erratum_eq_3_25_u4() {
         let (sf, cf, st, ct, sp, cp) = trig(q);
         ((1.0 + cp * ct) * v[1] + (cp * st * sf - sp * cf) * v[2] + (sp * st * cf + sp * sf) * v[3])
             / (1.0 + cp * ct + sp * sf + cp * cf + ct * cf)
+    };
+    // The same with exactly the two typos fixed: r₁₃ in the numerator, sθ in the denominator.
+    let fixed = |q: &[f64; 6]| {
+        let (sf, cf, st, ct, sp, cp) = trig(q);
+        ((1.0 + cp * ct) * v[1] + (cp * st * sf - sp * cf) * v[2] + (cp * st * cf + sp * sf) * v[3])
+            / (1.0 + cp * ct + sp * st * sf + cp * cf + ct * cf)
     };
     // x₆ along the true motion, by a central difference of the definition through R.
     let x6 = |q: &Vector6<f64>| {
@@ -156,8 +163,31 @@ fn erratum_eq_3_25_u4() {
         let u4 = chained_inputs(&qv, &v).unwrap()[3];
         assert!((u4 - fd).abs() < 1e-8, "u4 = {u4}, finite difference {fd}");
         assert!(
+            (fixed(&q) - u4).abs() < 1e-14,
+            "the fixed form is exact at {q:?}"
+        );
+        assert!(
             (printed(&q) - fd).abs() > 1e-3,
             "printed u4 should differ at {q:?}"
+        );
+    }
+    // Over a spread of states in the chained form's domain, the fixed form is the map (to the
+    // rounding of 1 + tr R, which is small near a rotation by π).
+    for i in 0..2000_u32 {
+        let f = |k: u32| (f64::from(i * 7919 + k * 104_729) * 0.618_033_988_75).fract();
+        let q = [
+            0.0,
+            0.0,
+            0.0,
+            6.0 * f(1) - 3.0,
+            3.0 * f(2) - 1.5,
+            3.0 * f(3) - 1.5,
+        ];
+        let u4 = chained_inputs(&Vector6::from(q), &v).unwrap()[3];
+        let fixed = fixed(&q);
+        assert!(
+            (fixed - u4).abs() < 1e-9 * (1.0 + u4.abs()),
+            "{q:?}: {fixed}, {u4}"
         );
     }
     // At the origin the printed form happens to be right: u₄ = ω_x / 2.
@@ -166,9 +196,10 @@ fn erratum_eq_3_25_u4() {
 }
 
 /// Inverse of (3.25): ω_z is printed `cψcθ{(sψsθsφ + cψcφ)u₂ − (sφcθ)u₃}`; the sign of the u₃
-/// term is wrong: ω_z = cψcθ{(sψsθsφ + cψcφ)u₂ + sφcθ u₃}. ω_y is printed correctly; the printed
-/// ω_x (with the u₄ coefficient `(1 + cψcθ + sψsθsφ + cψcφ + cθcφ)/(cψcθ)`) is not the inverse of
-/// u₄ either.
+/// term is wrong: ω_z = cψcθ{(sψsθsφ + cψcφ)u₂ + sφcθ u₃}. ω_y is printed correctly. The printed
+/// ω_x, `(1/cψcθ)[(1 + tr R)u₄ − (cψsφ − sψcφ)ω_y − (sψsθsφ + sψsφ)ω_z]`, is the inverse of the
+/// fixed u₄ with three slips: the divisor is 1 + r₁₁ = 1 + cψcθ, and the coefficients are
+/// r₁₂ = `cψsθsφ − sψcφ` and r₁₃ = `cψsθcφ + sψsφ`; so fixed, it is exact.
 #[test]
 fn erratum_eq_3_25_inverse() {
     let u = Vector4::new(0.7, -0.4, 0.9, 0.3);
@@ -191,6 +222,13 @@ fn erratum_eq_3_25_inverse() {
         assert!(
             (v[1] - wx_printed).abs() > 1e-2,
             "printed ω_x should differ at {q:?}"
+        );
+        let (r11, r12, r13) = (cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf);
+        let trace = r11 + (sp * st * sf + cp * cf) + ct * cf;
+        let wx_fixed = ((1.0 + trace) * u[3] - r12 * wy - r13 * wz_correct) / (1.0 + r11);
+        assert!(
+            (v[1] - wx_fixed).abs() < 1e-13,
+            "the fixed ω_x is exact at {q:?}"
         );
         // And the crate's v reproduces u exactly.
         let back = chained_inputs(&Vector6::from(q), &v).unwrap();

@@ -69,9 +69,11 @@ proptest! {
     }
 }
 
-/// Eq. (4.4) prints φ_d = cot⁻¹(cot θ_d / sin ψ_d + tan ψ_d / sin θ_d). For x_d6 = 0 the roll is
-/// φ_d = 2 atan(tan(ψ_d/2) tan(θ_d/2)) (from x₆ = tan(φ/2 + β)); the printed expression does not
-/// satisfy x₆(q_d) = 0. ψ_d and θ_d of (4.4) are right.
+/// Eq. (4.4) prints φ_d = cot⁻¹(cot θ_d / sin ψ_d + tan ψ_d / sin θ_d). From x₆ = tan(φ/2 + β),
+/// the roll is φ_d = 2 atan(x_d6) + 2 atan(tan(ψ_d/2) tan(θ_d/2)); the printed expression, which
+/// does not even depend on x_d6, gives x₆(q_d) ≠ x_d6: for x_d6 = 0 on a helix (θ_d ≠ 0), and for
+/// any x_d6 ≠ 0, even on the book's planar sinusoid (θ_d = 0, where it evaluates to 0). ψ_d and
+/// θ_d of (4.4) are right.
 #[test]
 fn erratum_eq_4_4_roll_reference() {
     let helix = Helix::new(2.0, 0.8, 1.2, Vector3::zeros()).unwrap();
@@ -94,10 +96,37 @@ fn erratum_eq_4_4_roll_reference() {
             "printed φ_d should miss x₆ = 0 at t = {t}"
         );
     }
+    // A rolling reference: the book's sinusoid with x_d6 = 0.3 sin t.
+    let rolling = FlatFn::new(|t: f64| {
+        let pi = std::f64::consts::PI;
+        FlatOutputs::new(
+            Vector4::new(t, (pi * t).sin(), 1.0, 0.3 * t.sin()),
+            Vector4::new(1.0, pi * (pi * t).cos(), 0.0, 0.3 * t.cos()),
+            Vector4::new(0.0, -pi * pi * (pi * t).sin(), 0.0, -0.3 * t.sin()),
+        )
+    });
+    for t in [0.4, 1.1, 2.5] {
+        let r = rolling.reference_point(t).unwrap();
+        let (phi, th, psi) = (r.q[3], r.q[4], r.q[5]);
+        let x6 = |phi: f64| {
+            let m = rotation_zyx(phi, th, psi);
+            (m[2][1] - m[1][2]) / (1.0 + m[0][0] + m[1][1] + m[2][2])
+        };
+        let x_d6 = 0.3 * t.sin();
+        let ours = 2.0 * x_d6.atan() + 2.0 * ((psi / 2.0).tan() * (th / 2.0).tan()).atan();
+        assert!((phi - ours).abs() < 1e-14 && (x6(phi) - x_d6).abs() < 1e-14);
+        let printed = (1.0 / (1.0 / th.tan() / psi.sin() + psi.tan() / th.sin())).atan();
+        assert!(printed.abs() < 1e-15, "θ_d = 0: the printed roll is 0");
+        assert!(
+            (x6(printed) - x_d6).abs() > 0.1,
+            "printed φ_d misses x_d6 at t = {t}"
+        );
+    }
 }
 
-/// Eq. (4.5): v_d1 = √(ẋ² + ẏ² + ż²) = u_d1/r₁₁, v_d3 = −r₁₁(r₂₃u_d2 + r₃₃u_d3) and
-/// v_d4 = r₁₁(r₂₂u_d2 + r₃₂u_d3) are right (unlike the inverse printed after 3.25).
+/// Eq. (4.5): v_d1 = u_d1/r₁₁ (= √(ẋ² + ẏ² + ż²) for ẋ_d > 0 only: the sign is ẋ_d's,
+/// `errata_chapter4.rs`), v_d3 = −r₁₁(r₂₃u_d2 + r₃₃u_d3) and v_d4 = r₁₁(r₂₂u_d2 + r₃₂u_d3) are
+/// right (unlike the inverse printed after 3.25).
 #[test]
 fn equation_4_5_speeds_and_rates() {
     let helix = Helix::new(2.0, 0.8, 1.2, Vector3::zeros()).unwrap();

@@ -5,6 +5,7 @@ use auv_core::integrate::Status;
 use auv_core::scenario::{BUILTIN, Scenario, ScenarioError};
 use auv_core::transforms::to_power;
 use auv_core::{Error, SingularityKind};
+use nalgebra::Vector6;
 use std::path::PathBuf;
 
 fn scenario_dir() -> PathBuf {
@@ -27,7 +28,14 @@ fn builtin_scenarios_are_the_example_files() {
         assert_eq!(from_file.to_toml(), *text);
         assert_eq!(from_file.name(), *name);
     }
-    assert!(Scenario::builtin("book-4.5").is_err(), "ambiguous prefix");
+    assert!(Scenario::builtin("book-6").is_err(), "ambiguous prefix");
+    assert!(
+        Scenario::builtin("book-6.2-robust").is_err(),
+        "ambiguous prefix"
+    );
+    // A scenario and its variants: the prefix names the scenario.
+    let base = Scenario::builtin("book-4.5").unwrap();
+    assert_eq!(base.name(), "book-4.5-point-stabilization");
     assert!(
         Scenario::builtin("nope")
             .unwrap_err()
@@ -81,20 +89,39 @@ fn z_norm(s: &auv_core::scenario::ScenarioSample) -> f64 {
     p[4].hypot(p[5])
 }
 
+/// §4.5.4 from the book's start, ‖q(0)‖ = 36.65 (y(0) = [−5, −2, −7, −5], z(0) = (0.5, 0.1)):
+/// the fast states y settle within about 10 s, driving z out to |z| ≈ 18 on the way; from there
+/// the corrected law brings z back in (‖q‖ = 7.43 at t = 120 s) and the printed one drives it out
+/// further (‖q‖ = 36.41).
 #[test]
 fn book_4_5_corrected_converges_and_as_printed_diverges() {
-    let run = Scenario::builtin("book-4.5-point-stabilization")
+    let at = |run: &auv_core::scenario::ScenarioRun, t: f64| *run.sample_near(t).unwrap();
+    let corrected = Scenario::builtin("book-4.5-point-stabilization")
         .unwrap()
         .run()
         .unwrap();
-    let (first, last) = (z_norm(&run.samples[0]), z_norm(run.samples.last().unwrap()));
-    assert!(last < 0.15 * first, "|z| {first} → {last}");
-    let run = Scenario::builtin("book-4.5-point-stabilization-as-printed")
+    let printed = Scenario::builtin("book-4.5-point-stabilization-as-printed")
         .unwrap()
         .run()
         .unwrap();
-    let (first, last) = (z_norm(&run.samples[0]), z_norm(run.samples.last().unwrap()));
-    assert!(last > first, "printed law: |z| {first} → {last}");
+    for run in [&corrected, &printed] {
+        assert!((at(run, 0.0).q.norm() - 36.651).abs() < 1e-3);
+        let p = to_power(&at(run, 0.0).x).unwrap();
+        assert!((p - Vector6::new(-5.0, -2.0, -7.0, -5.0, 0.5, 0.1)).norm() < 1e-12);
+    }
+    let (q0, q_end) = (at(&corrected, 0.0).q.norm(), at(&corrected, 120.0).q.norm());
+    assert!(q_end < 0.25 * q0, "corrected: ‖q‖ {q0} → {q_end}");
+    let (z10, z_end) = (
+        z_norm(&at(&corrected, 10.0)),
+        z_norm(&at(&corrected, 120.0)),
+    );
+    assert!(
+        z_end < 0.25 * z10,
+        "corrected: |z| {z10} at t = 10 → {z_end}"
+    );
+    let (z10, z_end) = (z_norm(&at(&printed, 10.0)), z_norm(&at(&printed, 120.0)));
+    assert!(z_end > 1.5 * z10, "printed: |z| {z10} at t = 10 → {z_end}");
+    assert!(at(&printed, 120.0).q.norm() > 0.9 * q0);
 }
 
 fn err(text: &str) -> ScenarioError {

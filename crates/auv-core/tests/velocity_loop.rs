@@ -10,7 +10,7 @@ use auv_core::controllers::{
 use auv_core::integrate::{SolveOptions, solve_ivp};
 use auv_core::models::{MarineCraft, Remus100Set, remus100};
 use auv_core::reference::Sinusoid;
-use auv_core::scenario::schema::{Gains4, ModelSpec, Remus100SetSpec};
+use auv_core::scenario::schema::{Gains4, InitialSpec, ModelSpec, Remus100SetSpec};
 use auv_core::scenario::{Scenario, ScenarioRun, ScenarioSample};
 use auv_core::simulate::SimulationOptions;
 use auv_core::simulate_dynamic::{CommandFeedforward, DynamicClosedLoop, DynamicSimulationOptions};
@@ -349,7 +349,17 @@ fn trace(result: Result<ScenarioRun, auv_core::Failed<ScenarioRun>>) -> Trace {
 /// same scenario with its `[model]` set to REMUS 100 (field-adjusted, inner gains K), trimmed to
 /// `B = W` or as measured.
 fn book(name: &str, trim: bool) -> (f64, Trace) {
-    let scenario = Scenario::builtin(name).unwrap();
+    book_from(name, None, trim)
+}
+
+/// [`book`], started from `initial` instead of the scenario's own start.
+fn book_from(name: &str, initial: Option<InitialSpec>, trim: bool) -> (f64, Trace) {
+    let mut scenario = Scenario::builtin(name).unwrap();
+    if let Some(initial) = initial {
+        let mut spec = scenario.spec().clone();
+        spec.initial = initial;
+        scenario = Scenario::from_spec(spec).unwrap();
+    }
     let kinematic = scenario.run().unwrap();
     let kin_final = kinematic.samples.last().unwrap().position_error();
     let mut spec = scenario.spec().clone();
@@ -423,9 +433,9 @@ fn dynamic_feedback_linearization_tracks_on_remus100() {
     check_tracking("book-4.4-dynamic-feedback");
 }
 
-/// Point stabilization on REMUS 100. Trimmed neutral, the corrected time-varying law still
-/// brings the vehicle from |p| = 5 m (chained x(0) = [−5, −2, 0, −7, 0, −5])
-/// to within 1 m of the origin. As measured (B − W = 7 N), it cannot: near
+/// Point stabilization on REMUS 100, from |p| = 5 m (chained x(0) = [−5, −2, 0, −7, 0, −5], the
+/// book's y(0) with the position at the origin's y and z). Trimmed neutral, the corrected
+/// time-varying law still brings the vehicle to within 1 m of the origin. As measured (B − W = 7 N), it cannot: near
 /// the target the vehicle is almost at rest, heave is not actuated and pitch changes depth
 /// only with forward speed, so it rises at up to the terminal speed
 /// w∞ = √((B − W)/|Z_ww|) = √(7/131) = 0.231 m/s where the quadratic heave drag balances
@@ -433,7 +443,11 @@ fn dynamic_feedback_linearization_tracks_on_remus100() {
 #[test]
 fn point_stabilization_on_remus100() {
     let name = "book-4.5-point-stabilization";
-    let (_, t) = book(name, true);
+    let near = Some(InitialSpec {
+        chained: Some([-5.0, -2.0, 0.0, -7.0, 0.0, -5.0]),
+        ..InitialSpec::default()
+    });
+    let (_, t) = book_from(name, near, true);
     assert!(t.failure.is_none(), "{:?}", t.failure);
     assert!(
         *t.error.last().unwrap() < 1.0,
@@ -442,7 +456,7 @@ fn point_stabilization_on_remus100() {
     );
     assert!((t.error[0] - 5.0).abs() < 1e-9, "{}", t.error[0]);
 
-    let (_, t) = book(name, false);
+    let (_, t) = book_from(name, near, false);
     assert!(t.failure.is_none(), "{:?}", t.failure);
     let c = craft();
     let p = c.params();

@@ -62,7 +62,8 @@ impl Scenario {
         Self::from_toml_str(py, &text)
     }
 
-    /// A built-in scenario by name, or by a prefix naming exactly one (`"book-4.3"`).
+    /// A built-in scenario by name, or by a prefix naming exactly one (`"book-4.3"`) or one and
+    /// its variants (`"book-4.5"` is `book-4.5-point-stabilization`).
     #[staticmethod]
     fn builtin(py: Python<'_>, name: &str) -> PyResult<Self> {
         let inner = CoreScenario::builtin(name).map_err(|e| scenario_err(py, e))?;

@@ -10,6 +10,12 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../../examples/scenarios/book-4.3-approximate-linearization.toml"),
     ),
     (
+        "book-listing-4.3.2-approximate-linearization",
+        include_str!(
+            "../../../../examples/scenarios/book-listing-4.3.2-approximate-linearization.toml"
+        ),
+    ),
+    (
         "book-4.4-dynamic-feedback",
         include_str!("../../../../examples/scenarios/book-4.4-dynamic-feedback.toml"),
     ),
@@ -60,8 +66,9 @@ pub const BUILTIN: &[(&str, &str)] = &[
 ];
 
 impl Scenario {
-    /// A built-in scenario by its name, or by a prefix that names exactly one
-    /// (`"book-4.3"`).
+    /// A built-in scenario by its name, or by a prefix that names exactly one (`"book-4.3"`),
+    /// or one and its variants, whose names extend it (`"book-4.5"` is
+    /// `book-4.5-point-stabilization`, not `…-as-printed`).
     ///
     /// # Errors
     /// [`ScenarioError`] listing the names when none or several match.
@@ -79,8 +86,14 @@ impl Scenario {
             .iter()
             .filter(|(n, _)| n.starts_with(name))
             .collect();
-        let (_, text) = match (exact, matches.as_slice()) {
-            (Some(found), _) | (None, &[found]) => *found,
+        // The shortest match, when every other match extends its name.
+        let base = matches
+            .iter()
+            .min_by_key(|(n, _)| n.len())
+            .filter(|(base, _)| matches.iter().all(|(n, _)| n.starts_with(base)))
+            .copied();
+        let (_, text) = match (exact, base) {
+            (Some(found), _) | (None, Some(found)) => *found,
             _ => {
                 let names: Vec<_> = BUILTIN.iter().map(|(n, _)| *n).collect();
                 return Err(ScenarioError {
