@@ -120,3 +120,43 @@ RESULT_ARRAYS = (
     "t", "q", "v", "x", "u", "zeta", "q_ref", "v_ref", "x_ref", "u_ref", "q_error", "x_error",
     "u_error",
 )  # fmt: skip
+
+
+def monte_carlo(n: int, reps: int) -> None:
+    """``auv.monte_carlo`` of book-4.3: runs per second on 1 and 2 threads, and the memory a
+    study holds (its metrics, no trajectories)."""
+    print(f"\n## monte_carlo: {n} runs of book-4.3 (the 1001-sample grid; metrics kept)\n")
+    scenario = auv.Scenario.builtin("book-4.3-approximate-linearization")
+    spread_q0 = [0.1] * 3 + [0.05] * 3
+
+    def study(threads: int):
+        return auv.monte_carlo(scenario, runs=n, threads=threads, initial_spread=spread_q0)
+
+    study(2)  # warm up
+    wall: dict[int, list[float]] = {1: [], 2: []}
+    for _ in range(reps):
+        for threads in (1, 2):
+            gc.collect()
+            wall[threads].append(clock(lambda th=threads: study(th))[0])
+    held = study(2)
+    metrics = ("q0", "final_error", "max_error", "integral_squared_error", "control_effort",
+               "t_end", "nfev", "failed")  # fmt: skip
+    held_bytes = sum(getattr(held, m).nbytes for m in metrics)
+    failures = int(held.failed.sum())
+    del held
+    one = median(wall[1])
+    rows = [
+        [
+            threads,
+            spread(wall[threads]),
+            f"{n / median(wall[threads]):,.0f}",
+            "1.00×" if threads == 1 else f"**{one / median(wall[threads]):.2f}×**",
+        ]
+        for threads in (1, 2)
+    ]
+    print(table(["threads", "wall time per study", "runs per second", "speed-up"], rows))
+    print(
+        f"\nA study of {n} runs keeps its metrics, {held_bytes / 2**10:.0f} KiB as arrays "
+        f"({held_bytes / n:.0f} B a run, no trajectories); {failures} failed runs; "
+        f"load {load_average()}"
+    )

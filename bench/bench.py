@@ -16,7 +16,8 @@ Prints markdown tables (the figures of docs/benchmarks.md). The sections:
   the scipy loop followed by the per-sample outputs a Result holds, computed in Python;
 * ``integrate``: ``auv.integrate`` against ``solve_ivp`` on the same Python callables;
 * ``batch``: ``auv.simulate_many`` of perturbed runs on 1 and 2 threads, memory per run and
-  RSS across repeated batches;
+  RSS across repeated batches; ``auv.monte_carlo`` of as many runs, runs per second and the
+  memory a study holds;
 * ``growth``: time against the simulated horizon and against the tolerance;
 * ``transforms``: ``auv.transforms.*`` on 10⁶ states against numpy;
 * ``edge``: the latency of one ``auv.simulate`` call, and the same calls alternating with the
@@ -37,7 +38,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import closed_loops as cl  # noqa: E402
-from batches import batch  # noqa: E402
+from batches import batch, monte_carlo  # noqa: E402
 from common import load_average, machine, table  # noqa: E402
 from edge import edge, edge_interleaved  # noqa: E402
 from maps import transforms  # noqa: E402
@@ -72,6 +73,7 @@ def main() -> None:
         integrate(loops, max(3, reps // 2))
     if "batch" in only:
         batch(n_batch, 2 if args.quick else 3)
+        monte_carlo(n_batch, 2 if args.quick else 3)
     if "growth" in only:
         growth(loops, reps, args.plot)
     if "transforms" in only:

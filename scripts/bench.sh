@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Reproduces the figures of docs/benchmarks.md: the criterion benches of auv-core
-# (RK45 on Arenstorf, per-state transforms, the book's closed loops with their RHS floor), then
-# bench/bench.py (auv against a hand-written scipy loop, integrate, simulate_many scaling, cost
-# growth, transforms on 10⁶ states), the latency of one run in Rust and through auv.simulate
-# (the Python edge), and the MCAP recording throughput (auv-record's record_throughput bench)
-# with the peak memory of `auv run` at two run lengths (crates/auv-cli/benches/record.sh, once
-# each). CI does not run it.
+# (RK45 on Arenstorf, per-state transforms, the book's closed loops with their RHS floor), the
+# headline (bench/headline.py: book-4.3 cold and warm against a scipy loop, quiet and busy), then
+# bench/bench.py (the scenarios, integrate, simulate_many and monte_carlo scaling, growth with
+# horizon and tolerance, transforms on 10⁶ states), the latency of one run in Rust and through
+# auv.simulate (the Python edge), the cost growth of auv run and auv.simulate to 10⁵ s
+# (bench/cost_growth.py), and the MCAP recording throughput (auv-record's record_throughput
+# bench) with the peak memory of `auv run` at two run lengths (crates/auv-cli/benches/record.sh,
+# once each). CI runs only `bench/headline.py --quick`, which asserts step counts and states.
 #
 # Needs a Python with auv installed in release mode and the test extra (scipy), e.g.
 #   python3 -m venv .venv && .venv/bin/pip install '.[test]'
@@ -42,6 +44,9 @@ step "cargo bench: integrate, kinematics, closed_loop"
 cargo bench -p auv-core --bench integrate --bench kinematics --bench closed_loop 2>&1 |
     tee "$out/criterion.txt" | grep -E '^[a-z_]+/|time:|thrpt:|nfev|^\||µs/solve'
 
+step "the headline: book-4.3 cold and warm against the scipy loop, quiet and under two busy processes"
+"$PYTHON" bench/headline.py --load 2 | tee "$out/headline.txt"
+
 step "bench/bench.py $*"
 plot=()
 if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
@@ -52,6 +57,9 @@ fi
 step "the Python edge: one run in Rust, then one auv.simulate call (call_latency, bench.py --only edge)"
 cargo bench -p auv-core --bench call_latency 2>&1 | tee "$out/call_latency.txt" | grep -E '^\|'
 "$PYTHON" bench/bench.py --only edge | tee "$out/edge.txt"
+
+step "cost growth: auv run and auv.simulate against simulated time and output rate"
+"$PYTHON" bench/cost_growth.py | tee "$out/cost_growth.txt"
 
 step "MCAP recording: the recorder alone (auv-record), then auv run for 360 s and 3600 s at 100 Hz (peak RSS flat)"
 RUNS=1 LONG=0 bash crates/auv-cli/benches/record.sh 2>&1 | tee "$out/record.txt" |

@@ -29,3 +29,6 @@ python3 -m venv "$venv"
 # The installed package is what is tested: the source tree keeps it under python/, which is
 # not on sys.path.
 "$venv/bin/python" -m pytest -q tests
+
+step "benchmark, quick mode: auv.simulate and the scipy loop take the same steps (no timings)"
+"$venv/bin/python" bench/headline.py --quick
