@@ -107,7 +107,7 @@ fn run(
     duration: f64,
 ) -> Result<Vec<(f64, State)>, BoxError> {
     let options = SolveOptions {
-        rtol: 1e-8,
+        rtol: 1e-8.into(),
         atol: 1e-10.into(),
         t_eval: Some(OutputTimes::uniform(0.0, duration, 1.0)),
         ..SolveOptions::default()

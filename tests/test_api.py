@@ -161,7 +161,6 @@ def test_plot_functions_document_parameters_and_returns(f: Callable[..., Any]) -
 @pytest.mark.parametrize(
     "call",
     [
-        lambda: auv.integrate(lambda t, y: y, (0, 1), [1.0], rtoll=1e-3),
         lambda: auv.simulate_many([], thread=2),
         lambda: auv.make_scenario(controler=None),
         lambda: auv.simulate(controller=None, bogus=1),
@@ -171,6 +170,12 @@ def test_plot_functions_document_parameters_and_returns(f: Callable[..., Any]) -
 def test_unknown_keyword_arguments_raise(call: Callable[[], Any]) -> None:
     with pytest.raises(TypeError):
         call()
+
+
+def test_unknown_integrate_options_warn_as_scipy_does() -> None:
+    # solve_ivp passes **options to the solver, which ignores unknown ones with a warning.
+    with pytest.warns(UserWarning, match="`rtoll`"):
+        auv.integrate(lambda t, y: y, (0, 1), [1.0], rtoll=1e-3)
 
 
 def test_help_of_simulate_reads_well() -> None:

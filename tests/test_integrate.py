@@ -81,10 +81,10 @@ def test_steps_and_solution_match_scipy(name: str) -> None:
     # stages with numpy's dot, in another order, and numpy picks its kernel by CPU), which the
     # Arenstorf orbit amplifies (to a few 1e-9 at rtol 1e-6 on some CPUs).
     assert ours.t.shape == theirs.t.shape
-    assert ours.y.shape == (theirs.t.size, len(y0))
+    assert ours.y.shape == theirs.y.shape == (len(y0), theirs.t.size)
     tol = 1e-7 if name.startswith("arenstorf") else 1e-9
     np.testing.assert_allclose(ours.t, theirs.t, rtol=0, atol=tol)
-    np.testing.assert_allclose(ours.y, theirs.y.T, rtol=0, atol=tol)
+    np.testing.assert_allclose(ours.y, theirs.y, rtol=0, atol=tol)
     assert ours.naccept + ours.nreject > 0
     start = 1 if "first_step" in kw else 2  # f(t0, y0), and one more to choose the step
     assert ours.nfev == start + 6 * (ours.naccept + ours.nreject)
@@ -106,7 +106,7 @@ def test_t_eval_matches_scipy() -> None:
     )
     same_steps(ours, theirs, dense_t=False)
     np.testing.assert_array_equal(ours.t, theirs.t)
-    np.testing.assert_allclose(ours.y, theirs.y.T, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(ours.y, theirs.y, rtol=1e-6, atol=1e-6)
 
 
 def test_strided_t_eval_and_y0_are_accepted() -> None:
@@ -114,7 +114,7 @@ def test_strided_t_eval_and_y0_are_accepted() -> None:
     y0 = np.array([[1.0, 9.0], [0.0, 9.0]])[:, 0]
     ours, theirs = both(oscillator, (0.0, 10.0), y0, t_eval=t_eval)
     same_steps(ours, theirs, dense_t=False)
-    np.testing.assert_allclose(ours.y, theirs.y.T, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(ours.y, theirs.y, rtol=1e-10, atol=1e-10)
 
 
 def test_events_match_scipy() -> None:
@@ -152,11 +152,16 @@ def test_dense_output_matches_scipy() -> None:
     ours, theirs = both(arenstorf, (0.0, 3.0), ARENSTORF_Y0, rtol=1e-8, dense_output=True)
     ts = np.linspace(0.0, 3.0, 101)
     assert ours.sol is not None
-    np.testing.assert_allclose(ours.sol(ts), theirs.sol(ts).T, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(ours.sol(ts), theirs.sol(ts), rtol=1e-7, atol=1e-7)
     np.testing.assert_allclose(ours.sol(1.5), theirs.sol(1.5), rtol=1e-7, atol=1e-7)
     assert ours.sol.t_min == 0.0 and ours.sol.t_max == 3.0
-    with pytest.raises(ValueError):
-        ours.sol(4.0)
+    np.testing.assert_allclose(ours.sol.ts, theirs.sol.ts, rtol=0, atol=1e-9)
+    assert ours.sol.n_segments == theirs.sol.n_segments
+    assert ours.sol.ascending == theirs.sol.ascending
+    # Outside the span both extrapolate the last interpolant.
+    np.testing.assert_allclose(ours.sol(3.1), theirs.sol(3.1), rtol=1e-7, atol=1e-7)
+    with pytest.raises(ValueError, match="1-D"):
+        ours.sol(np.zeros((2, 2)))
     assert auv.integrate(decay, (0.0, 1.0), [1.0]).sol is None
 
 
@@ -192,8 +197,8 @@ def test_exception_in_event_propagates_unchanged() -> None:
 @pytest.mark.parametrize(
     ("kw", "name"),
     [
-        ({"rtol": -1.0}, "rtol"),
         ({"atol": [1e-6, 1e-6]}, "atol"),
+        ({"atol": -1.0}, "atol"),
         ({"t_eval": [0.0, 2.0]}, "t_eval"),
         ({"max_step": 0.0}, "max_step"),
         ({"first_step": 5.0}, "first_step"),
@@ -227,7 +232,7 @@ def test_non_finite_derivative_fails_without_raising() -> None:
 
 def test_empty_state_and_large_state() -> None:
     r = auv.integrate(lambda t, y: y, (0.0, 1.0), np.zeros(0))
-    assert r.success and r.y.shape[1] == 0
+    assert r.success and r.y.shape[0] == 0
     n = 50
     a = -np.linspace(0.1, 2.0, n)
     ours, theirs = both(lambda t, y: a * y, (0.0, 3.0), np.ones(n))
@@ -254,7 +259,8 @@ arrays_any = hnp.arrays(
 @given(
     y0=arrays_any,
     t0=floats_any,
-    tf=floats_any,
+    # An infinite end runs until a terminal event (test_infinite_end_with_a_terminal_event).
+    tf=floats_any.filter(lambda x: not np.isinf(x)),
     rtol=floats_any,
     atol=st.one_of(floats_any, arrays_any),
     first_step=st.one_of(st.none(), floats_any),
@@ -286,3 +292,96 @@ def test_integrate_survives_any_return_value_of_fun(out: Any) -> None:
         auv.integrate(lambda t, y: out, (0.0, 1.0), [1.0, 2.0])
     except ALLOWED:
         pass
+
+
+# ---------------------------------------------------------------------------------------------
+# scipy's interface: the cases its own test suite (tests/test_scipy_ivp_suite.py) leaves out
+
+
+def test_result_is_a_dict_with_attributes_and_pickles() -> None:
+    import pickle
+
+    r = auv.integrate(
+        oscillator, (0.0, 2.0), [1.0, 0.0], dense_output=True, events=lambda t, y: y[0]
+    )
+    assert isinstance(r, dict) and r["nfev"] == r.nfev
+    assert {"t", "y", "sol", "t_events", "y_events", "nfev", "status", "message"} <= set(r)
+    back = pickle.loads(pickle.dumps(r))
+    np.testing.assert_array_equal(back.y, r.y)
+    np.testing.assert_array_equal(back.t_events[0], r.t_events[0])
+    ts = np.linspace(-0.5, 2.5, 31)
+    np.testing.assert_array_equal(back.sol(ts), r.sol(ts))
+    assert back.sol.n_segments == r.sol.n_segments
+    assert "nfev" in repr(r) and "nfev" in dir(r)
+    with pytest.raises(AttributeError):
+        r.nonexistent  # noqa: B018
+
+
+def test_args_vectorized_and_method_match_scipy() -> None:
+    def damped(t: float, y: np.ndarray, k: float, c: float) -> np.ndarray:
+        return np.array([y[1], -k * y[0] - c * y[1]])
+
+    def damped_columns(t: float, y: np.ndarray) -> np.ndarray:
+        assert y.shape == (2, 1)
+        return np.vstack([y[1], -4.0 * y[0] - 0.3 * y[1]])
+
+    def crossing(t: float, y: np.ndarray, k: float, c: float) -> float:
+        return float(y[0])
+
+    kw = {"rtol": 1e-8, "atol": 1e-10}
+    ours, theirs = both(damped, (0.0, 5.0), [1.0, 0.0], args=(4.0, 0.3), events=crossing, **kw)
+    same_steps(ours, theirs)
+    np.testing.assert_allclose(ours.t_events[0], theirs.t_events[0], rtol=1e-12)
+    ours, theirs = both(damped_columns, (0.0, 5.0), [1.0, 0.0], vectorized=True, **kw)
+    same_steps(ours, theirs)
+    # The step sizes agree to rounding, which the error estimate (a difference of nearly
+    # equal sums) amplifies; see test_steps_and_solution_match_scipy.
+    np.testing.assert_allclose(ours.y, theirs.y, rtol=0, atol=1e-9)
+    r = auv.integrate(oscillator, (0.0, 1.0), [1.0, 0.0], scipy_integrate.RK45)
+    assert r.success
+    with pytest.raises(ValueError, match="RK45"):
+        auv.integrate(oscillator, (0.0, 1.0), [1.0, 0.0], method="LSODA")
+
+
+def test_array_rtol_and_small_rtol_match_scipy() -> None:
+    kw = {"rtol": [1e-6, 1e-9, 1e-6, 1e-9], "atol": 1e-12}
+    ours, theirs = both(arenstorf, (0.0, ARENSTORF_T), ARENSTORF_Y0, **kw)
+    same_steps(ours, theirs)
+    for rtol in (0.0, -1.0, [1e-3, 1e-20]):
+        with pytest.warns(UserWarning, match="rtol"):
+            ours = auv.integrate(oscillator, (0.0, 1.0), [1.0, 0.0], rtol=rtol)
+        with pytest.warns(UserWarning, match="rtol"):
+            theirs = scipy_integrate.solve_ivp(oscillator, (0.0, 1.0), [1.0, 0.0], rtol=rtol)
+        same_steps(ours, theirs)
+
+
+def test_ignored_options_warn_as_in_scipy() -> None:
+    with pytest.warns(UserWarning, match="`jac`, `min_step`"):
+        r = auv.integrate(oscillator, (0.0, 1.0), [1.0, 0.0], jac=None, min_step=1e-3)
+    assert r.success
+
+
+def test_infinite_end_with_a_terminal_event() -> None:
+    def ground(t: float, y: np.ndarray) -> float:
+        return float(y[0])
+
+    ground.terminal = True  # type: ignore[attr-defined]
+    ground.direction = -1  # type: ignore[attr-defined]
+
+    def fall(t: float, y: np.ndarray) -> list[float]:
+        return [y[1], -9.81]
+
+    ours, theirs = both(fall, (0.0, np.inf), [10.0, 0.0], events=ground)
+    same_steps(ours, theirs)
+    assert ours.status == 1
+    np.testing.assert_allclose(ours.t_events[0], np.sqrt(20.0 / 9.81), rtol=1e-12)
+
+
+def test_complex_state_is_accurate() -> None:
+    def rotate(t: float, y: np.ndarray) -> np.ndarray:
+        return 1j * y
+
+    r = auv.integrate(rotate, (0.0, 3.0), [1.0 + 0.5j], rtol=1e-9, atol=1e-12, dense_output=True)
+    assert r.y.dtype == np.complex128 and r.y.shape == (1, r.t.size)
+    np.testing.assert_allclose(r.y[0], (1.0 + 0.5j) * np.exp(1j * r.t), rtol=1e-7)
+    np.testing.assert_allclose(r.sol(1.5), (1.0 + 0.5j) * np.exp(1.5j), rtol=1e-7)

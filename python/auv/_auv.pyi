@@ -12,11 +12,10 @@ import numpy.typing as npt
 
 __all__ = [
     "AuvError",
+    "DenseSolution",
     "DomainError",
     "IntegrationError",
     "MonteCarloResult",
-    "OdeResult",
-    "OdeSolution",
     "Result",
     "Scenario",
     "SINGULARITY_KINDS",
@@ -108,57 +107,37 @@ def from_power(
 ) -> npt.NDArray[np.float64]: ...
 
 @final
-class OdeSolution:
-    @property
-    def t_min(self) -> float: ...
-    @property
-    def t_max(self) -> float: ...
+class DenseSolution:
     @property
     def ts(self) -> npt.NDArray[np.float64]: ...
-    def __call__(self, t: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
-
-@final
-class OdeResult:
     @property
-    def t(self) -> npt.NDArray[np.float64]: ...
-    @property
-    def y(self) -> npt.NDArray[np.float64]: ...
-    @property
-    def nfev(self) -> int: ...
-    @property
-    def naccept(self) -> int: ...
-    @property
-    def nreject(self) -> int: ...
-    @property
-    def njev(self) -> int: ...
-    @property
-    def nlu(self) -> int: ...
-    @property
-    def status(self) -> int: ...
-    @property
-    def message(self) -> str: ...
-    @property
-    def success(self) -> bool: ...
-    @property
-    def t_events(self) -> list[npt.NDArray[np.float64]]: ...
-    @property
-    def y_events(self) -> list[npt.NDArray[np.float64]]: ...
-    @property
-    def sol(self) -> OdeSolution | None: ...
+    def n_segments(self) -> int: ...
+    def evaluate(self, t: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def evaluate_one(self, t: float) -> npt.NDArray[np.float64]: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
+    @staticmethod
+    def _from_parts(
+        ts: Sequence[float],
+        t_old: Sequence[float],
+        t_new: Sequence[float],
+        y_old: Sequence[Sequence[float]],
+        q: Sequence[Sequence[Sequence[float]]],
+        dim: int,
+    ) -> DenseSolution: ...
 
 def integrate(
     fun: Callable[[float, npt.NDArray[np.float64]], npt.ArrayLike],
-    t_span: npt.ArrayLike,
+    t_span: tuple[float, float],
     y0: npt.ArrayLike,
     *,
-    rtol: float = 1e-3,
+    rtol: float | npt.ArrayLike | None = None,
     atol: float | npt.ArrayLike | None = None,
     t_eval: npt.ArrayLike | None = None,
     max_step: float = ...,
     first_step: float | None = None,
-    events: Callable[..., float] | Sequence[Callable[..., float]] | None = None,
+    events: Sequence[Callable[..., float]] | None = None,
     dense_output: bool = False,
-) -> OdeResult: ...
+) -> dict[str, Any]: ...
 
 @final
 class Scenario:

@@ -11,6 +11,65 @@ use common::ode::{opts, oscillator};
 use nalgebra::Vector2;
 
 #[test]
+fn an_infinite_end_stops_at_the_terminal_event_with_the_finite_span_steps() {
+    // scipy's t_span = (0, inf): the solver runs until the terminal event. The steps are those
+    // of a finite end beyond the event (the end enters only the clipping of the last step).
+    let rhs = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(y[1], -9.81));
+    let run = |tf: f64| {
+        let mut ev = [Event::new(|_t, y: &Vector2<f64>| y[0])
+            .terminal()
+            .direction(Direction::Decreasing)];
+        solve_ivp(
+            rhs,
+            (0.0, tf),
+            Vector2::new(10.0, 0.0),
+            &opts(1e-8, 1e-10).first_step(0.1),
+            &mut ev,
+        )
+        .unwrap()
+    };
+    let (inf, far) = (run(f64::INFINITY), run(1e6));
+    assert_eq!(inf.status, Status::TerminalEvent);
+    assert_eq!(inf.t, far.t);
+    assert_eq!(inf.t_events, far.t_events);
+    assert!((inf.t_events[0][0] - (20.0_f64 / 9.81).sqrt()).abs() < 1e-10);
+}
+
+#[test]
+fn a_per_component_rtol_of_equal_values_is_the_scalar_rtol() {
+    let scalar = solve_ivp(
+        oscillator,
+        (0.0, 10.0),
+        Vector2::new(1.0, 0.0),
+        &opts(1e-7, 1e-9),
+        &mut [],
+    )
+    .unwrap();
+    let listed = SolveOptions::default().rtol([1e-7, 1e-7]).atol(1e-9);
+    let per = solve_ivp(
+        oscillator,
+        (0.0, 10.0),
+        Vector2::new(1.0, 0.0),
+        &listed,
+        &mut [],
+    )
+    .unwrap();
+    assert_eq!(scalar.t, per.t);
+    assert_eq!(scalar.y, per.y);
+    // A tighter rtol on one component only takes more steps.
+    let tighter = SolveOptions::default().rtol([1e-7, 1e-10]).atol(1e-12);
+    let more = solve_ivp(
+        oscillator,
+        (0.0, 10.0),
+        Vector2::new(1.0, 0.0),
+        &tighter,
+        &mut [],
+    )
+    .unwrap();
+    assert!(more.stats.naccept > scalar.stats.naccept);
+}
+
+#[test]
 fn falling_ball_hits_the_ground() {
     let g = 9.81;
     let h0 = 10.0;

@@ -135,6 +135,8 @@ fn invalid_options_are_named() {
     let y0 = Vector2::new(1.0, 0.0);
     let cases: Vec<(SolveOptions, &str)> = vec![
         (SolveOptions::default().rtol(-1.0), "rtol"),
+        (SolveOptions::default().rtol([1e-3, 0.0]), "rtol"),
+        (SolveOptions::default().rtol(vec![1e-3; 3]), "rtol"),
         (SolveOptions::default().atol(-1e-6), "atol"),
         (SolveOptions::default().atol(vec![1e-6; 3]), "atol"),
         (SolveOptions::default().max_step(-1.0), "max_step"),
@@ -166,6 +168,13 @@ fn invalid_options_are_named() {
         f.error,
         Error::InvalidParameter { name: "y0", .. }
     ));
+    for span in [(f64::NAN, 1.0), (f64::INFINITY, 1.0), (0.0, f64::NAN)] {
+        let f = solve_ivp(oscillator, span, y0, &SolveOptions::default(), &mut []).unwrap_err();
+        assert!(matches!(
+            f.error,
+            Error::InvalidParameter { name: "t_span", .. }
+        ));
+    }
     assert!(Rk45::new(oscillator, 0.0, y0, 1.0, &SolveOptions::default().rtol(0.0)).is_err());
 }
 
@@ -221,7 +230,7 @@ proptest! {
         t_eval in proptest::option::of(proptest::collection::vec(any_f64(), 0..5)),
         t0 in any_f64(), tf in any_f64(), y in any_f64(), max_steps in 0usize..5,
     ) {
-        let o = SolveOptions { rtol, atol: atol.into(), max_step, first_step, t_eval: t_eval.map(Into::into), dense_output: true, max_steps };
+        let o = SolveOptions { rtol: rtol.into(), atol: atol.into(), max_step, first_step, t_eval: t_eval.map(Into::into), dense_output: true, max_steps };
         let r = o.validate((t0, tf), &Vector1::new(y));
         if let Err(e) = &r {
             let typed = matches!(e, Error::InvalidParameter { .. });

@@ -220,22 +220,21 @@ pub(crate) fn vector_of_len(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyR
     }
 }
 
-/// The `(rows, cols)` float64 array of equal-length rows (shape `(0, cols)` when empty).
-///
-/// # Errors
-/// Only if numpy fails to allocate.
-pub(crate) fn rows_to_numpy<'py, R: AsRef<[f64]>>(
+/// An `(n, m)` float64 array whose column `j` is `columns[j]` (scipy's layout of `y`: one
+/// column per time).
+pub(crate) fn columns_to_numpy<'py, C: AsRef<[f64]>>(
     py: Python<'py>,
-    rows: &[R],
-    cols: usize,
+    columns: &[C],
+    n: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let mut flat = Vec::with_capacity(rows.len() * cols);
-    for r in rows {
-        flat.extend_from_slice(r.as_ref());
+    let m = columns.len();
+    let mut flat = vec![0.0; n * m];
+    for (j, c) in columns.iter().enumerate() {
+        for (i, &v) in c.as_ref().iter().enumerate() {
+            flat[i * m + j] = v;
+        }
     }
-    Ok(PyArray1::from_vec(py, flat)
-        .reshape([rows.len(), cols])?
-        .into_any())
+    Ok(PyArray1::from_vec(py, flat).reshape([n, m])?.into_any())
 }
 
 /// Reads `obj` as one `R × C` matrix (shape `(R, C)`) or a stack of them (`(n, R, C)`),

@@ -4,128 +4,108 @@
 //! No numerics live here. The right-hand side and the event functions are Python callables,
 //! called with the GIL held. An exception they raise is stashed, the core is told the
 //! right-hand side failed (or an event returned NaN), and once the solver has returned the
-//! original exception is raised unchanged.
+//! original exception is raised unchanged. The result is a dict of scipy's `OdeResult` fields
+//! (arrays in scipy's layout); `auv.ivp` wraps it, and holds the scipy-compatible interface.
 
 use std::cell::RefCell;
 
 use auv_core::Error;
 use auv_core::integrate::{
-    Atol, Direction, Event, Failed, OdeSolution as CoreOdeSolution, Solution, SolveOptions, Status,
-    solve_ivp,
+    DenseSegment, Direction, Event, Failed, OdeSolution as CoreOdeSolution, Solution, SolveOptions,
+    Status, Tolerance, solve_ivp,
 };
 use nalgebra::{DVector, Dyn};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyList;
+use pyo3::types::{PyDict, PyList, PyTuple};
 
-use crate::convert::{rows_to_numpy, vector, vector_of_len};
+use crate::convert::{columns_to_numpy, vector, vector_of_len};
 use crate::errors::to_pyerr;
 
-/// The result of `integrate` (scipy's `OdeResult`, with `y` of shape `(n, len(y0))`).
-#[pyclass(module = "auv", frozen, name = "OdeResult")]
-pub struct OdeResult {
-    /// Times, shape (n,).
-    #[pyo3(get)]
-    t: Py<PyAny>,
-    /// States, shape (n, len(y0)): one row per time (scipy: (len(y0), n)).
-    #[pyo3(get)]
-    y: Py<PyAny>,
-    /// Number of evaluations of `fun`.
-    #[pyo3(get)]
-    nfev: usize,
-    /// Number of accepted steps.
-    #[pyo3(get)]
-    naccept: usize,
-    /// Number of rejected steps.
-    #[pyo3(get)]
-    nreject: usize,
-    /// -1 failed, 0 reached the end of t_span, 1 a terminal event occurred.
-    #[pyo3(get)]
-    status: i32,
-    /// Why the solver stopped.
-    #[pyo3(get)]
-    message: String,
-    /// One array of event times per event function.
-    #[pyo3(get)]
-    t_events: Py<PyAny>,
-    /// One array of shape (k, len(y0)) of states at the events per event function.
-    #[pyo3(get)]
-    y_events: Py<PyAny>,
-    /// The continuous solution (`OdeSolution`) when `dense_output=True`, else None.
-    #[pyo3(get)]
-    sol: Py<PyAny>,
-}
-
-#[pymethods]
-impl OdeResult {
-    /// Whether the solver reached the end of t_span or a terminal event (status >= 0).
-    #[getter]
-    fn success(&self) -> bool {
-        self.status >= 0
-    }
-
-    /// Number of evaluations of the Jacobian (always 0: RK45 is explicit).
-    #[getter]
-    fn njev(&self) -> usize {
-        0
-    }
-
-    /// Number of LU decompositions (always 0: RK45 is explicit).
-    #[getter]
-    fn nlu(&self) -> usize {
-        0
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "OdeResult(status={}, message={:?}, nfev={}, naccept={}, nreject={})",
-            self.status, self.message, self.nfev, self.naccept, self.nreject
-        )
-    }
-}
-
-/// The continuous solution of `integrate(..., dense_output=True)`: call it with a time or an
-/// array of times.
-#[pyclass(module = "auv", frozen, name = "OdeSolution")]
-pub struct OdeSolution {
+/// The continuous solution of `integrate(..., dense_output=True)` (the numerics of scipy's
+/// `OdeSolution`; `auv.OdeSolution` wraps it).
+#[pyclass(module = "auv._auv", frozen, name = "DenseSolution")]
+pub struct DenseSolution {
     inner: CoreOdeSolution<Dyn>,
     dim: usize,
 }
 
 #[pymethods]
-impl OdeSolution {
-    /// Start of the covered interval (the smaller end).
-    #[getter]
-    fn t_min(&self) -> f64 {
-        self.inner.t_min()
-    }
-
-    /// End of the covered interval (the larger end).
-    #[getter]
-    fn t_max(&self) -> f64 {
-        self.inner.t_max()
-    }
-
-    /// Breakpoints: the times of the steps, shape (n_steps + 1,).
+impl DenseSolution {
+    /// Breakpoints: the times of the steps, shape (n_segments + 1,).
     #[getter]
     fn ts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.inner.ts())
     }
 
-    /// The solution at `t`: shape (len(y0),) for a scalar, (m, len(y0)) for m times.
-    fn __call__<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        if let Ok(t) = t.extract::<f64>() {
-            let y = self.inner.evaluate(t).map_err(|e| to_pyerr(py, e, None))?;
-            return Ok(PyArray1::from_slice(py, y.as_slice()).into_any());
-        }
+    /// Number of per-step interpolants.
+    #[getter]
+    fn n_segments(&self) -> usize {
+        self.inner.segments().len()
+    }
+
+    /// The solution at the times `t` (a 1-D array), shape (n, len(t)); outside the span the
+    /// first or last interpolant is extrapolated, as in scipy.
+    fn evaluate<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let ts = vector(t, "t")?;
-        let mut rows = Vec::with_capacity(ts.len());
-        for &ti in &ts {
-            let y = self.inner.evaluate(ti).map_err(|e| to_pyerr(py, e, None))?;
-            rows.push(y.as_slice().to_vec());
+        let columns: Vec<DVector<f64>> = ts
+            .iter()
+            .map(|&ti| self.inner.evaluate_unchecked(ti))
+            .collect();
+        let columns: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+        columns_to_numpy(py, &columns, self.dim)
+    }
+
+    /// The solution at one time `t`, shape (n,).
+    fn evaluate_one<'py>(&self, py: Python<'py>, t: f64) -> Bound<'py, PyArray1<f64>> {
+        let y = self.inner.evaluate_unchecked(t);
+        PyArray1::from_slice(py, y.as_slice())
+    }
+
+    /// Rebuilds a solution from the parts `__reduce__` gives (for pickling).
+    #[staticmethod]
+    fn _from_parts(
+        ts: Vec<f64>,
+        t_old: Vec<f64>,
+        t_new: Vec<f64>,
+        y_old: Vec<Vec<f64>>,
+        q: Vec<[Vec<f64>; 4]>,
+        dim: usize,
+    ) -> PyResult<Self> {
+        let bad = || PyValueError::new_err("DenseSolution: inconsistent parts");
+        if t_old.len() != t_new.len() || y_old.len() != t_old.len() || q.len() != t_old.len() {
+            return Err(bad());
         }
-        rows_to_numpy(py, &rows, self.dim)
+        let mut segments = Vec::with_capacity(t_old.len());
+        for (((&a, &b), y), q) in t_old.iter().zip(&t_new).zip(y_old).zip(q) {
+            if y.len() != dim || q.iter().any(|c| c.len() != dim) {
+                return Err(bad());
+            }
+            let q = q.map(DVector::from_vec);
+            segments.push(DenseSegment::from_parts(a, b, DVector::from_vec(y), q));
+        }
+        let inner = CoreOdeSolution::from_parts(ts, segments).map_err(|_| bad())?;
+        Ok(Self { inner, dim })
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let me = slf.get();
+        let segments = me.inner.segments();
+        let t_old: Vec<f64> = segments.iter().map(DenseSegment::t_old).collect();
+        let t_new: Vec<f64> = segments.iter().map(DenseSegment::t).collect();
+        let y_old: Vec<Vec<f64>> = segments
+            .iter()
+            .map(|s| s.y_old().as_slice().to_vec())
+            .collect();
+        let q: Vec<[Vec<f64>; 4]> = segments
+            .iter()
+            .map(|s| s.q().clone().map(|c| c.as_slice().to_vec()))
+            .collect();
+        let args = (me.inner.ts().to_vec(), t_old, t_new, y_old, q, me.dim);
+        let ctor = slf.get_type().getattr("_from_parts")?;
+        PyTuple::new(py, [ctor, args.into_pyobject(py)?.into_any()])
     }
 }
 
@@ -141,12 +121,12 @@ fn t_span(obj: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
     }
 }
 
-/// Reads `atol`: a float or one value per component.
-fn atol(obj: &Bound<'_, PyAny>) -> PyResult<Atol> {
+/// Reads a tolerance named `name`: a float or one value per component.
+fn tolerance(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Tolerance> {
     if let Ok(a) = obj.extract::<f64>() {
-        return Ok(Atol::Scalar(a));
+        return Ok(Tolerance::Scalar(a));
     }
-    Ok(Atol::PerComponent(vector(obj, "atol")?))
+    Ok(Tolerance::PerComponent(vector(obj, name)?))
 }
 
 /// The event callables: None, one callable, or a sequence of callables.
@@ -174,17 +154,29 @@ fn event_list<'py>(events: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<Bound<'py
     }
 }
 
-/// `(count, direction)` of an event from its `terminal` and `direction` attributes (scipy's).
+/// `(count, direction)` of an event from its `terminal` and `direction` attributes, with
+/// scipy's rules: `terminal` None, False or 0 is not terminal, True or a positive integer is
+/// the number of occurrences after which to stop.
 fn event_settings(event: &Bound<'_, PyAny>, index: usize) -> PyResult<(usize, Direction)> {
+    let message = || {
+        PyValueError::new_err(format!(
+            "The `terminal` attribute of each event must be a boolean or positive integer \
+             (events[{index}])."
+        ))
+    };
     let count = match event.getattr_opt("terminal")? {
         None => 0,
-        Some(t) if t.is_instance_of::<pyo3::types::PyBool>() => usize::from(t.extract::<bool>()?),
         Some(t) if t.is_none() => 0,
-        Some(t) => t.extract::<usize>().map_err(|_| {
-            PyValueError::new_err(format!(
-                "events[{index}].terminal must be a bool or a non-negative int"
-            ))
-        })?,
+        Some(t) => {
+            let v = t.extract::<f64>().map_err(|_| message())?;
+            if v == 0.0 {
+                0
+            } else if v > 0.0 && v.fract() == 0.0 && v < usize::MAX as f64 {
+                v as usize
+            } else {
+                return Err(message());
+            }
+        }
     };
     let direction = match event.getattr_opt("direction")? {
         None => 0.0,
@@ -211,25 +203,26 @@ fn python_failed(t: f64) -> Error {
     }
 }
 
-/// Solves an initial value problem for `dy/dt = fun(t, y)` with the core's RK45.
+/// Solves an initial value problem for `dy/dt = fun(t, y)` with the core's RK45; returns a
+/// dict of the fields of scipy's `OdeResult`.
 ///
 /// See the Python wrapper `auv.integrate` for the documentation.
 #[pyfunction]
-#[pyo3(signature = (fun, t_span, y0, *, rtol=1e-3, atol=None, t_eval=None, max_step=f64::INFINITY, first_step=None, events=None, dense_output=false))]
+#[pyo3(signature = (fun, t_span, y0, *, rtol=None, atol=None, t_eval=None, max_step=f64::INFINITY, first_step=None, events=None, dense_output=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<'py>(
     py: Python<'py>,
     fun: &Bound<'py, PyAny>,
     t_span: &Bound<'py, PyAny>,
     y0: &Bound<'py, PyAny>,
-    rtol: f64,
+    rtol: Option<&Bound<'py, PyAny>>,
     atol: Option<&Bound<'py, PyAny>>,
     t_eval: Option<&Bound<'py, PyAny>>,
     max_step: f64,
     first_step: Option<f64>,
     events: Option<&Bound<'py, PyAny>>,
     dense_output: bool,
-) -> PyResult<OdeResult> {
+) -> PyResult<Bound<'py, PyDict>> {
     if !fun.is_callable() {
         return Err(PyTypeError::new_err("fun must be callable as fun(t, y)"));
     }
@@ -237,11 +230,13 @@ pub fn integrate<'py>(
     let y0 = vector(y0, "y0")?;
     let n = y0.len();
     let mut options = SolveOptions::default()
-        .rtol(rtol)
         .max_step(max_step)
         .dense_output(dense_output);
+    if let Some(r) = rtol {
+        options = options.rtol(tolerance(r, "rtol")?);
+    }
     if let Some(a) = atol {
-        options = options.atol(self::atol(a)?);
+        options = options.atol(tolerance(a, "atol")?);
     }
     if let Some(h) = first_step {
         options = options.first_step(h);
@@ -249,6 +244,7 @@ pub fn integrate<'py>(
     if let Some(te) = t_eval.filter(|te| !te.is_none()) {
         options = options.t_eval(vector(te, "t_eval")?);
     }
+    let has_events = events.is_some_and(|e| !e.is_none());
     let callables = event_list(events)?;
     let mut settings = Vec::with_capacity(callables.len());
     for (i, e) in callables.iter().enumerate() {
@@ -321,37 +317,60 @@ pub fn integrate<'py>(
         }) => return Err(to_pyerr(py, error, None)),
         Err(Failed { partial, .. }) => partial,
     };
-    to_result(py, solution, n)
+    to_result(py, solution, n, has_events)
 }
 
-fn to_result(py: Python<'_>, s: Solution<Dyn>, n: usize) -> PyResult<OdeResult> {
+/// The fields of scipy's `OdeResult` (plus `naccept`, `nreject`) in scipy's layout: `y` of
+/// shape (n, len(t)), `t_events`/`y_events` None without events and `y_events[i]` of shape
+/// (0,) for an event that never occurred.
+fn to_result<'py>(
+    py: Python<'py>,
+    s: Solution<Dyn>,
+    n: usize,
+    has_events: bool,
+) -> PyResult<Bound<'py, PyDict>> {
     let ys: Vec<&[f64]> = s.y.iter().map(|y| y.as_slice()).collect();
-    let t_events = PyList::empty(py);
-    let y_events = PyList::empty(py);
-    for (te, ye) in s.t_events.iter().zip(&s.y_events) {
-        t_events.append(PyArray1::from_slice(py, te))?;
-        let rows: Vec<&[f64]> = ye.iter().map(|y| y.as_slice()).collect();
-        y_events.append(rows_to_numpy(py, &rows, n)?)?;
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_slice(py, &s.t))?;
+    d.set_item("y", columns_to_numpy(py, &ys, n)?)?;
+    let sol = match s.sol {
+        Some(inner) => Py::new(py, DenseSolution { inner, dim: n })?.into_any(),
+        None => py.None(),
+    };
+    d.set_item("sol", sol)?;
+    if has_events {
+        let t_events = PyList::empty(py);
+        let y_events = PyList::empty(py);
+        for (te, ye) in s.t_events.iter().zip(&s.y_events) {
+            t_events.append(PyArray1::from_slice(py, te))?;
+            if ye.is_empty() {
+                y_events.append(PyArray1::<f64>::zeros(py, [0], false))?;
+            } else {
+                let mut flat = Vec::with_capacity(ye.len() * n);
+                for y in ye {
+                    flat.extend_from_slice(y.as_slice());
+                }
+                y_events.append(PyArray1::from_vec(py, flat).reshape([ye.len(), n])?)?;
+            }
+        }
+        d.set_item("t_events", t_events)?;
+        d.set_item("y_events", y_events)?;
+    } else {
+        d.set_item("t_events", py.None())?;
+        d.set_item("y_events", py.None())?;
     }
     let status = match s.status {
         Status::Failed => -1,
         Status::Finished => 0,
         Status::TerminalEvent => 1,
     };
-    let sol = match s.sol {
-        Some(inner) => Py::new(py, OdeSolution { inner, dim: n })?.into_any(),
-        None => py.None(),
-    };
-    Ok(OdeResult {
-        t: PyArray1::from_slice(py, &s.t).into_any().unbind(),
-        y: rows_to_numpy(py, &ys, n)?.unbind(),
-        nfev: s.stats.nfev,
-        naccept: s.stats.naccept,
-        nreject: s.stats.nreject,
-        status,
-        message: s.message,
-        t_events: t_events.into_any().unbind(),
-        y_events: y_events.into_any().unbind(),
-        sol,
-    })
+    d.set_item("nfev", s.stats.nfev)?;
+    d.set_item("njev", 0)?;
+    d.set_item("nlu", 0)?;
+    d.set_item("status", status)?;
+    d.set_item("message", s.message)?;
+    d.set_item("success", status >= 0)?;
+    d.set_item("naccept", s.stats.naccept)?;
+    d.set_item("nreject", s.stats.nreject)?;
+    Ok(d)
 }

@@ -56,7 +56,7 @@ mod extension {
     #[pymodule_export]
     use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
     #[pymodule_export]
-    use crate::integrate::{OdeResult, OdeSolution, integrate};
+    use crate::integrate::{DenseSolution, integrate};
     #[pymodule_export]
     use crate::monte_carlo::{MonteCarloResult, monte_carlo};
     #[pymodule_export]

@@ -70,6 +70,31 @@ where
         }
     }
 
+    /// An interpolant from its parts, as returned by [`y_old`](Self::y_old) and
+    /// [`q`](Self::q): `y(t_old + x h) = y_old + h Σ_j q_j x^j` with `h = t − t_old`.
+    #[must_use]
+    pub fn from_parts(t_old: f64, t: f64, y_old: OVector<f64, D>, q: [OVector<f64, D>; 4]) -> Self {
+        Self {
+            t_old,
+            t,
+            h: t - t_old,
+            y_old,
+            q,
+        }
+    }
+
+    /// The state at the start of the step.
+    #[must_use]
+    pub fn y_old(&self) -> &OVector<f64, D> {
+        &self.y_old
+    }
+
+    /// The coefficients `q_1 … q_4` of the quartic (zero for a constant interpolant).
+    #[must_use]
+    pub fn q(&self) -> &[OVector<f64, D>; 4] {
+        &self.q
+    }
+
     /// Start of the step.
     #[must_use]
     pub fn t_old(&self) -> f64 {
@@ -135,6 +160,22 @@ where
             ts: vec![t0],
             segments: Vec::new(),
         }
+    }
+
+    /// A solution from its breakpoints and interpolants (as returned by [`ts`](Self::ts) and
+    /// [`segments`](Self::segments)).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (`ts`) unless there is one more breakpoint than segments.
+    pub fn from_parts(ts: Vec<f64>, segments: Vec<DenseSegment<D>>) -> Result<Self, Error> {
+        if ts.len() != segments.len() + 1 {
+            return Err(Error::InvalidParameter {
+                name: "ts",
+                value: ts.len() as f64,
+                reason: "there must be one more breakpoint than interpolants (value = breakpoints)",
+            });
+        }
+        Ok(Self { ts, segments })
     }
 
     /// Appends the interpolant of the next step, valid up to `t_end` (the end of the step, or

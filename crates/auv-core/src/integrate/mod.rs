@@ -41,7 +41,8 @@
 //!   ([`IntegrationError::NonFinite`]), even at a trial stage; scipy silently rejects such a
 //!   step and retries with a smaller one. A right-hand side can also fail with a typed error
 //!   ([`IntegrationError::Rhs`]).
-//! * There is a step limit ([`SolveOptions::max_steps`]).
+//! * There is a step limit ([`SolveOptions::max_steps`]); an infinite `tf` (allowed, as in
+//!   scipy) without a terminal event ends there with [`IntegrationError::MaxSteps`].
 //! * `rtol ≤ 0` is rejected (scipy raises it to `100ε`; this crate raises only positive values
 //!   below `100ε`).
 //! * `Stats::naccept` counts real steps; for an empty span (`t0 = tf`) it is 0 (scipy's
@@ -72,7 +73,7 @@ pub use dense_output::{DenseSegment, OdeSolution};
 pub use error::IntegrationError;
 pub use events::{Direction, Event};
 pub use failed::Failed;
-pub use options::{Atol, DEFAULT_MAX_STEPS, OutputTimes, SolveOptions};
+pub use options::{Atol, DEFAULT_MAX_STEPS, OutputTimes, Rtol, SolveOptions, Tolerance};
 pub use solve_ivp::{
     KEEP_GOING_EVERY, Observer, Solution, Status, Summary, infallible, solve_ivp,
     solve_ivp_observe, solve_ivp_streaming,

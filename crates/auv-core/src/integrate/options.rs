@@ -18,46 +18,54 @@ use crate::Error;
 /// at the limit it holds `10⁷ · (N + 1)` floats; use the streaming driver for very long runs.
 pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
 
-/// Absolute tolerance: one value for all components or one per component.
+/// A tolerance: one value for all components or one per component (scipy's `rtol` and `atol`
+/// both accept either).
 #[derive(Debug, Clone, PartialEq)]
-pub enum Atol {
-    /// The same absolute tolerance for every component.
+pub enum Tolerance {
+    /// The same tolerance for every component.
     Scalar(f64),
-    /// One absolute tolerance per state component (the length must equal the dimension).
+    /// One tolerance per state component (the length must equal the dimension).
     PerComponent(Vec<f64>),
 }
 
-impl Default for Atol {
+/// Absolute tolerance ([`SolveOptions::atol`]).
+pub type Atol = Tolerance;
+
+/// Relative tolerance ([`SolveOptions::rtol`]).
+pub type Rtol = Tolerance;
+
+impl Default for Tolerance {
+    /// `1e-6`, scipy's default `atol`.
     fn default() -> Self {
         Self::Scalar(1e-6)
     }
 }
 
-impl From<f64> for Atol {
+impl From<f64> for Tolerance {
     fn from(v: f64) -> Self {
         Self::Scalar(v)
     }
 }
 
-impl From<Vec<f64>> for Atol {
+impl From<Vec<f64>> for Tolerance {
     fn from(v: Vec<f64>) -> Self {
         Self::PerComponent(v)
     }
 }
 
-impl From<&[f64]> for Atol {
+impl From<&[f64]> for Tolerance {
     fn from(v: &[f64]) -> Self {
         Self::PerComponent(v.to_vec())
     }
 }
 
-impl<const K: usize> From<[f64; K]> for Atol {
+impl<const K: usize> From<[f64; K]> for Tolerance {
     fn from(v: [f64; K]) -> Self {
         Self::PerComponent(v.to_vec())
     }
 }
 
-impl Atol {
+impl Tolerance {
     /// The tolerance as a vector of dimension `N`.
     ///
     /// # Errors
@@ -74,21 +82,35 @@ impl Atol {
     where
         DefaultAllocator: Allocator<D>,
     {
+        self.to_named_vector(dim, "atol")
+    }
+
+    /// [`to_vector_generic`](Self::to_vector_generic), naming the option `name` in the error.
+    pub(crate) fn to_named_vector<D: Dim>(
+        &self,
+        dim: D,
+        name: &'static str,
+    ) -> Result<OVector<f64, D>, Error>
+    where
+        DefaultAllocator: Allocator<D>,
+    {
         match self {
             Self::Scalar(a) => Ok(OVector::from_element_generic(dim, U1, *a)),
             Self::PerComponent(v) if v.len() == dim.value() => {
                 Ok(OVector::from_column_slice_generic(dim, U1, v))
             }
             Self::PerComponent(v) => Err(Error::InvalidParameter {
-                name: "atol",
+                name,
                 value: v.len() as f64,
-                reason: "a per-component atol must have one entry per state component \
+                reason: "a per-component tolerance must have one entry per state component \
                          (value = its length)",
             }),
         }
     }
 
-    fn values(&self) -> &[f64] {
+    /// The values: one for a scalar tolerance, one per component otherwise.
+    #[must_use]
+    pub fn values(&self) -> &[f64] {
         match self {
             Self::Scalar(a) => std::slice::from_ref(a),
             Self::PerComponent(v) => v,
@@ -236,17 +258,19 @@ impl From<&[f64]> for OutputTimes {
 /// Build with [`SolveOptions::default`] and the builder methods, or with struct-update syntax:
 ///
 /// ```
-/// use auv_core::integrate::SolveOptions;
+/// use auv_core::integrate::{SolveOptions, Tolerance};
 /// let opts = SolveOptions::default().rtol(1e-9).atol(1e-12).max_step(0.1);
-/// assert_eq!(opts.rtol, 1e-9);
+/// assert_eq!(opts.rtol, Tolerance::Scalar(1e-9));
+/// // One tolerance per component, as scipy's array rtol and atol:
+/// let opts = opts.rtol([1e-9, 1e-6]).atol([1e-12, 1e-9]);
 /// let opts = SolveOptions { dense_output: true, ..SolveOptions::default() };
 /// assert!(opts.dense_output);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveOptions {
-    /// Relative tolerance (default `1e-3`). Values below `100 ε` are raised to `100 ε`, as in
-    /// scipy.
-    pub rtol: f64,
+    /// Relative tolerance, scalar or per component (default `1e-3`). Values below `100 ε` are
+    /// raised to `100 ε`, as in scipy.
+    pub rtol: Rtol,
     /// Absolute tolerance, scalar or per component (default `1e-6`).
     pub atol: Atol,
     /// Largest allowed step (default `∞`).
@@ -267,7 +291,7 @@ pub struct SolveOptions {
 impl Default for SolveOptions {
     fn default() -> Self {
         Self {
-            rtol: 1e-3,
+            rtol: Tolerance::Scalar(1e-3),
             atol: Atol::default(),
             max_step: f64::INFINITY,
             first_step: None,
@@ -289,8 +313,8 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
 impl SolveOptions {
     /// Sets [`rtol`](Self::rtol).
     #[must_use]
-    pub fn rtol(mut self, rtol: f64) -> Self {
-        self.rtol = rtol;
+    pub fn rtol(mut self, rtol: impl Into<Rtol>) -> Self {
+        self.rtol = rtol.into();
         self
     }
 
@@ -344,19 +368,29 @@ impl SolveOptions {
         self
     }
 
-    /// `rtol` as used by the integrator: raised to `100 ε` if smaller (scipy's rule).
-    #[must_use]
-    pub fn effective_rtol(&self) -> f64 {
-        self.rtol.max(100.0 * f64::EPSILON)
+    /// `rtol` as used by the integrator, one value per component: raised to `100 ε` where
+    /// smaller (scipy's rule).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (`rtol`) if a per-component `rtol` has the wrong length.
+    pub fn effective_rtol<D: Dim>(&self, dim: D) -> Result<OVector<f64, D>, Error>
+    where
+        DefaultAllocator: Allocator<D>,
+    {
+        Ok(self
+            .rtol
+            .to_named_vector(dim, "rtol")?
+            .map(|r| r.max(100.0 * f64::EPSILON)))
     }
 
     /// Checks the options against a problem: time span `t_span = (t0, tf)` and initial state.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`], naming the offending option, when
-    /// * `t_span` has a non-finite end (`name = "t_span"`);
+    /// * `t_span` has a non-finite start or a NaN end (`name = "t_span"`); an infinite end is
+    ///   allowed, as in scipy: the integration then runs until a terminal event or `max_steps`;
     /// * `y0` has a non-finite component (`"y0"`, value = the component's index);
-    /// * `rtol` is not finite or `≤ 0`;
+    /// * `rtol` has a non-finite or non-positive entry, or the wrong length;
     /// * `atol` has a negative or non-finite entry, or the wrong length;
     /// * `max_step` is NaN or `≤ 0` (`∞` is allowed);
     /// * `first_step` is not finite, `≤ 0`, or longer than `|tf − t0|`;
@@ -385,8 +419,8 @@ impl SolveOptions {
         if !t0.is_finite() {
             return Err(invalid("t_span", t0, "the initial time must be finite"));
         }
-        if !tf.is_finite() {
-            return Err(invalid("t_span", tf, "the final time must be finite"));
+        if tf.is_nan() {
+            return Err(invalid("t_span", tf, "the final time must not be NaN"));
         }
         if let Some(i) = y0.iter().position(|v| !v.is_finite()) {
             return Err(invalid(
@@ -395,8 +429,11 @@ impl SolveOptions {
                 "the initial state must be finite (value = index of the first bad component)",
             ));
         }
-        if !self.rtol.is_finite() || self.rtol <= 0.0 {
-            return Err(invalid("rtol", self.rtol, "must be finite and positive"));
+        self.rtol.to_named_vector(y0.shape_generic().0, "rtol")?;
+        for &r in self.rtol.values() {
+            if !r.is_finite() || r <= 0.0 {
+                return Err(invalid("rtol", r, "must be finite and positive"));
+            }
         }
         self.atol.to_vector_generic(y0.shape_generic().0)?;
         for &a in self.atol.values() {
@@ -525,7 +562,7 @@ mod tests {
     #[test]
     fn defaults_are_scipy() {
         let o = SolveOptions::default();
-        assert_eq!(o.rtol, 1e-3);
+        assert_eq!(o.rtol, Tolerance::Scalar(1e-3));
         assert_eq!(o.atol, Atol::Scalar(1e-6));
         assert_eq!(o.max_step, f64::INFINITY);
         assert_eq!(o.first_step, None);
@@ -563,7 +600,10 @@ mod tests {
             "t_eval"
         );
         assert_eq!(name_of(d().max_steps(0).validate(s, &y)), "max_steps");
-        assert_eq!(name_of(d().validate((0.0, f64::INFINITY), &y)), "t_span");
+        assert_eq!(name_of(d().validate((0.0, f64::NAN), &y)), "t_span");
+        assert_eq!(name_of(d().validate((f64::INFINITY, 1.0), &y)), "t_span");
+        assert!(d().validate((0.0, f64::INFINITY), &y).is_ok());
+        assert!(d().validate((0.0, f64::NEG_INFINITY), &y).is_ok());
         assert_eq!(name_of(d().validate(s, &Vector2::new(1.0, f64::NAN))), "y0");
         assert!(d().t_eval(vec![0.5, 0.2]).validate((1.0, 0.0), &y).is_ok());
         assert!(d().atol([1e-6, 0.0]).validate(s, &y).is_ok());

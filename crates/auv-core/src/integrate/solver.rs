@@ -114,7 +114,7 @@ where
     t_bound: f64,
     direction: f64,
     h_abs: f64,
-    rtol: f64,
+    rtol: OVector<f64, D>,
     atol: OVector<f64, D>,
     max_step: f64,
     max_steps: usize,
@@ -169,6 +169,7 @@ where
             .map_err(|e| (e, none))?;
         let dim = y0.shape_generic().0;
         let atol = options.atol.to_vector_generic(dim).map_err(|e| (e, none))?;
+        let rtol = options.effective_rtol(dim).map_err(|e| (e, none))?;
         let mut s = Self {
             rhs,
             t: t0,
@@ -183,7 +184,7 @@ where
                 1.0
             },
             h_abs: 0.0,
-            rtol: options.effective_rtol(),
+            rtol,
             atol,
             max_step: options.max_step,
             max_steps: options.max_steps,
@@ -208,7 +209,7 @@ where
                     &s.f,
                     s.direction,
                     Dp::ERROR_ORDER,
-                    s.rtol,
+                    &s.rtol,
                     &s.atol,
                 )
                 .map_err(|e| (e.into(), s.stats))?
@@ -371,7 +372,7 @@ where
                 k[5] * e[5],
                 k[6] * e[6]
             );
-            let error_norm = scaled_error_norm(&err, h, &y, &y_new, self.rtol, &self.atol);
+            let error_norm = scaled_error_norm(&err, h, &y, &y_new, &self.rtol, &self.atol);
 
             let factor = step_factor(error_norm, exponent, step_rejected);
             h_abs *= factor;

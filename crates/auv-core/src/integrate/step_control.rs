@@ -4,7 +4,7 @@
 //! in the exact form of scipy's `scipy/integrate/_ivp/rk.py` and `common.py`:
 //!
 //! * the local error estimate `err = h Σ E_i k_i` is measured in the RMS norm
-//!   `‖err / scale‖_rms` with `scale_i = atol_i + rtol · max(|y_i|, |y_new,i|)`;
+//!   `‖err / scale‖_rms` with `scale_i = atol_i + rtol_i · max(|y_i|, |y_new,i|)`;
 //! * a step is accepted when that norm is `< 1`; the next step is multiplied by
 //!   `min(MAX_FACTOR, SAFETY · norm^(−1/(q+1)))` (`q` the order of the error estimator, so
 //!   `−1/5` for Dormand–Prince), by `MAX_FACTOR` when the norm is exactly zero, and by at most
@@ -37,19 +37,19 @@ where
     s.sqrt() / (x.len() as f64).sqrt()
 }
 
-/// The error scale `atol_i + rtol · max(|y_i|, |y_new,i|)`.
+/// The error scale `atol_i + rtol_i · max(|y_i|, |y_new,i|)`.
 #[must_use]
 pub fn error_scale<D: Dim>(
     y: &OVector<f64, D>,
     y_new: &OVector<f64, D>,
-    rtol: f64,
+    rtol: &OVector<f64, D>,
     atol: &OVector<f64, D>,
 ) -> OVector<f64, D>
 where
     DefaultAllocator: Allocator<D>,
 {
     OVector::from_fn_generic(y.shape_generic().0, U1, |i, _| {
-        scale_of(atol[i], y[i], y_new[i], rtol)
+        scale_of(atol[i], y[i], y_new[i], rtol[i])
     })
 }
 
@@ -77,7 +77,7 @@ pub fn scaled_error_norm<D: Dim>(
     h: f64,
     y: &OVector<f64, D>,
     y_new: &OVector<f64, D>,
-    rtol: f64,
+    rtol: &OVector<f64, D>,
     atol: &OVector<f64, D>,
 ) -> f64
 where
@@ -85,7 +85,7 @@ where
 {
     let mut sums = [0.0; 2];
     for i in 0..err.len() {
-        let scale = scale_of(atol[i], y[i], y_new[i], rtol);
+        let scale = scale_of(atol[i], y[i], y_new[i], rtol[i]);
         let ratio = h / scale;
         // `h / scale` overflows only for absurd tolerances (a scale near the smallest
         // doubles): then as scipy, the division last.
@@ -144,7 +144,7 @@ fn norm_power(error_norm: f64, exponent: f64) -> f64 {
 /// `min(100 h0, h1, |t_bound − t0|, max_step)` with `h0 = 0.01 d0/d1` (or `10⁻⁶` when `d0` or
 /// `d1` is below `10⁻⁵`) and `h1 = (0.01 / max(d1, d2))^(1/(q+1))`, where
 /// `d0 = ‖y0/scale‖`, `d1 = ‖f0/scale‖`, `d2 = ‖(f1 − f0)/scale‖ / h0` and
-/// `scale = atol + |y0| rtol`.
+/// `scale = atol + |y0| ⊙ rtol`.
 ///
 /// # Errors
 /// Whatever `f1` returns.
@@ -158,7 +158,7 @@ pub fn select_initial_step<D: Dim, E>(
     f0: &OVector<f64, D>,
     direction: f64,
     error_order: usize,
-    rtol: f64,
+    rtol: &OVector<f64, D>,
     atol: &OVector<f64, D>,
 ) -> Result<f64, E>
 where
@@ -172,7 +172,7 @@ where
         return Ok(0.0);
     }
     let scale = OVector::<f64, D>::from_fn_generic(y0.shape_generic().0, U1, |i, _| {
-        atol[i] + y0[i].abs() * rtol
+        atol[i] + y0[i].abs() * rtol[i]
     });
     let d0 = rms_norm(&y0.component_div(&scale));
     let d1 = rms_norm(&f0.component_div(&scale));
@@ -220,9 +220,10 @@ mod tests {
             let y_new = nalgebra::SVector::<f64, 8>::from_fn(|i, _| v[i].1);
             let err = nalgebra::SVector::<f64, 8>::from_fn(|i, _| v[i].2);
             let atol = nalgebra::SVector::<f64, 8>::repeat(atol);
-            let scale = error_scale(&y, &y_new, rtol, &atol);
+            let rtol = nalgebra::SVector::<f64, 8>::repeat(rtol);
+            let scale = error_scale(&y, &y_new, &rtol, &atol);
             let scipy = rms_norm(&(err * h).component_div(&scale));
-            let ours = scaled_error_norm(&err, h, &y, &y_new, rtol, &atol);
+            let ours = scaled_error_norm(&err, h, &y, &y_new, &rtol, &atol);
             proptest::prop_assert!((ours - scipy).abs() <= 8.0 * f64::EPSILON * scipy, "{ours} vs {scipy}");
         }
     }
@@ -234,8 +235,9 @@ mod tests {
         let z = Vector2::zeros();
         let atol = Vector2::repeat(1e-310);
         let err = Vector2::new(1e-300, 0.0);
-        let n = scaled_error_norm(&err, 1.0, &z, &z, 1e-3, &atol);
-        let scipy = rms_norm(&err.component_div(&error_scale(&z, &z, 1e-3, &atol)));
+        let rtol = Vector2::repeat(1e-3);
+        let n = scaled_error_norm(&err, 1.0, &z, &z, &rtol, &atol);
+        let scipy = rms_norm(&err.component_div(&error_scale(&z, &z, &rtol, &atol)));
         assert!(
             n.is_finite() && (n - scipy).abs() <= 4.0 * f64::EPSILON * scipy,
             "{n} vs {scipy}"
@@ -272,7 +274,7 @@ mod tests {
             &f0,
             1.0,
             4,
-            1e-3,
+            &nalgebra::Vector1::new(1e-3),
             &atol,
         )
         .unwrap();
@@ -298,7 +300,7 @@ mod tests {
             &y0,
             1.0,
             4,
-            1e-3,
+            &nalgebra::Vector1::new(1e-3),
             &y0,
         )
         .unwrap();

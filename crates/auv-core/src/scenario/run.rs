@@ -220,7 +220,7 @@ impl Scenario {
         };
         let solve = &mut built.options.solve;
         if let Some(rtol) = overrides.rtol {
-            solve.rtol = rtol;
+            solve.rtol = rtol.into();
         }
         if let Some(atol) = overrides.atol {
             solve.atol = atol.into();
