@@ -297,6 +297,11 @@ class MonteCarloResult:
     def to_pandas(self) -> Any:  # a pandas.DataFrame (pandas is optional)
         """One row per run, indexed by ``run``, with the columns of ``auv monte-carlo
         --csv``. Needs pandas (``pip install 'auv[pandas]'``)."""
+    def __reduce__(self) -> tuple[Any, tuple[str, list[Any]]]: ...
+    @staticmethod
+    def _from_rows(scenario: str, rows: list[Any]) -> MonteCarloResult: ...
+    @staticmethod
+    def _concat(parts: list[MonteCarloResult]) -> MonteCarloResult: ...
 
 def monte_carlo(
     scenario: Scenario,
@@ -308,6 +313,7 @@ def monte_carlo(
     hydrodynamics_spread: float = 0.0,
     reseed_disturbances: bool = True,
     threads: int | None = None,
+    part: tuple[int, int] | None = None,
 ) -> MonteCarloResult: ...
 def simulate_many(
     scenarios: Iterable[Scenario],

@@ -386,6 +386,13 @@ def simulate_many(
     return [next(ran) if isinstance(s, Scenario) else s for s in parsed]
 
 
+def _monte_carlo_task(
+    scenario: Scenario, study: dict[str, Any], start: int, end: int
+) -> MonteCarloResult:
+    """Runs ``start`` to ``end`` of a study, on an executor (module-level: picklable)."""
+    return _auv.monte_carlo(scenario, part=(start, end), **study)
+
+
 def monte_carlo(
     scenario: ScenarioLike,
     *,
@@ -396,6 +403,8 @@ def monte_carlo(
     hydrodynamics_spread: float = 0.0,
     reseed_disturbances: bool = True,
     threads: int | None = None,
+    executor: Any = None,
+    chunk_size: int | None = None,
 ) -> MonteCarloResult:
     """Run a Monte Carlo study: `runs` perturbed copies of `scenario`, in parallel in Rust.
 
@@ -427,7 +436,14 @@ def monte_carlo(
     reseed_disturbances : bool
         Give each run new random-disturbance seeds (default True).
     threads : int, optional
-        Worker threads (default: one per core).
+        Worker threads (default: one per core; with `executor`, per task, default 1).
+    executor : concurrent.futures.Executor-like, optional
+        Anything with ``submit(fn, *args)`` returning futures with ``result()``: a
+        ``concurrent.futures`` pool or a ``dask.distributed.Client``. The study is split
+        into tasks of `chunk_size` runs; run ``i`` is perturbed from ``(seed, i)`` exactly as
+        locally, so the result is the same, bit for bit.
+    chunk_size : int, optional
+        Runs per task with `executor` (default: the runs split into at most 64 tasks).
 
     Returns
     -------
@@ -460,13 +476,26 @@ def monte_carlo(
         if a.shape != (6,):
             raise ValueError(f"initial_spread must have shape (6,), got {a.shape}")
         spread = [float(x) for x in a]
-    return _auv.monte_carlo(
-        _as_scenario(scenario),
-        runs=runs,
-        seed=seed,
-        initial_spread=spread,
-        mass_spread=mass_spread,
-        hydrodynamics_spread=hydrodynamics_spread,
-        reseed_disturbances=reseed_disturbances,
-        threads=threads,
-    )
+    study: dict[str, Any] = {
+        "runs": runs,
+        "seed": seed,
+        "initial_spread": spread,
+        "mass_spread": mass_spread,
+        "hydrodynamics_spread": hydrodynamics_spread,
+        "reseed_disturbances": reseed_disturbances,
+        "threads": threads,
+    }
+    base = _as_scenario(scenario)
+    if executor is None:
+        return _auv.monte_carlo(base, **study)
+    if chunk_size is None:
+        chunk_size = max(1, -(-runs // 64))
+    elif chunk_size < 1:
+        raise ValueError(f"chunk_size must be at least 1, got {chunk_size}")
+    study["threads"] = 1 if threads is None else threads
+    _auv.monte_carlo(base, part=(0, 0), **study)  # the study's parameters, checked here
+    futures = [
+        executor.submit(_monte_carlo_task, base, study, start, min(start + chunk_size, runs))
+        for start in range(0, runs, chunk_size)
+    ]
+    return MonteCarloResult._concat([f.result() for f in futures])

@@ -286,6 +286,30 @@ impl MonteCarlo {
         interrupt: Option<&Interrupt>,
         on_done: impl Fn(&RunMetrics) + Sync,
     ) -> Result<Vec<RunMetrics>> {
+        self.run_part(base, 0..self.runs, interrupt, on_done)
+    }
+
+    /// Runs `indices` of the study only (a part of it, for a study spread over processes or
+    /// machines): run `i` here is run `i` of the whole study, bit for bit, since its
+    /// perturbation is a function of `(seed, i)` alone.
+    ///
+    /// # Errors
+    /// As [`run`](Self::run), and [`Error::InvalidParameter`] (`indices`) when the range
+    /// reaches past the study's runs.
+    pub fn run_part(
+        &self,
+        base: &Scenario,
+        indices: std::ops::Range<usize>,
+        interrupt: Option<&Interrupt>,
+        on_done: impl Fn(&RunMetrics) + Sync,
+    ) -> Result<Vec<RunMetrics>> {
+        if indices.end > self.runs {
+            return Err(Error::InvalidParameter {
+                name: "indices",
+                value: indices.end as f64,
+                reason: "the part must lie within the study's runs (value = its end)",
+            });
+        }
         if self.perturbation.hydrodynamics_spread > 0.0
             && !matches!(base.spec().model, ModelSpec::Remus100 { .. })
         {
@@ -298,7 +322,7 @@ impl MonteCarlo {
         }
         let pool = crate::parallel::pool(self.threads)?;
         Ok(pool.install(|| {
-            (0..self.runs)
+            indices
                 .into_par_iter()
                 .map(|i| {
                     let m = self.run_one(base, i, interrupt);

@@ -43,6 +43,28 @@ fn results_do_not_depend_on_the_thread_count() {
 }
 
 #[test]
+fn a_study_run_in_parts_is_the_whole_study() {
+    let s = short("book-6.1-lyapunov-redesign", 20.0);
+    let mc = study(10, 5, Some(2), 0.1);
+    let whole = mc.run(&s).unwrap();
+    let mut parts = mc.run_part(&s, 0..3, None, |_| {}).unwrap();
+    parts.extend(mc.run_part(&s, 3..10, None, |_| {}).unwrap());
+    assert_eq!(whole, parts);
+    assert!(mc.run_part(&s, 3..3, None, |_| {}).unwrap().is_empty());
+    let err = mc.run_part(&s, 8..11, None, |_| {}).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::InvalidParameter {
+                name: "indices",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+}
+
+#[test]
 fn perturbations_stay_within_their_spread_and_reseed_the_noise() {
     let s = Scenario::builtin("book-6.2-robust-backstepping-matched").unwrap();
     let mc = study(50, 9, None, 0.3);
