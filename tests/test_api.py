@@ -16,6 +16,7 @@ from typing import Any, Callable
 
 import auv
 import auv._auv
+import auv.control
 import auv.controllers
 import auv.errors
 import auv.ivp
@@ -34,11 +35,21 @@ PUBLIC_MODULES = [
     auv.simulation,
     auv.reference,
     auv.controllers,
+    auv.control,
     auv.plot,
 ]
 FUNCTIONS = [getattr(auv.transforms, name) for name in auv.transforms.__all__]
 # Public functions beyond the transforms: full numpydoc, every parameter documented.
-DOCUMENTED = [auv.integrate, auv.simulate, auv.simulate_many, auv.make_scenario]
+DOCUMENTED = [
+    auv.integrate,
+    auv.simulate,
+    auv.simulate_many,
+    auv.make_scenario,
+    auv.monte_carlo,
+    auv.control.flat_system,
+    auv.control.flat_state,
+    auv.control.flat_reference,
+]
 PARTS = [
     auv.reference.Sinusoid,
     auv.reference.StraightLine,

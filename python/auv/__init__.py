@@ -21,6 +21,9 @@ reference
     Reference trajectories of §4.2 (eqs. 4.1-4.7), including a Python-callable one.
 controllers
     The controllers of §4.3-§4.5.
+control
+    The flat outputs of §4.2 as a python-control ``FlatSystem``: plan with ``flatsys``,
+    track with :func:`simulate` (python-control is imported by the first call).
 plot
     The book's figures (matplotlib is imported by the first plot, not by ``import auv``).
 
@@ -32,7 +35,7 @@ Examples
 (3, 6)
 """
 
-from auv import analysis, controllers, errors, ivp, plot, reference, simulation, transforms
+from auv import analysis, control, controllers, errors, ivp, plot, reference, simulation, transforms
 from auv._auv import __version__
 from auv.errors import (
     SINGULARITY_KINDS,
@@ -70,6 +73,7 @@ __all__ = [
     "SingularityError",
     "__version__",
     "analysis",
+    "control",
     "controllers",
     "errors",
     "integrate",

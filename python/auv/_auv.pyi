@@ -26,6 +26,8 @@ __all__ = [
     "body_inputs",
     "chained_inputs",
     "controllability",
+    "flat_chained",
+    "flat_outputs",
     "from_chained",
     "from_power",
     "gramian",
@@ -125,6 +127,12 @@ class DenseSolution:
         dim: int,
     ) -> DenseSolution: ...
 
+def flat_outputs(
+    x: npt.ArrayLike, u: npt.ArrayLike, u1_rate: float, u4_rate: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def flat_chained(
+    value: npt.ArrayLike, rate: npt.ArrayLike, accel: npt.ArrayLike
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def integrate(
     fun: Callable[[float, npt.NDArray[np.float64]], npt.ArrayLike],
     t_span: tuple[float, float],

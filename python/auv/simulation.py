@@ -462,6 +462,10 @@ def monte_carlo(
         On Ctrl-C, within milliseconds: ``err.result`` is the study so far (the runs cut short
         or not started have the interruption in ``errors``).
 
+    See Also
+    --------
+    simulate_many : many runs of given scenarios, with their trajectories.
+
     Examples
     --------
     >>> import auv

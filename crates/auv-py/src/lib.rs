@@ -15,6 +15,7 @@
 //! | `simulate.rs` | `simulate`, `simulate_many` |
 //! | `result.rs` | the run's `Result`: arrays, `to_mcap`, pickling |
 //! | `columns.rs` | a run's samples into the `Result`'s arrays |
+//! | `flatness.rs` | the flat outputs of §4.2 and the chained state and input, both ways |
 //! | `reference.rs` | a Python callable as the core's reference trajectory |
 //! | `interrupt.rs` | Ctrl-C while the GIL is released |
 //! | `monte_carlo.rs` | `monte_carlo`: the core's parallel Monte Carlo study, metrics as arrays |
@@ -26,6 +27,7 @@ mod batch;
 mod columns;
 mod convert;
 mod errors;
+mod flatness;
 mod integrate;
 mod interrupt;
 mod monte_carlo;
@@ -55,6 +57,8 @@ mod extension {
     use crate::analysis::{controllability, gramian, lie_algebra_rank, lie_bracket, linearize};
     #[pymodule_export]
     use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
+    #[pymodule_export]
+    use crate::flatness::{flat_chained, flat_outputs};
     #[pymodule_export]
     use crate::integrate::{DenseSolution, integrate};
     #[pymodule_export]

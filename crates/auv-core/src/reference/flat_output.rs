@@ -48,6 +48,44 @@ impl FlatOutputs {
         Self { value, rate, accel }
     }
 
+    /// The flat outputs of a chained state `x` driven by the input `u` whose first and last
+    /// components change at the rates `u1_rate = u̇₁` and `u4_rate = u̇₄`: the inverse of
+    /// [`chained`](Self::chained). Differentiating `X = x₁`, `Y = x₃`, `Z = x₅`, `W = x₆`
+    /// along the chained system (3.24) twice:
+    ///
+    /// ```text
+    /// rate  = [u₁, x₂u₁, x₄u₁, u₄]
+    /// accel = [u̇₁, u₂u₁ + x₂u̇₁, u₃u₁ + x₄u̇₁, u̇₄]
+    /// ```
+    ///
+    /// so that [`chained`](Self::chained) returns `(x, u)` again wherever `u₁ ≠ 0`. With `u₁`
+    /// and `u₄` as states (the dynamic extension of §4.4, here of both), this is the forward
+    /// map of the flat system python-control's `flatsys` plans with.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] for a non-finite argument.
+    pub fn from_chained(
+        x: &Vector6<f64>,
+        u: &Vector4<f64>,
+        u1_rate: f64,
+        u4_rate: f64,
+    ) -> Result<Self> {
+        check_finite("chained state", x.as_slice())?;
+        check_finite("chained input", u.as_slice())?;
+        check_finite("input rates", &[u1_rate, u4_rate])?;
+        let u1 = u[0];
+        Ok(Self {
+            value: Vector4::new(x[0], x[2], x[4], x[5]),
+            rate: Vector4::new(u1, x[1] * u1, x[3] * u1, u[3]),
+            accel: Vector4::new(
+                u1_rate,
+                u[1].mul_add(u1, x[1] * u1_rate),
+                u[2].mul_add(u1, x[3] * u1_rate),
+                u4_rate,
+            ),
+        })
+    }
+
     /// The chained reference `(x_d, u_d)` of eqs. (4.2)–(4.3).
     ///
     /// # Errors
@@ -418,6 +456,39 @@ mod tests {
     use crate::reference::{Helix, Sinusoid, StraightLine};
     use nalgebra::Vector3;
     use proptest::prelude::*;
+
+    proptest! {
+        /// `from_chained` inverts `chained`, and is the derivative of the outputs along the
+        /// chained system (a finite difference of a short Euler step of it, to first order).
+        #[test]
+        fn from_chained_inverts_chained(
+            x in proptest::array::uniform6(-2.0..2.0f64),
+            u in proptest::array::uniform4(-2.0..2.0f64),
+            rates in proptest::array::uniform2(-2.0..2.0f64),
+        ) {
+            prop_assume!(u[0].abs() > 0.1);
+            let (x, u) = (Vector6::from(x), Vector4::from(u));
+            let f = FlatOutputs::from_chained(&x, &u, rates[0], rates[1]).unwrap();
+            let (x2, u2) = f.chained().unwrap();
+            prop_assert!((x2 - x).norm() < 1e-12 * (1.0 + x.norm()), "{x2} vs {x}");
+            prop_assert!((u2 - u).norm() < 1e-11 * (1.0 + u.norm()), "{u2} vs {u}");
+            let h = 1e-7;
+            let xdot = Vector6::new(u[0], u[1], x[1] * u[0], u[2], x[3] * u[0], u[3]);
+            let udot = Vector4::new(rates[0], 0.0, 0.0, rates[1]);
+            let g = FlatOutputs::from_chained(&(x + xdot * h), &(u + udot * h), rates[0], rates[1])
+                .unwrap();
+            let rate = (g.value - f.value) / h;
+            prop_assert!((rate - f.rate).norm() < 1e-5, "{rate} vs {}", f.rate);
+            let accel = (g.rate - f.rate) / h;
+            prop_assert!((accel - f.accel).norm() < 1e-5, "{accel} vs {}", f.accel);
+        }
+    }
+
+    #[test]
+    fn from_chained_rejects_non_finite_input() {
+        let r = FlatOutputs::from_chained(&Vector6::zeros(), &Vector4::zeros(), f64::NAN, 0.0);
+        assert!(matches!(r, Err(crate::Error::InvalidParameter { .. })));
+    }
 
     /// The outcome of `reference_points_into` and of `reference_point` at each time, as text
     /// (bit for bit, NaN included); the batch's entry is `None` where it says not `ok`.
