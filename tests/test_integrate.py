@@ -385,3 +385,64 @@ def test_complex_state_is_accurate() -> None:
     assert r.y.dtype == np.complex128 and r.y.shape == (1, r.t.size)
     np.testing.assert_allclose(r.y[0], (1.0 + 0.5j) * np.exp(1j * r.t), rtol=1e-7)
     np.testing.assert_allclose(r.sol(1.5), (1.0 + 0.5j) * np.exp(1.5j), rtol=1e-7)
+
+
+def test_events_none_and_empty_events_as_in_scipy() -> None:
+    ours, theirs = both(oscillator, (0.0, 1.0), [1.0, 0.0])
+    assert ours.t_events is None and ours.y_events is None
+    assert theirs.t_events is None and theirs.y_events is None
+
+    def never(t: float, y: np.ndarray) -> float:
+        return 1.0
+
+    ours, theirs = both(oscillator, (0.0, 1.0), [1.0, 0.0], events=[never])
+    assert ours.t_events[0].shape == theirs.t_events[0].shape == (0,)
+    assert ours.y_events[0].shape == theirs.y_events[0].shape == (0,)
+
+
+def test_early_terminal_event_with_t_eval_gives_empty_lists_as_in_scipy() -> None:
+    def early(t: float, y: np.ndarray) -> float:
+        return t - 0.5
+
+    early.terminal = True  # type: ignore[attr-defined]
+    ours, theirs = both(oscillator, (0.0, 2.0), [1.0, 0.0], t_eval=[1.0, 1.5], events=early)
+    assert ours.t == theirs.t == [] and ours.y == theirs.y == []
+    assert ours.status == theirs.status == 1
+
+
+def _message(call: Callable[[], Any]) -> tuple[type, str]:
+    try:
+        call()
+    except (ValueError, TypeError) as e:
+        return type(e), str(e)
+    raise AssertionError("no error")
+
+
+def _bad_terminal(t: float, y: np.ndarray) -> float:
+    return float(y[0])
+
+
+_bad_terminal.terminal = 2.5  # type: ignore[attr-defined]
+
+FAULTS = {
+    "y0 2-D": ((0.0, 1.0), [[1.0, 0.0]], {}),
+    "y0 NaN": ((0.0, 1.0), [np.nan, 0.0], {}),
+    "t_eval 2-D": ((0.0, 1.0), [1.0, 0.0], {"t_eval": [[0.5]]}),
+    "t_eval outside": ((0.0, 1.0), [1.0, 0.0], {"t_eval": [0.5, 2.0]}),
+    "t_eval unsorted": ((0.0, 1.0), [1.0, 0.0], {"t_eval": [0.5, 0.2]}),
+    "atol shape": ((0.0, 1.0), [1.0, 0.0], {"atol": [1e-6] * 3}),
+    "atol negative": ((0.0, 1.0), [1.0, 0.0], {"atol": -1.0}),
+    "max_step": ((0.0, 1.0), [1.0, 0.0], {"max_step": 0.0}),
+    "first_step negative": ((0.0, 1.0), [1.0, 0.0], {"first_step": -1.0}),
+    "first_step too long": ((0.0, 1.0), [1.0, 0.0], {"first_step": 2.0}),
+    "args": ((0.0, 1.0), [1.0, 0.0], {"args": 3}),
+    "terminal": ((0.0, 1.0), [1.0, 0.0], {"events": _bad_terminal}),
+}
+
+
+@pytest.mark.parametrize("fault", list(FAULTS))
+def test_errors_are_scipys_for_the_same_faults(fault: str) -> None:
+    span, y0, kw = FAULTS[fault]
+    ours = _message(lambda: auv.integrate(oscillator, span, y0, **kw))
+    theirs = _message(lambda: scipy_integrate.solve_ivp(oscillator, span, y0, **kw))
+    assert ours == theirs
