@@ -24,6 +24,7 @@
 //! | ch. 4 on eqs. 5.4–5.5 | kinematic controllers on the 6-DOF craft through an inner velocity loop (computed torque), sideslip | [`simulate_dynamic`], [`controllers::VelocityLoop`] |
 //! | ch. 6 | disturbances and input uncertainty θ (bias, sinusoid, band-limited random) | [`disturbance`] |
 //! | §5.2, §6.1–6.2, eqs. 5.23–5.39, 6.5–6.64 | backstepping, Lyapunov redesign, robust backstepping | [`controllers`] |
+//! | — (Fossen 2021, ch. 12) | paths through waypoints, surveys, LOS / ILOS / ALOS guidance | [`guidance`] |
 //! | ch. 6 | Monte Carlo studies (parallel, deterministic per seed) | [`monte_carlo`] |
 //! | — | many runs at once, one sequential run per thread | [`parallel`] |
 //! | — | scenario files (TOML) and the book's scenarios | [`scenario`] |
@@ -43,6 +44,7 @@ pub mod controllers;
 pub mod disturbance;
 pub mod error;
 pub mod geometry;
+pub mod guidance;
 pub mod integrate;
 pub mod models;
 pub mod monte_carlo;

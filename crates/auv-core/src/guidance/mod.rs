@@ -1,0 +1,24 @@
+//! Guidance: paths through waypoints, circles, helices and surveys, and the line-of-sight laws
+//! that follow them.
+//!
+//! * [`path`]: [`Segment`] (straight legs, helical arcs) and [`Path`], parametrized by arc
+//!   length, with the along-, cross- and vertical-track errors ([`PathErrors`]) and the
+//!   closest point;
+//! * [`waypoints`](mod@waypoints): [`Path::from_waypoints`] (legs joined by fillets of the turn
+//!   radius, checked against [`PathLimits`]), [`Path::circle`], [`Path::helix`];
+//! * [`survey`]: the lawnmower [`Survey`];
+//! * [`los`]: the LOS, integral LOS and adaptive LOS laws ([`LineOfSight`], [`LosLaw`]).
+//!
+//! The conventions are Fossen's (*Handbook of Marine Craft Hydrodynamics and Motion Control*,
+//! 2nd ed., 2021, ch. 12) in North–East–Down: courses from north towards east, cross-track
+//! error positive to starboard.
+
+pub mod los;
+pub mod path;
+pub mod survey;
+pub mod waypoints;
+
+pub use los::{LineOfSight, LosLaw};
+pub use path::{Path, PathErrors, Segment};
+pub use survey::Survey;
+pub use waypoints::PathLimits;
