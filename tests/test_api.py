@@ -54,6 +54,7 @@ PARTS = [
     auv.reference.Sinusoid,
     auv.reference.StraightLine,
     auv.reference.Helix,
+    auv.reference.Waypoints,
     auv.reference.FlatReference,
     auv.controllers.ApproximateLinearization,
     auv.controllers.DynamicFeedbackLinearization,

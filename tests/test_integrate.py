@@ -255,6 +255,7 @@ arrays_any = hnp.arrays(
 )
 
 
+@pytest.mark.filterwarnings("ignore:At least one element of `rtol` is too small")
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     y0=arrays_any,

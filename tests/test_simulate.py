@@ -404,6 +404,9 @@ def test_simulate_from_objects_equals_the_file(book43: auv.Scenario) -> None:
         (lambda: auv.reference.Sinusoid(1.0, 1.0, origin=[0.0, 0.0]), "origin"),
         (lambda: auv.reference.Helix(-1.0, 1.0, 1.0), "radius"),
         (lambda: auv.reference.StraightLine([0, 0, np.inf], [1, 0, 0]), "start"),
+        (lambda: auv.reference.Waypoints([[0, 0, 0], [0, 0, 0]], 1.0, 5.0), "waypoints"),
+        (lambda: auv.reference.Waypoints([[0, 0, 0], [50, 0, 0]], 1.0, -5.0), "turn_radius"),
+        (lambda: auv.reference.Waypoints([[0, 0, 0], [50, 0, 0]], 0.0, 5.0), "speed"),
         (lambda: auv.controllers.ApproximateLinearization(poles=[1.0] * 6), "poles"),
         (lambda: auv.controllers.ApproximateLinearization(), "poles"),
         (lambda: auv.controllers.ApproximateLinearization(gains=[1.0] * 5), "gains"),
@@ -603,3 +606,20 @@ def test_simulate_is_the_same_after_a_pause_back_to_back_and_in_a_batch(
             for name in arrays:
                 np.testing.assert_array_equal(getattr(r, name), getattr(first, name))
             assert r.stats == first.stats
+
+
+def test_a_waypoint_path_is_flown_from_python() -> None:
+    path = auv.reference.Waypoints(
+        [[0, 0, 5], [120, 0, 5], [200, 60, 10], [320, 60, 10]],
+        speed=1.2,
+        turn_radius=20.0,
+        max_turn_rate_deg=3.0,
+        max_acceleration=0.05,
+        max_dive_angle_deg=15.0,
+    )
+    builtin = auv.Scenario.builtin("remus100-actuated-4.4-waypoints")
+    d = builtin.to_dict()
+    assert d["reference"] == path.to_dict()
+    r = auv.simulate(d)
+    np.testing.assert_array_equal(r.q, auv.simulate(builtin).q)
+    assert np.linalg.norm(r.q_error[-1, :3]) < 0.01

@@ -16,7 +16,7 @@ import numpy.typing as npt
 
 from auv._parts import check, floats
 
-__all__ = ["FlatReference", "Helix", "Sinusoid", "StraightLine"]
+__all__ = ["FlatReference", "Helix", "Sinusoid", "StraightLine", "Waypoints"]
 
 
 class _Reference:
@@ -171,6 +171,79 @@ class Helix(_Reference):
             "speed": self.speed,
             "origin": self.origin,
         }
+
+
+class Waypoints(_Reference):
+    """A path through waypoints flown within the vehicle's limits (``docs/guidance.md``), as
+    the flat outputs of §4.2 (eq. 4.1).
+
+    Legs joined by fillets of `turn_radius`, flown at `speed`, slowed for the turns to the
+    turn rate `max_turn_rate_deg` within the along-track acceleration `max_acceleration`
+    (``auv_core::guidance::PathReference``). The chained trackers need the course within ±90°
+    of north along the whole path.
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (n, 3)
+        ``[north, east, down]`` (m), two or more.
+    speed : float
+        Cruise speed (m/s).
+    turn_radius : float
+        Fillet radius (m, >= 0).
+    max_turn_rate_deg : float, optional
+        Largest turn rate (degrees per second); default ``speed / turn_radius``.
+    max_acceleration : float, optional
+        Largest along-track acceleration (m/s², default 0.1).
+    max_dive_angle_deg : float, optional
+        Largest dive or climb angle of a leg (degrees, default 30).
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter (``reference.waypoints`` with the index of a bad waypoint).
+
+    Examples
+    --------
+    >>> import auv
+    >>> w = auv.reference.Waypoints([[0, 0, 5], [100, 0, 5], [180, 50, 8]], speed=1.2,
+    ...                             turn_radius=20.0)
+    >>> w.to_dict()["kind"]
+    'waypoints'
+    """
+
+    _kind = "waypoints"
+
+    def __init__(
+        self,
+        waypoints: npt.ArrayLike,
+        speed: float,
+        turn_radius: float,
+        max_turn_rate_deg: float | None = None,
+        max_acceleration: float = 0.1,
+        max_dive_angle_deg: float = 30.0,
+    ) -> None:
+        points = np.asarray(waypoints, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise ValueError(f"waypoints must have shape (n, 3), got {points.shape}")
+        self.waypoints = [[float(v) for v in p] for p in points]
+        self.speed = float(speed)
+        self.turn_radius = float(turn_radius)
+        self.max_turn_rate_deg = None if max_turn_rate_deg is None else float(max_turn_rate_deg)
+        self.max_acceleration = float(max_acceleration)
+        self.max_dive_angle_deg = float(max_dive_angle_deg)
+        check("reference", self.to_dict())
+
+    def _fields(self) -> dict[str, Any]:
+        fields: dict[str, Any] = {
+            "waypoints": self.waypoints,
+            "speed": self.speed,
+            "turn_radius": self.turn_radius,
+            "max_acceleration": self.max_acceleration,
+            "max_dive_angle_deg": self.max_dive_angle_deg,
+        }
+        if self.max_turn_rate_deg is not None:
+            fields["max_turn_rate_deg"] = self.max_turn_rate_deg
+        return fields
 
 
 FlatOutputs = tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]

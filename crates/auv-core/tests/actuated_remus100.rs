@@ -249,16 +249,25 @@ fn built_in_flights_stay_within_the_bound_of_their_gains_and_unsaturated() {
         "remus100-actuated-4.3-helix",
         "remus100-actuated-4.4-turn",
         "remus100-actuated-4.4-turn-current",
+        "remus100-actuated-4.4-waypoints",
     ] {
         let s = scenario(name);
         let run = s.run().unwrap();
         let (error, bound) = error_and_bound(&s, &run, 60.0);
         assert!(error <= bound, "{name}: {error} > {bound}");
-        // The references are within the vehicle's reach: no saturation once the start is over.
-        for sample in run.samples.iter().filter(|x| x.t >= 30.0) {
-            let a = sample.dynamics.unwrap().actuators.unwrap();
-            assert!(!a.saturation.any(), "{name} at t = {}", sample.t);
-        }
+        // The references are within the vehicle's reach: no saturation once the start is over,
+        // but for a moment at the joints of a waypoint path's legs and fillets, where its
+        // curvature jumps and the turn-rate command with it (a tenth of a second at each).
+        let saturated = run
+            .samples
+            .iter()
+            .filter(|x| x.t >= 30.0 && x.dynamics.unwrap().actuators.unwrap().saturation.any())
+            .count();
+        let allowed = if name.ends_with("waypoints") { 8 } else { 0 };
+        assert!(
+            saturated <= allowed,
+            "{name}: {saturated} saturated samples"
+        );
         let ModelSpec::Remus100 { current, .. } = s.spec().model else {
             panic!("model");
         };

@@ -7,18 +7,26 @@
 //! * [`waypoints`](mod@waypoints): [`Path::from_waypoints`] (legs joined by fillets of the turn
 //!   radius, checked against [`PathLimits`]), [`Path::circle`], [`Path::helix`];
 //! * [`survey`]: the lawnmower [`Survey`];
-//! * [`los`]: the LOS, integral LOS and adaptive LOS laws ([`LineOfSight`], [`LosLaw`]).
+//! * [`los`]: the LOS, integral LOS and adaptive LOS laws ([`LineOfSight`], [`LosLaw`]);
+//! * [`follow`]: a path followed by those laws with a virtual target, as the body-velocity
+//!   command of an inner loop ([`PathFollower`]);
+//! * [`timing`]: a path flown in time within turn-rate and acceleration limits
+//!   ([`PathReference`], [`SpeedLimits`]), the flat-output reference of the book's trackers.
 //!
 //! The conventions are Fossen's (*Handbook of Marine Craft Hydrodynamics and Motion Control*,
 //! 2nd ed., 2021, ch. 12) in North–East–Down: courses from north towards east, cross-track
 //! error positive to starboard.
 
+pub mod follow;
 pub mod los;
 pub mod path;
 pub mod survey;
+pub mod timing;
 pub mod waypoints;
 
+pub use follow::{FollowerCommand, FollowerGains, PathFollower};
 pub use los::{LineOfSight, LosLaw};
 pub use path::{Path, PathErrors, Segment};
 pub use survey::Survey;
+pub use timing::{PathReference, SpeedLimits};
 pub use waypoints::PathLimits;

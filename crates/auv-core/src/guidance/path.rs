@@ -137,6 +137,26 @@ impl Segment {
         t.y.atan2(t.x)
     }
 
+    /// The curvature vector `d²p/ds²` at `s` (zero on a line; on an arc, horizontal and
+    /// pointing at the axis, of length `R (α′)²` with `α′ = sweep / length`).
+    #[must_use]
+    pub fn curvature_vector(&self, s: f64) -> Vector3<f64> {
+        match *self {
+            Self::Line { .. } => Vector3::zeros(),
+            Self::Arc {
+                radius,
+                start_angle,
+                sweep,
+                ..
+            } => {
+                let l = self.length();
+                let a = start_angle + sweep * (s / l).clamp(0.0, 1.0);
+                let w = sweep / l;
+                Vector3::new(a.cos(), a.sin(), 0.0) * (-radius * w * w)
+            }
+        }
+    }
+
     /// The flight-path angle `γ_p` (positive climbing), constant on a segment.
     #[must_use]
     pub fn flight_path_angle(&self) -> f64 {
@@ -356,6 +376,16 @@ impl Path {
     pub fn tangent(&self, s: f64) -> Vector3<f64> {
         let (seg, local) = self.local(s.clamp(0.0, self.length()));
         seg.tangent(local)
+    }
+
+    /// The curvature vector `d²p/ds²` at `s` (zero beyond the ends).
+    #[must_use]
+    pub fn curvature_vector(&self, s: f64) -> Vector3<f64> {
+        if s < 0.0 || s > self.length() {
+            return Vector3::zeros();
+        }
+        let (seg, local) = self.local(s);
+        seg.curvature_vector(local)
     }
 
     /// The course `χ_p(s)` of the path, in (−π, π].

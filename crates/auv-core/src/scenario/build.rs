@@ -17,6 +17,7 @@ use crate::controllers::{
     TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, place_chained,
 };
 use crate::disturbance::{BandLimitedNoise, InputDisturbance};
+use crate::guidance::{Path, PathLimits, PathReference, SpeedLimits};
 use crate::integrate::SolveOptions;
 use crate::models::ReducedDynamics;
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine, Turn};
@@ -411,6 +412,26 @@ impl Scenario {
 
     fn build_reference(&self, r: &ReferenceSpec) -> Result<Box<dyn FlatTrajectory>, ScenarioError> {
         let err = |e| self.core_error("reference", e);
+        if let ReferenceSpec::Waypoints {
+            waypoints,
+            speed,
+            turn_radius,
+            max_turn_rate_deg,
+            max_acceleration,
+            max_dive_angle_deg,
+        } = r
+        {
+            return self
+                .build_waypoints(
+                    waypoints,
+                    *speed,
+                    *turn_radius,
+                    *max_turn_rate_deg,
+                    *max_acceleration,
+                    *max_dive_angle_deg,
+                )
+                .map(|p| Box::new(p) as Box<dyn FlatTrajectory>);
+        }
         Ok(match *r {
             ReferenceSpec::Sinusoid {
                 amplitude,
@@ -470,7 +491,54 @@ impl Scenario {
                 )
                 .map_err(|e| self.degrees_error("reference", e))?,
             ),
+            ReferenceSpec::Waypoints { .. } => unreachable!("built above"),
         })
+    }
+
+    /// `[reference] kind = "waypoints"`: the path and its speed profile.
+    fn build_waypoints(
+        &self,
+        waypoints: &[[f64; 3]],
+        speed: f64,
+        turn_radius: f64,
+        max_turn_rate_deg: Option<f64>,
+        max_acceleration: f64,
+        max_dive_angle_deg: f64,
+    ) -> Result<PathReference, ScenarioError> {
+        let err = |e: Error| match e {
+            Error::InvalidParameter {
+                name: "waypoints",
+                value,
+                reason,
+            } => self.key_error(
+                "reference.waypoints",
+                format!("waypoint {value} (counting from 0): {reason}"),
+            ),
+            Error::InvalidParameter {
+                name: "max_turn_rate",
+                value,
+                reason,
+            } => self.key_error(
+                "reference.max_turn_rate_deg",
+                format!("{} is invalid: {reason}", value.to_degrees()),
+            ),
+            e => self.degrees_error("reference", e),
+        };
+        let limits = PathLimits::new(turn_radius, max_dive_angle_deg.to_radians()).map_err(err)?;
+        let points: Vec<Vector3<f64>> = waypoints.iter().map(|&p| Vector3::from(p)).collect();
+        let path = Path::from_waypoints(&points, &limits).map_err(err)?;
+        let max_turn_rate = max_turn_rate_deg.map_or(speed / turn_radius, f64::to_radians);
+        let speeds = SpeedLimits {
+            speed,
+            // No turn-rate limit of its own for sharp corners (R = 0) without one given.
+            max_turn_rate: if max_turn_rate.is_infinite() {
+                f64::MAX
+            } else {
+                max_turn_rate
+            },
+            max_acceleration,
+        };
+        PathReference::new(path, &speeds).map_err(err)
     }
 
     fn build_initial(&self, i: &InitialSpec) -> Result<Vector6<f64>, ScenarioError> {

@@ -84,6 +84,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../../examples/scenarios/remus100-actuated-4.4-turn-current.toml"),
     ),
     (
+        "remus100-actuated-4.4-waypoints",
+        include_str!("../../../../examples/scenarios/remus100-actuated-4.4-waypoints.toml"),
+    ),
+    (
         "remus100-actuated-6.1-turn-current",
         include_str!("../../../../examples/scenarios/remus100-actuated-6.1-turn-current.toml"),
     ),

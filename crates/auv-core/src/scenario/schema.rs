@@ -228,6 +228,29 @@ pub enum ReferenceSpec {
         #[serde(default)]
         origin: [f64; 3],
     },
+    /// A path through waypoints, legs joined by fillets of `turn_radius`
+    /// ([`crate::guidance::Path::from_waypoints`]), flown at `speed` slowing for the turns
+    /// within `max_turn_rate_deg` and `max_acceleration`
+    /// ([`crate::guidance::PathReference`]). The chained trackers need the course within
+    /// ±90° of north all along.
+    Waypoints {
+        /// The waypoints `[north, east, down]` (m), two or more.
+        waypoints: Vec<[f64; 3]>,
+        /// Cruise speed (m/s).
+        speed: f64,
+        /// Fillet radius at the waypoints (m, ≥ 0; 0 leaves sharp corners).
+        turn_radius: f64,
+        /// Largest turn rate (degrees per second); default `speed / turn_radius` (no slowing
+        /// in the turns).
+        #[serde(default)]
+        max_turn_rate_deg: Option<f64>,
+        /// Largest along-track acceleration (m/s²), default 0.1.
+        #[serde(default = "tenth")]
+        max_acceleration: f64,
+        /// Largest dive or climb angle of a leg (degrees, in (0, 90]), default 30.
+        #[serde(default = "thirty")]
+        max_dive_angle_deg: f64,
+    },
     /// A straight leg, a turn and a second leg ([`crate::reference::Turn`]).
     Turn {
         /// Speed on the legs (m/s).
@@ -246,6 +269,14 @@ pub enum ReferenceSpec {
 
 fn one() -> f64 {
     1.0
+}
+
+fn tenth() -> f64 {
+    0.1
+}
+
+fn thirty() -> f64 {
+    30.0
 }
 
 /// `[controller]`: the control law and its gains.

@@ -45,7 +45,7 @@ pub use options::SimulationOptions;
 pub use output::{Run, RunSummary, Sample, expected_samples};
 
 pub(crate) use driver::{Loop, collect, drive};
-pub(crate) use errors::{check_reference, failed};
+pub(crate) use errors::{check_reference, failed, sample_failed, unwrap_rhs};
 pub(crate) use events::TerminalEvents;
 pub(crate) use output::position_error;
 pub(crate) use start::{initial_compensator, reference_point};

@@ -69,6 +69,22 @@ impl SaturationTime {
     }
 }
 
+/// The shaft speed whose thrust balances the surge force on the allocator's design model at
+/// the pose `q0` and body velocity `nu0`, within the shaft limit: trim at the initial speed.
+pub(super) fn trim_shaft_speed(
+    allocator: &Allocator,
+    q0: &Vector6<f64>,
+    nu0: &Vector6<f64>,
+) -> f64 {
+    let design = allocator.design();
+    let drag = design.hull().generalized_forces(q0, nu0)[0]
+        + design.actuator_force(q0, nu0, 0.0, &[0.0; 4])[0];
+    let u_r = design.hull().relative_velocity(q0, nu0)[0];
+    design
+        .propeller()
+        .shaft_speed_for(-drag, u_r, design.limits().shaft_speed)
+}
+
 /// A kinematic controller driving a craft through its propeller and four fins.
 ///
 /// The state is `s = [η; ν; n; δ₁ … δ₄; ζ]`, `N = 17 + NC` (checked at compile time). At every
@@ -223,13 +239,7 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ActuatedClosedLoop<
         nu0: Option<&Vector6<f64>>,
     ) -> Result<SVector<f64, N>> {
         let (zeta0, nu0) = self.commander.start(t0, q0, nu0)?;
-        let design = self.allocator.design();
-        let drag = design.hull().generalized_forces(q0, &nu0)[0]
-            + design.actuator_force(q0, &nu0, 0.0, &[0.0; 4])[0];
-        let u_r = design.hull().relative_velocity(q0, &nu0)[0];
-        let n0 = design
-            .propeller()
-            .shaft_speed_for(-drag, u_r, design.limits().shaft_speed);
+        let n0 = trim_shaft_speed(self.allocator, q0, &nu0);
         Ok(SVector::from_fn(|i, _| match i {
             0..6 => q0[i],
             6..12 => nu0[i - 6],

@@ -1,7 +1,8 @@
 //! A kinematic controller (book ch. 4) on the 6-DOF marine craft (book eqs. 5.4–5.5), through
 //! the inner velocity loop of [`VelocityLoop`]: with the generalized force applied as computed
 //! ([`DynamicClosedLoop`]), or through the craft's propeller and fins, allocated within their
-//! limits ([`ActuatedClosedLoop`], see its own documentation).
+//! limits ([`ActuatedClosedLoop`], see its own documentation). [`GuidedClosedLoop`] flies the
+//! actuated craft along a path by line-of-sight guidance instead, without chained coordinates.
 //!
 //! The integrated state is `s = [η; ν; ζ]`: the pose `η = q = [x, y, z, φ, θ, ψ]` of the real
 //! vehicle, its body velocity `ν = [u, v, w, p, q, r]` and the kinematic controller's
@@ -57,9 +58,11 @@ mod actuated;
 mod closed_loop;
 mod command;
 mod driven;
+mod guided;
 
 pub use actuated::{ActuatedClosedLoop, ActuatorSample, SaturationTime};
 pub use closed_loop::DynamicClosedLoop;
+pub use guided::{GUIDED_STATE, GuidedClosedLoop, GuidedRun, GuidedSample};
 
 use nalgebra::{SVector, Vector4, Vector6};
 

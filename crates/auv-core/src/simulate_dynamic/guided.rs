@@ -1,0 +1,344 @@
+//! [`GuidedClosedLoop`]: a craft driven by its propeller and fins following a path by
+//! line-of-sight guidance ([`PathFollower`]), the guidance's body-velocity command tracked by
+//! the velocity loop and allocated to the actuators as in
+//! [`ActuatedClosedLoop`](super::ActuatedClosedLoop).
+//!
+//! Unlike the chapter-4 loops it uses no chained coordinates, so it has no singularity at a
+//! course of ±90°: it flies a lawnmower's U-turns. Its only singular attitude is the Euler
+//! angles' gimbal lock, `θ = ±π/2`, which the follower's pitch limit keeps away.
+
+use std::cell::RefCell;
+
+use nalgebra::{SVector, Vector3, Vector4, Vector6};
+
+use super::actuated::{ActuatorSample, trim_shaft_speed};
+use super::command::check_feedforward;
+use super::{CommandFeedforward, DynamicSimulationOptions};
+use crate::controllers::{Allocation, Allocator, VelocityLoopGains};
+use crate::guidance::{FollowerCommand, PathErrors, PathFollower};
+use crate::integrate::{IntegrationError, Stats, Status, solve_ivp_streaming};
+use crate::models::{ACTUATED_STATE, ActuatedCraft, FIN, SHAFT};
+use crate::simulate::{Interrupt, RunSummary, failed, sample_failed, unwrap_rhs};
+use crate::{Error, Failed, Result};
+
+/// The state dimension: `[η; ν; n; δ₁ … δ₄; s, ξ_h, ξ_v]`.
+pub const GUIDED_STATE: usize = ACTUATED_STATE + 3;
+
+type State = SVector<f64, GUIDED_STATE>;
+
+/// The guided loop at one output time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidedSample {
+    /// Time.
+    pub t: f64,
+    /// Pose `η = [x, y, z, φ, θ, ψ]`.
+    pub q: Vector6<f64>,
+    /// Body velocity `ν = [u, v, w, p, q, r]` (relative to the ground).
+    pub nu: Vector6<f64>,
+    /// The guidance's command `[u, p, q, r]`.
+    pub v_c: Vector4<f64>,
+    /// The virtual target's arc length `s` and the laws' states `(ξ_h, ξ_v)`.
+    pub follower: Vector3<f64>,
+    /// The track errors relative to the target.
+    pub errors: PathErrors,
+    /// The desired heading and pitch (rad).
+    pub heading: f64,
+    /// The desired pitch (rad).
+    pub pitch: f64,
+    /// The active leg: the index of the path's segment holding the target.
+    pub segment: usize,
+    /// The actuators.
+    pub actuators: ActuatorSample,
+}
+
+/// A guided run: its samples and how it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuidedRun {
+    /// One sample per output time.
+    pub samples: Vec<GuidedSample>,
+    /// Integrator statistics.
+    pub stats: Stats,
+    /// How the run ended.
+    pub status: Status,
+    /// Why.
+    pub message: String,
+}
+
+/// A path follower driving a craft through its propeller and four fins.
+///
+/// The state is `[η; ν; n; δ₁ … δ₄; s, ξ_h, ξ_v]` ([`GUIDED_STATE`]): the craft's, and the
+/// [`PathFollower`]'s virtual target and law states. The follower's command `v_c = [u, p, q, r]`
+/// is tracked by the velocity loop and allocated to the actuators as in
+/// [`ActuatedClosedLoop`](super::ActuatedClosedLoop), with its derivative along the motion as
+/// feedforward. No chained coordinates are used, so there is no singularity at a course of
+/// ±90°: a lawnmower's U-turns are flown. The only singular attitude is the Euler angles'
+/// gimbal lock `θ = ±π/2`, which the follower's pitch limit keeps away.
+pub struct GuidedClosedLoop<'a> {
+    follower: &'a PathFollower,
+    plant: &'a ActuatedCraft,
+    gains: VelocityLoopGains,
+    allocator: &'a Allocator,
+}
+
+struct Evaluation {
+    command: FollowerCommand,
+    allocation: Allocation,
+    tau: Vector6<f64>,
+    s_dot: State,
+}
+
+impl<'a> GuidedClosedLoop<'a> {
+    /// The loop of `follower` on `plant`, with the velocity-loop gains `gains` and the
+    /// allocation `allocator`.
+    #[must_use]
+    pub const fn new(
+        follower: &'a PathFollower,
+        plant: &'a ActuatedCraft,
+        gains: VelocityLoopGains,
+        allocator: &'a Allocator,
+    ) -> Self {
+        Self {
+            follower,
+            plant,
+            gains,
+            allocator,
+        }
+    }
+
+    fn parts(s: &State) -> (Vector6<f64>, Vector6<f64>, Vector3<f64>) {
+        (
+            s.fixed_rows::<6>(0).into_owned(),
+            s.fixed_rows::<6>(6).into_owned(),
+            s.fixed_rows::<3>(ACTUATED_STATE).into_owned(),
+        )
+    }
+
+    /// `η̇ = J(η)ν` (it does not depend on the force: the derivative under `τ = 0` gives it).
+    fn pose_rate(&self, s: &State) -> Result<Vector6<f64>> {
+        let plant_state = SVector::<f64, 12>::from_fn(|i, _| s[i]);
+        Ok(self
+            .plant
+            .hull()
+            .derivative(&plant_state, &Vector6::zeros())?
+            .fixed_rows::<6>(0)
+            .into_owned())
+    }
+
+    fn evaluate(&self, s: &State, feedforward: CommandFeedforward) -> Result<Evaluation> {
+        let (q, nu, state) = Self::parts(s);
+        let q_dot = self.pose_rate(s)?;
+        let command = self.follower.command(&q, &q_dot.xyz(), &state);
+        let v_c_dot = match feedforward {
+            CommandFeedforward::Off => Vector4::zeros(),
+            CommandFeedforward::AlongMotion { step: h } => {
+                let along = |k: f64| {
+                    let q = q + q_dot * (k * h);
+                    let state = state + command.state_rate * (k * h);
+                    self.follower.command(&q, &q_dot.xyz(), &state).v_c
+                };
+                (along(1.0) - along(-1.0)) / (2.0 * h)
+            }
+        };
+        let a_d = self
+            .gains
+            .demanded_acceleration(&nu, &command.v_c, &v_c_dot);
+        let craft_state = SVector::<f64, ACTUATED_STATE>::from_fn(|i, _| s[i]);
+        let fins = self.plant.applied_fins(&craft_state);
+        let allocation = self.allocator.allocate(&q, &nu, s[SHAFT], &fins, &a_d)?;
+        let (d, tau) = self.plant.derivative(&craft_state, &allocation.command)?;
+        let s_dot = State::from_fn(|i, _| {
+            if i < ACTUATED_STATE {
+                d[i]
+            } else {
+                command.state_rate[i - ACTUATED_STATE]
+            }
+        });
+        Ok(Evaluation {
+            command,
+            allocation,
+            tau,
+            s_dot,
+        })
+    }
+
+    /// The initial state at the pose `q0`: the body velocity `nu0`, or the cruise speed
+    /// `[U, 0, 0, 0, 0, 0]` without it; the shaft at its trim speed there; the fins centred;
+    /// the target at the nearest point of the path.
+    ///
+    /// # Errors
+    /// A non-finite `q0` or `nu0`.
+    pub fn initial_state(&self, q0: &Vector6<f64>, nu0: Option<&Vector6<f64>>) -> Result<State> {
+        crate::models::check_finite("q0", q0.as_slice())?;
+        let nu0 = match nu0 {
+            Some(nu) => {
+                crate::models::check_finite("nu0", nu.as_slice())?;
+                *nu
+            }
+            None => Vector6::new(self.follower.speed(), 0.0, 0.0, 0.0, 0.0, 0.0),
+        };
+        let n0 = trim_shaft_speed(self.allocator, q0, &nu0);
+        let follower = self.follower.initial_state(q0);
+        Ok(State::from_fn(|i, _| match i {
+            0..6 => q0[i],
+            6..12 => nu0[i - 6],
+            SHAFT => n0,
+            FIN..ACTUATED_STATE => 0.0,
+            _ => follower[i - ACTUATED_STATE],
+        }))
+    }
+
+    /// The loop at `(t, s)`: every recorded quantity.
+    ///
+    /// # Errors
+    /// A singular attitude or a failing allocation.
+    pub fn sample(
+        &self,
+        t: f64,
+        s: &State,
+        feedforward: CommandFeedforward,
+    ) -> Result<GuidedSample> {
+        let (q, nu, follower) = Self::parts(s);
+        let e = self.evaluate(s, feedforward)?;
+        let limits = self.plant.limits();
+        let mut saturation = e.allocation.saturation;
+        saturation.fin_rate = std::array::from_fn(|i| {
+            limits.fin_rate_limited(s[FIN + i], e.allocation.command.fins[i])
+        });
+        let craft_state = SVector::<f64, ACTUATED_STATE>::from_fn(|i, _| s[i]);
+        Ok(GuidedSample {
+            t,
+            q,
+            nu,
+            v_c: e.command.v_c,
+            follower,
+            errors: e.command.errors,
+            heading: e.command.heading,
+            pitch: e.command.pitch,
+            segment: e.command.segment,
+            actuators: ActuatorSample {
+                shaft_speed: s[SHAFT],
+                fins: self.plant.applied_fins(&craft_state),
+                command: e.allocation.command,
+                tau_wanted: e.allocation.wanted,
+                tau_achieved: self.allocator.equivalent_force(&e.tau),
+                saturation,
+            },
+        })
+    }
+
+    /// The right-hand side `ṡ = [J(η)ν; M⁻¹(τ_act + n(η, ν)); ṅ; δ̇; ṡ, ξ̇_h, ξ̇_v]`.
+    ///
+    /// # Errors
+    /// A singular attitude or a failing allocation.
+    pub fn rhs(&self, s: &State, feedforward: CommandFeedforward) -> Result<State> {
+        self.evaluate(s, feedforward).map(|e| e.s_dot)
+    }
+
+    /// Runs the loop from the pose `q0` (and `nu0`, see [`initial_state`](Self::initial_state))
+    /// over `t_span`, handing each sample at the output times of `options` to `on_sample`.
+    /// `options.simulation.interrupt` stops the run (Ctrl-C) with the samples so far.
+    ///
+    /// # Errors
+    /// On invalid options, a singular attitude, an integrator failure or an interruption: the
+    /// error with the partial summary; every sample up to the failure has been delivered.
+    #[allow(clippy::result_large_err)]
+    pub fn run_streaming(
+        &self,
+        t_span: (f64, f64),
+        q0: &Vector6<f64>,
+        nu0: Option<&Vector6<f64>>,
+        options: &DynamicSimulationOptions,
+        mut on_sample: impl FnMut(&GuidedSample),
+    ) -> std::result::Result<RunSummary, Failed<RunSummary>> {
+        let mut summary = RunSummary::start(t_span.0);
+        if let Err(e) = check_feedforward(options.feedforward) {
+            return failed(summary, e);
+        }
+        let s0 = match self.initial_state(q0, nu0) {
+            Ok(s) => s,
+            Err(e) => return failed(summary, e),
+        };
+        let feedforward = options.feedforward;
+        let interrupt = options.simulation.interrupt.as_ref();
+        // A sample that fails stops the run at the next evaluation, with its error.
+        let sample_error: RefCell<Option<Error>> = RefCell::new(None);
+        let rhs = |t: f64, s: &State| {
+            if let Some(e) = sample_error.borrow().as_ref() {
+                return Err(e.clone());
+            }
+            if interrupt.is_some_and(Interrupt::requested) {
+                return Err(IntegrationError::Interrupted { t }.into());
+            }
+            self.rhs(s, feedforward)
+        };
+        let mut samples = 0;
+        let result = solve_ivp_streaming(
+            rhs,
+            t_span,
+            s0,
+            &options.simulation.solve,
+            &mut [],
+            |t, s| {
+                if sample_error.borrow().is_some() {
+                    return;
+                }
+                match self.sample(t, s, feedforward) {
+                    Ok(x) => {
+                        samples += 1;
+                        on_sample(&x);
+                    }
+                    Err(e) => *sample_error.borrow_mut() = Some(sample_failed(e, t)),
+                }
+            },
+        );
+        summary.samples = samples;
+        match result {
+            Ok(s) => {
+                summary.t = s.t;
+                summary.stats = s.stats;
+                summary.status = s.status;
+                summary.message = s.message;
+                Ok(summary)
+            }
+            Err(f) => {
+                summary.t = f.partial.t;
+                summary.stats = f.partial.stats;
+                // A failed sample, or the right-hand side's failure (an interruption raised
+                // there comes out of `unwrap_rhs` as itself).
+                let error = sample_error
+                    .into_inner()
+                    .unwrap_or_else(|| unwrap_rhs(f.error));
+                failed(summary, error)
+            }
+        }
+    }
+
+    /// Runs the loop and collects every sample.
+    ///
+    /// # Errors
+    /// As [`run_streaming`](Self::run_streaming), with the partial [`GuidedRun`].
+    #[allow(clippy::result_large_err)]
+    pub fn run(
+        &self,
+        t_span: (f64, f64),
+        q0: &Vector6<f64>,
+        nu0: Option<&Vector6<f64>>,
+        options: &DynamicSimulationOptions,
+    ) -> std::result::Result<GuidedRun, Failed<GuidedRun>> {
+        let mut samples = Vec::new();
+        let result = self.run_streaming(t_span, q0, nu0, options, |s| samples.push(*s));
+        let run = |summary: RunSummary, samples: Vec<GuidedSample>| GuidedRun {
+            samples,
+            stats: summary.stats,
+            status: summary.status,
+            message: summary.message,
+        };
+        match result {
+            Ok(summary) => Ok(run(summary, samples)),
+            Err(f) => Err(Failed {
+                error: f.error,
+                partial: run(f.partial, samples),
+            }),
+        }
+    }
+}
