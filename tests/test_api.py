@@ -19,6 +19,7 @@ import auv._auv
 import auv.control
 import auv.controllers
 import auv.errors
+import auv.guidance
 import auv.ivp
 import auv.plot
 import auv.reference
@@ -36,6 +37,7 @@ PUBLIC_MODULES = [
     auv.reference,
     auv.controllers,
     auv.control,
+    auv.guidance,
     auv.plot,
 ]
 FUNCTIONS = [getattr(auv.transforms, name) for name in auv.transforms.__all__]

@@ -21,6 +21,8 @@ reference
     Reference trajectories of §4.2 (eqs. 4.1-4.7), including a Python-callable one.
 controllers
     The controllers of §4.3-§4.5.
+guidance
+    Paths through waypoints, helices and surveys, and the line-of-sight laws.
 control
     The flat outputs of §4.2 as a python-control ``FlatSystem``: plan with ``flatsys``,
     track with :func:`simulate` (python-control is imported by the first call).
@@ -35,7 +37,18 @@ Examples
 (3, 6)
 """
 
-from auv import analysis, control, controllers, errors, ivp, plot, reference, simulation, transforms
+from auv import (
+    analysis,
+    control,
+    controllers,
+    errors,
+    guidance,
+    ivp,
+    plot,
+    reference,
+    simulation,
+    transforms,
+)
 from auv._auv import __version__
 from auv.errors import (
     SINGULARITY_KINDS,
@@ -76,6 +89,7 @@ __all__ = [
     "control",
     "controllers",
     "errors",
+    "guidance",
     "integrate",
     "ivp",
     "make_scenario",

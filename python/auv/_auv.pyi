@@ -16,6 +16,7 @@ __all__ = [
     "DomainError",
     "IntegrationError",
     "MonteCarloResult",
+    "Path",
     "Result",
     "Scenario",
     "SINGULARITY_KINDS",
@@ -35,6 +36,7 @@ __all__ = [
     "lie_algebra_rank",
     "lie_bracket",
     "linearize",
+    "los_command",
     "monte_carlo",
     "scenarios",
     "simulate",
@@ -127,6 +129,58 @@ class DenseSolution:
         dim: int,
     ) -> DenseSolution: ...
 
+@final
+class Path:
+    @staticmethod
+    def from_waypoints(
+        waypoints: npt.ArrayLike, turn_radius: float = 0.0, max_dive_angle: float = ...
+    ) -> Path: ...
+    @staticmethod
+    def helix(
+        center: npt.ArrayLike,
+        radius: float,
+        z_start: float,
+        z_end: float,
+        turns: float = 1.0,
+        start_angle: float = 0.0,
+        starboard: bool = True,
+    ) -> Path: ...
+    @staticmethod
+    def survey(
+        origin: npt.ArrayLike,
+        course: float,
+        length: float,
+        width: float,
+        spacing: float,
+        depth: float,
+        *,
+        starboard: bool = True,
+        turn_radius: float = 0.0,
+        max_dive_angle: float = ...,
+    ) -> Path: ...
+    @property
+    def length(self) -> float: ...
+    @property
+    def segment_starts(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def segments(self) -> list[dict[str, Any]]: ...
+    def point(self, s: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def tangent(self, s: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def course(self, s: npt.ArrayLike) -> Any: ...
+    def flight_path_angle(self, s: npt.ArrayLike) -> Any: ...
+    def curvature(self, s: npt.ArrayLike) -> Any: ...
+    def segment_at(self, s: float) -> int: ...
+    def errors(self, s: npt.ArrayLike, p: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def closest(self, p: npt.ArrayLike) -> Any: ...
+
+def los_command(
+    lookahead: float,
+    law: str,
+    path_angle: npt.ArrayLike,
+    error: npt.ArrayLike,
+    state: npt.ArrayLike,
+    gain: float | None = None,
+) -> tuple[Any, Any]: ...
 def flat_outputs(
     x: npt.ArrayLike, u: npt.ArrayLike, u1_rate: float, u4_rate: float
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...

@@ -15,6 +15,7 @@
 //! | `simulate.rs` | `simulate`, `simulate_many` |
 //! | `result.rs` | the run's `Result`: arrays, `to_mcap`, pickling |
 //! | `columns.rs` | a run's samples into the `Result`'s arrays |
+//! | `guidance.rs` | paths (waypoints, helices, surveys) and the LOS laws |
 //! | `flatness.rs` | the flat outputs of §4.2 and the chained state and input, both ways |
 //! | `reference.rs` | a Python callable as the core's reference trajectory |
 //! | `interrupt.rs` | Ctrl-C while the GIL is released |
@@ -28,6 +29,7 @@ mod columns;
 mod convert;
 mod errors;
 mod flatness;
+mod guidance;
 mod integrate;
 mod interrupt;
 mod monte_carlo;
@@ -59,6 +61,8 @@ mod extension {
     use crate::errors::{AuvError, IntegrationError, ScenarioError, SingularityError};
     #[pymodule_export]
     use crate::flatness::{flat_chained, flat_outputs};
+    #[pymodule_export]
+    use crate::guidance::{Path, los_command};
     #[pymodule_export]
     use crate::integrate::{DenseSolution, integrate};
     #[pymodule_export]

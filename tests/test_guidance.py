@@ -1,0 +1,103 @@
+"""auv.guidance: paths and the LOS laws from Python, against their definitions."""
+
+from __future__ import annotations
+
+import auv
+import numpy as np
+import pytest
+
+Path = auv.guidance.Path
+
+
+def zigzag() -> auv.guidance.Path:
+    # At one depth: where the depth's slope changes, the flight-path angle steps at a joint.
+    return Path.from_waypoints(
+        [[0, 0, 5], [100, 0, 5], [150, 80, 5], [60, 120, 5]], turn_radius=15.0
+    )
+
+
+def test_a_waypoint_path_is_arc_length_parametrized_and_smooth() -> None:
+    path = zigzag()
+    s = np.linspace(0.0, path.length, 4001)
+    p = path.point(s)
+    assert p.shape == (4001, 3)
+    # |dp/ds| = 1 and the tangent is dp/ds (central differences between the samples).
+    d = np.diff(p, axis=0) / np.diff(s)[:, None]
+    np.testing.assert_allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-6)
+    mid = 0.5 * (s[1:] + s[:-1])
+    # (to O(ds κ) on a chord across a line-arc joint)
+    np.testing.assert_allclose(d, path.tangent(mid), atol=1e-3)
+    # The course has no jump (the fillets), and turns at the rate of the curvature.
+    chi = np.unwrap(path.course(s))
+    assert np.abs(np.diff(chi)).max() < 1e-2
+    kinds = [seg["kind"] for seg in path.segments]
+    assert kinds == ["line", "arc", "line", "arc", "line"]
+    starts = path.segment_starts
+    assert starts[0] == 0.0 and starts[-1] == pytest.approx(path.length)
+    arc = 0.5 * (starts[1] + starts[2])
+    assert abs(path.curvature(arc)) == pytest.approx(1 / 15.0)
+    assert path.segment_at(arc) == 1
+
+
+def test_track_errors_and_closest_points() -> None:
+    path = zigzag()
+    s = np.linspace(1.0, path.length - 1.0, 50)
+    chi = path.course(s)
+    starboard = np.stack([-np.sin(chi), np.cos(chi), np.zeros_like(chi)], axis=1)
+    p = path.point(s) + 1.5 * starboard + [0.0, 0.0, -0.5]
+    e = path.errors(s, p)
+    np.testing.assert_allclose(e, np.tile([0.0, 1.5, -0.5], (50, 1)), atol=1e-9)
+    np.testing.assert_allclose(path.closest(p), s, atol=1e-4)
+    assert path.errors(10.0, [10.0, -2.0, 5.0]).shape == (3,)
+    with pytest.raises(ValueError, match="same|shape"):
+        path.errors(s, p[:3])
+
+
+def test_a_survey_and_a_helix() -> None:
+    survey = Path.survey([0, 0], 0.0, 200.0, 120.0, 40.0, 8.0, turn_radius=15.0)
+    # 4 lines, 3 crossings of 40 m, 6 quarter turns of 15 m.
+    r = 15.0
+    assert survey.length == pytest.approx(4 * 200 + 3 * 40 - 6 * (2 * r - np.pi * r / 2))
+    assert np.all(survey.point(np.linspace(0, survey.length, 100))[:, 2] == 8.0)
+    helix = Path.helix([0.0, 0.0], 20.0, 0.0, 30.0, turns=2.0)
+    assert helix.length == pytest.approx(np.hypot(2 * np.pi * 20 * 2, 30.0))
+    assert helix.flight_path_angle(1.0) < 0.0  # descending
+    assert "segments=13" in repr(survey)
+
+
+def test_bad_paths_raise_value_errors_naming_the_waypoint() -> None:
+    with pytest.raises(ValueError, match=r"waypoints\[2\]"):
+        Path.from_waypoints([[0, 0, 0], [50, 0, 0], [50, 0, 0]])
+    with pytest.raises(ValueError, match=r"waypoints\[[12]\].*tighter"):
+        Path.from_waypoints([[0, 0, 0], [50, 0, 0], [50, 5, 0], [100, 5, 0]], turn_radius=10.0)
+    with pytest.raises(ValueError, match="turn_radius"):
+        Path.from_waypoints([[0, 0, 0], [50, 0, 0]], turn_radius=-1.0)
+    with pytest.raises(ValueError, match="spacing"):
+        Path.survey([0, 0], 0.0, 100.0, 50.0, 0.0, 5.0)
+    with pytest.raises(ValueError, match="waypoints"):
+        Path.from_waypoints([[0, 0, 0], [np.nan, 0, 0]])
+
+
+def test_the_los_laws_are_their_formulas() -> None:
+    e = np.linspace(-20.0, 20.0, 41)
+    angle, rate = auv.guidance.LineOfSight(8.0, "plain").command(0.3, e)
+    np.testing.assert_allclose(angle, 0.3 - np.arctan(e / 8.0), rtol=1e-15)
+    np.testing.assert_array_equal(rate, 0.0)
+    ilos = auv.guidance.LineOfSight(8.0, "integral", gain=0.4)
+    angle, rate = ilos.command(0.3, e, 2.0)
+    v = e + 0.4 * 2.0
+    np.testing.assert_allclose(angle, 0.3 - np.arctan(v / 8.0), rtol=1e-15)
+    np.testing.assert_allclose(rate, 8.0 * e / (v**2 + 64.0), rtol=1e-14)
+    alos = auv.guidance.LineOfSight(8.0, "adaptive", gain=0.01)
+    angle, rate = alos.command(0.3, e, 0.1)
+    np.testing.assert_allclose(angle, 0.3 - 0.1 - np.arctan(e / 8.0), rtol=1e-15)
+    np.testing.assert_allclose(rate, 0.01 * 8.0 * e / np.hypot(8.0, e), rtol=1e-14)
+    assert isinstance(ilos.command(0.0, 1.0)[0], float)
+    with pytest.raises(ValueError, match="lookahead"):
+        auv.guidance.LineOfSight(0.0)
+    with pytest.raises(ValueError, match="sigma"):
+        auv.guidance.LineOfSight(5.0, "integral", gain=-1.0)
+    with pytest.raises(ValueError, match="gain"):
+        auv.guidance.LineOfSight(5.0, "adaptive")
+    with pytest.raises(ValueError, match="law"):
+        auv.guidance.LineOfSight(5.0, "pure-pursuit")
