@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import auv
 import numpy as np
 import pytest
@@ -101,3 +103,74 @@ def test_the_los_laws_are_their_formulas() -> None:
         auv.guidance.LineOfSight(5.0, "adaptive")
     with pytest.raises(ValueError, match="law"):
         auv.guidance.LineOfSight(5.0, "pure-pursuit")
+
+
+def short_survey(law: str = "integral", end: float = 120.0) -> dict:
+    d = auv.Scenario.builtin("remus100-survey-ilos").to_dict()
+    d["time"]["end"] = end
+    if law == "plain":
+        d["controller"]["law"] = "plain"
+        d["controller"].pop("gain")
+    return d
+
+
+@pytest.mark.parametrize("name", ["remus100-survey-ilos", "remus100-survey-los"])
+def test_the_line_of_sight_built_ins_run(name: str) -> None:
+    r = auv.simulate(auv.Scenario.builtin(name))
+    assert r.success and r.t.size == 8001 and r.x is None
+    assert (
+        r.path_s[-1] > auv.guidance.Path.survey([0, 0], 0.0, 200, 120, 40, 8, turn_radius=15).length
+    )
+
+
+def test_a_line_of_sight_run_from_python() -> None:
+    r = auv.simulate(short_survey())
+    assert r.success and not r.tracking
+    n = r.t.size
+    # No chained form and no reference: those columns do not exist.
+    assert r.x is None and r.u is None and r.q_ref is None and r.q_error is None
+    assert r.track_error.shape == (n, 3) and r.segment.shape == (n,)
+    assert r.path_s.shape == r.heading_d.shape == r.pitch_d.shape == (n,)
+    assert r.law_states.shape == (n, 2) and r.zeta.shape == (n, 3)
+    np.testing.assert_array_equal(r.path_s, r.zeta[:, 0])
+    assert np.all(np.diff(r.segment.astype(int)) >= 0)
+    # The target moves along the path at about the speed.
+    assert 0.8 * 1.2 * 120.0 < r.path_s[-1] < 1.2 * 1.2 * 120.0
+    assert abs(r.track_error[-1, 1]) < 0.5 and r.fins is not None
+
+
+def test_a_line_of_sight_run_as_data_pickled_and_recorded(tmp_path: Any) -> None:
+    import pickle
+
+    pd = pytest.importorskip("pandas")
+    r = auv.simulate(short_survey(end=40.0))
+    df = r.to_pandas()
+    assert "guidance.cross_track" in df and "x.x1" not in df and "error.position" not in df
+    np.testing.assert_array_equal(df["guidance.cross_track"], r.track_error[:, 1])
+    back = pickle.loads(pickle.dumps(r))
+    np.testing.assert_array_equal(back.track_error, r.track_error)
+    assert back.x is None
+    pd.testing.assert_frame_equal(back.to_pandas(), df)
+    written = back.to_mcap(str(tmp_path / "los.mcap"))
+    assert written["samples"] == r.t.size
+
+
+def test_plain_los_keeps_the_crab_offset_that_ilos_removes() -> None:
+    plain = auv.simulate(short_survey("plain", end=160.0))
+    ilos = auv.simulate(short_survey(end=160.0))
+    # The second half of the first line.
+    late = (plain.t > 100.0) & (plain.segment == 0)
+    offset = np.abs(plain.track_error[late, 1]).max()
+    expected = 12.0 * np.tan(np.arcsin(0.25 / 1.2))  # the current's cross component
+    assert abs(offset - expected) < 0.25 * expected
+    late = (ilos.t > 100.0) & (ilos.segment == 0)
+    assert np.abs(ilos.track_error[late, 1]).max() < 0.2
+
+
+def test_the_figures_of_a_line_of_sight_run() -> None:
+    pytest.importorskip("matplotlib").use("Agg")
+    figs = auv.simulate(short_survey(end=20.0)).plot()
+    assert set(figs) == {"position", "attitude", "body_inputs", "path_3d", "track_errors",
+                         "actuators"}  # fmt: skip
+    with pytest.raises(ValueError, match="line-of-sight"):
+        auv.plot.track_errors(auv.simulate(auv.Scenario.builtin("book-4.3")))

@@ -85,7 +85,11 @@ def test_missing_file_and_unknown_builtin() -> None:
 # simulate
 
 
-@pytest.mark.parametrize("name", auv.scenarios())
+# The line-of-sight built-ins have no chained form: tests/test_guidance.py runs them.
+CHAINED = [n for n in auv.scenarios() if not n.startswith("remus100-survey")]
+
+
+@pytest.mark.parametrize("name", CHAINED)
 def test_book_scenarios_run(name: str) -> None:
     r = auv.simulate(auv.Scenario.builtin(name))
     n = r.t.size

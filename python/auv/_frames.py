@@ -4,7 +4,9 @@ A column of :meth:`auv.Result.to_pandas` has the name of the same quantity in th
 ``/auv/state`` channel (``q.x``, ``error.chained.x3``, ``dynamics.nu.u``; arrays by index,
 ``zeta.0``), as ``auv export`` writes them to CSV, and with the same units. Runs with
 actuators add the ``/auv/actuators`` channel's columns under ``actuators.`` (``actuators.
-shaft_rpm``, ``actuators.fins_deg.upper_rudder``, in rpm and degrees as recorded).
+shaft_rpm``, ``actuators.fins_deg.upper_rudder``, in rpm and degrees as recorded), and
+line-of-sight runs the ``/auv/guidance`` channel's under ``guidance.`` (``guidance.cross_track``)
+in place of the chained and error columns they do not have.
 """
 
 from __future__ import annotations
@@ -48,8 +50,9 @@ def result_frame(r: Result) -> pd.DataFrame:
     c: dict[str, np.ndarray] = {}
     _named(c, "q", Q, r.q)
     _named(c, "v", V, r.v)
-    _named(c, "x", X, r.x)
-    _named(c, "u", U, r.u)
+    if r.x is not None and r.u is not None:  # a line-of-sight run has no chained form
+        _named(c, "x", X, r.x)
+        _named(c, "u", U, r.u)
     zeta = np.asarray(r.zeta)
     _named(c, "zeta", [str(i) for i in range(zeta.shape[1])], zeta)
     if r.tracking:
@@ -62,16 +65,32 @@ def result_frame(r: Result) -> pd.DataFrame:
         _named(c, "dynamics.tau", TAU, r.tau)
         c["dynamics.sideslip"] = np.asarray(r.sideslip)
         c["dynamics.angle_of_attack"] = np.asarray(r.angle_of_attack)
-    q_error = np.asarray(r.q_error)
-    _named(c, "error", Q, q_error)
-    c["error.position"] = np.linalg.norm(q_error[:, :3], axis=1)
-    _named(c, "error.chained", X, r.x_error)
-    c["error.chained_norm"] = np.linalg.norm(np.asarray(r.x_error), axis=1)
+    if r.q_error is not None and r.x_error is not None:
+        q_error = np.asarray(r.q_error)
+        _named(c, "error", Q, q_error)
+        c["error.position"] = np.linalg.norm(q_error[:, :3], axis=1)
+        _named(c, "error.chained", X, r.x_error)
+        c["error.chained_norm"] = np.linalg.norm(np.asarray(r.x_error), axis=1)
     if r.tracking:
         _named(c, "error.input", U, r.u_error)
+    if r.track_error is not None:
+        _guidance_columns(c, r)
     if r.fins is not None:
         _actuator_columns(c, r)
     return pd.DataFrame(c, index=pd.Index(np.asarray(r.t), name="t"))
+
+
+def _guidance_columns(c: dict[str, np.ndarray], r: Result) -> None:
+    """The ``/auv/guidance`` channel's columns, under ``guidance.``."""
+    assert r.path_s is not None and r.segment is not None and r.law_states is not None
+    c["guidance.s"] = np.asarray(r.path_s)
+    c["guidance.segment"] = np.asarray(r.segment)
+    _named(c, "guidance", ["along_track", "cross_track", "vertical_track"], r.track_error)
+    c["guidance.heading_deg"] = np.degrees(np.asarray(r.heading_d))
+    c["guidance.pitch_deg"] = np.degrees(np.asarray(r.pitch_d))
+    states = np.asarray(r.law_states)
+    c["guidance.horizontal_state"] = states[:, 0]
+    c["guidance.vertical_state"] = states[:, 1]
 
 
 def _actuator_columns(c: dict[str, np.ndarray], r: Result) -> None:

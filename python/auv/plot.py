@@ -57,6 +57,7 @@ __all__ = [
     "path_3d",
     "pose_errors",
     "position",
+    "track_errors",
 ]
 
 CHAINED = ["$x_1$", "$x_2$", "$x_3$", "$x_4$", "$x_5$", "$x_6$"]
@@ -296,7 +297,7 @@ def path_3d(result: Result) -> Figure:
     if result.tracking:
         r = result.q_ref
         ax.plot(r[:, 0], r[:, 1], r[:, 2], color="C3", lw=1.2, ls="--", label="reference")
-    else:
+    elif result.track_error is None:
         ax.scatter(0.0, 0.0, 0.0, color="C3", marker="x", s=60, label="target (origin)")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -307,6 +308,36 @@ def path_3d(result: Result) -> Figure:
     fig.tight_layout()
     return fig
 
+
+def track_errors(result: Result) -> Figure:
+    """The track errors of a line-of-sight run against time, with the active leg.
+
+    Parameters
+    ----------
+    result : auv.Result
+        A run of :func:`auv.simulate` with ``[controller] kind = "line-of-sight"``.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        Four panels: along-track, cross-track and vertical-track errors (m), and the index of
+        the active segment of the path.
+
+    Raises
+    ------
+    ValueError
+        For a run that is not a line-of-sight one.
+    """
+    if result.track_error is None or result.segment is None:
+        raise ValueError("track_errors needs a line-of-sight run ([controller] kind = "
+                         '"line-of-sight"); this run has no path')  # fmt: skip
+    values = np.column_stack([np.asarray(result.track_error), np.asarray(result.segment)])
+    labels = ["along track (m)", "cross track (m)", "vertical track (m)", "active segment"]
+    return _grid(result.t, values, labels, "Track errors" + _name(result), ncols=1)
+
+
+# The figures of a line-of-sight run, which has no chained form and no reference.
+GUIDED_FIGURES = ["position", "attitude", "body_inputs", "path_3d", "track_errors"]
 
 FIGURES = {
     "chained_errors": chained_errors,
@@ -429,8 +460,10 @@ def of_result(
     result : auv.Result
         A run of :func:`auv.simulate`.
     names : str or sequence of str, optional
-        A key of :data:`FIGURES` or ``"actuators"`` for one figure; several for a dict; all of
-        :data:`FIGURES` (and ``"actuators"`` for an actuated run) by default.
+        A key of :data:`FIGURES`, ``"actuators"`` or ``"track_errors"`` for one figure; several
+        for a dict; by default all of :data:`FIGURES` (for a line-of-sight run, which has no
+        chained form: ``position``, ``attitude``, ``body_inputs``, ``path_3d`` and
+        ``track_errors``), and ``"actuators"`` for an actuated run.
 
     Returns
     -------
@@ -441,13 +474,14 @@ def of_result(
     KeyError
         For a name that is not a figure.
     """
-    drawers: dict[str, Any] = {**FIGURES, "actuators": actuators}
+    drawers: dict[str, Any] = {**FIGURES, "actuators": actuators, "track_errors": track_errors}
     if isinstance(names, str):
         if names not in drawers:
             raise KeyError(f"no figure {names!r}; the figures are {sorted(drawers)}")
         return drawers[names](result)
     if names is None:
-        names = [*FIGURES, *(["actuators"] if result.fins is not None else [])]
+        base = GUIDED_FIGURES if result.track_error is not None else list(FIGURES)
+        names = [*base, *(["actuators"] if result.fins is not None else [])]
     unknown = [n for n in names if n not in drawers]
     if unknown:
         raise KeyError(f"no figure {unknown[0]!r}; the figures are {sorted(drawers)}")

@@ -20,13 +20,15 @@ fn grid_size(s: &Scenario) -> usize {
     n + 1 + usize::from(last < t.end - 1e-12 * step)
 }
 
-const SCHEMAS: [(&str, &str); 6] = [
+const SCHEMAS: [(&str, &str); 8] = [
     ("/tf", "foxglove.FrameTransform"),
     ("/auv/pose", "foxglove.PoseInFrame"),
     ("/auv/path", "foxglove.PosesInFrame"),
     ("/auv/reference_path", "foxglove.PosesInFrame"),
     ("/auv/events", "foxglove.Log"),
     ("/auv/state", "auv.State"),
+    ("/auv/actuators", "auv.Actuators"),
+    ("/auv/guidance", "auv.Guidance"),
 ];
 
 fn check_channels(rec: &common::Recording) {
@@ -67,6 +69,7 @@ fn every_builtin_scenario_records_a_valid_file() {
         assert_eq!(states.len(), n, "{name}: one state per output time");
         assert_eq!(rec.on("/auv/pose").len(), n);
         let tracking = scenario.spec().reference.is_some();
+        let guided = scenario.spec().mission.is_some();
         // enu → ned once, then ned → auv (and ned → auv_reference when tracking) per sample.
         assert_eq!(rec.on("/tf").len(), 1 + n * (1 + usize::from(tracking)));
         let tf0 = &rec.on("/tf")[0].json;
@@ -93,7 +96,14 @@ fn every_builtin_scenario_records_a_valid_file() {
             let t = s.json["t"].as_f64().unwrap();
             assert!((s.log_time as f64 * 1e-9 - (t - t0.min(0.0))).abs() < 1e-9);
             assert_eq!(s.json["reference"].is_object(), tracking);
-            assert!(s.json["error"]["y"].is_number());
+            // A line-of-sight run has no chained form: its errors are on /auv/guidance.
+            assert_eq!(s.json["error"]["y"].is_number(), !guided, "{name}");
+            assert_eq!(s.json["x"].is_object(), !guided, "{name}");
+        }
+        let guidance = rec.on("/auv/guidance");
+        assert_eq!(guidance.len(), if guided { n } else { 0 }, "{name}");
+        for g in &guidance {
+            assert!(g.json["cross_track"].is_number() && g.json["segment"].is_u64());
         }
         let t_end = states.last().unwrap().json["t"].as_f64().unwrap();
         assert!((t_end - scenario.spec().time.end).abs() < 1e-9);

@@ -69,7 +69,8 @@ pub struct MonteCarlo {
 }
 
 /// The metrics of one run. The error is the configuration error `e = q − q_d` (angles wrapped;
-/// `q_d = 0` for point stabilization), the effort that of the body inputs v.
+/// `q_d = 0` for point stabilization), or for a line-of-sight run the cross- and vertical-track
+/// error; the effort is that of the body inputs v (the guidance's command `[u, p, q, r]`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunMetrics {
     /// Index of the run in the study.
@@ -411,7 +412,15 @@ impl Default for Accumulator {
 
 impl Accumulator {
     fn push(&mut self, s: &ScenarioSample) {
-        let e = s.q_error().unwrap_or_else(|| {
+        // A line-of-sight run's error is its cross- and vertical-track error (the path has no
+        // time); a tracker's `q − q_d`; a stabilizer's distance to the origin.
+        let e = s.guidance.map(|g| {
+            let mut e = nalgebra::Vector6::zeros();
+            e[1] = g.errors.cross;
+            e[2] = g.errors.vertical;
+            e
+        });
+        let e = e.or_else(|| s.q_error()).unwrap_or_else(|| {
             let mut e = s.q;
             for i in 3..6 {
                 e[i] = wrap_angle(e[i]);

@@ -112,3 +112,138 @@ fn bad_waypoint_references_name_their_key() {
         assert!(message.contains(words), "{to}: {message}");
     }
 }
+
+const SURVEY: &str = include_str!("../../../examples/scenarios/remus100-survey-ilos.toml");
+
+/// The largest cross-track error on the second half of each survey line after the first
+/// (segments 4, 8, 12: line, quarter turn, crossing, quarter turn, line, ...).
+fn lines_error(run: &auv_core::scenario::ScenarioRun) -> f64 {
+    let mut worst = 0.0f64;
+    for line in [4, 8, 12] {
+        let on: Vec<_> = run
+            .samples
+            .iter()
+            .filter_map(|s| s.guidance)
+            .filter(|g| g.segment == line)
+            .collect();
+        for g in &on[on.len() / 2..] {
+            worst = worst.max(g.errors.cross.abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_built_in_surveys_fly_every_leg_and_los_keeps_its_crab_offset() {
+    let ilos = Scenario::builtin("remus100-survey-ilos").unwrap();
+    assert_eq!(ilos.compensator_dim(), 3);
+    let run = ilos.run().unwrap();
+    assert!(
+        run.samples
+            .iter()
+            .all(|s| !s.has_chained() && s.reference.is_none())
+    );
+    let mut legs: Vec<usize> = run
+        .samples
+        .iter()
+        .filter_map(|s| s.guidance)
+        .map(|g| g.segment)
+        .collect();
+    legs.dedup();
+    assert_eq!(legs, (0..13).collect::<Vec<_>>());
+    assert!(lines_error(&run) < 0.15, "{}", lines_error(&run));
+    let los = Scenario::builtin("remus100-survey-los")
+        .unwrap()
+        .run()
+        .unwrap();
+    let offset = lines_error(&los);
+    let expected = 12.0 * (0.25f64 / 1.2).asin().tan();
+    assert!(
+        (offset - expected).abs() < 0.25 * expected,
+        "{offset} vs {expected}"
+    );
+    assert!(run.error_table(&[0.0, 400.0]).contains("cross (m)"));
+}
+
+#[test]
+fn a_guided_study_is_deterministic() {
+    use auv_core::monte_carlo::{MonteCarlo, Perturbation};
+    let mut spec = Scenario::builtin("remus100-survey-ilos")
+        .unwrap()
+        .spec()
+        .clone();
+    spec.time.end = 60.0;
+    let s = Scenario::from_spec(spec).unwrap();
+    let study = |threads| {
+        MonteCarlo::new(
+            4,
+            1,
+            Perturbation {
+                initial_spread: [1.0, 1.0, 0.5, 0.0, 0.0, 0.1],
+                ..Perturbation::default()
+            },
+            Some(threads),
+        )
+        .unwrap()
+        .run(&s)
+        .unwrap()
+    };
+    let (one, two) = (study(1), study(2));
+    assert_eq!(one, two);
+    assert!(
+        one.iter()
+            .all(|m| m.failure.is_none() && m.final_error < 5.0),
+        "{one:?}"
+    );
+}
+
+#[test]
+fn line_of_sight_scenarios_name_their_bad_keys() {
+    let cases = [
+        (
+            "law = \"integral\"\nlookahead = 12.0\ngain = 0.5",
+            "law = \"integral\"\nlookahead = 12.0",
+            "controller.gain",
+        ),
+        (
+            "lookahead = 12.0",
+            "lookahead = 0.0",
+            "controller.lookahead",
+        ),
+        (
+            "vertical_lookahead = 8.0",
+            "vertical_lookahead = -1.0",
+            "controller.vertical_lookahead",
+        ),
+        ("speed = 1.2", "speed = 0.0", "controller.speed"),
+        (
+            "turn_radius = 15.0",
+            "turn_radius = 25.0",
+            "mission.turn_radius",
+        ),
+        ("spacing = 40.0", "spacing = 0.0", "mission.spacing"),
+        ("[model.actuators]\nroll = \"passive\"\n", "", "model"),
+        (
+            "q = [-5.0, -5.0, 5.0, 0.0, 0.0, 0.0]",
+            "chained = [0.0, 0.0, 5.0, 0.0, 0.0, 0.0]",
+            "initial",
+        ),
+    ];
+    for (from, to, key) in cases {
+        assert!(SURVEY.contains(from), "{from}");
+        let (k, message) = key_of(&SURVEY.replace(from, to));
+        assert_eq!(k, key, "{to}: {message}");
+    }
+    let with_reference = format!(
+        "{SURVEY}\n[reference]\nkind = \"line\"\nstart = [0.0, 0.0, 5.0]\nvelocity = [1.0, 0.0, 0.0]\n"
+    );
+    assert_eq!(key_of(&with_reference).0, "reference");
+    let no_mission = SURVEY.split("[mission]").next().unwrap().to_owned()
+        + &SURVEY[SURVEY.find("[controller]").unwrap()..];
+    assert_eq!(key_of(&no_mission).0, "mission");
+    let mission_for_a_tracker = format!(
+        "{}\n[mission]\nkind = \"helix\"\ncenter = [0.0, 0.0]\nradius = 20.0\nz_start = 5.0\nz_end = 10.0\nturns = 1.0\n",
+        WAYPOINTS
+    );
+    assert_eq!(key_of(&mission_for_a_tracker).0, "mission");
+}

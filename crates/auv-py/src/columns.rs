@@ -62,6 +62,8 @@ pub(crate) struct Columns {
     dynamic: bool,
     actuated: bool,
     tracking: Option<bool>,
+    /// Whether the run is a line-of-sight one (no chained form, no reference; path columns).
+    guided: Option<bool>,
     t: Vec<f64>,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -88,6 +90,12 @@ pub(crate) struct Columns {
     saturated: Vec<bool>,
     saturation: Vec<bool>,
     time_saturated: SaturationTime,
+    path_s: Vec<f64>,
+    segment: Vec<u64>,
+    track_error: Vec<f64>,
+    heading_d: Vec<f64>,
+    pitch_d: Vec<f64>,
+    law_states: Vec<f64>,
 }
 
 impl Columns {
@@ -109,6 +117,7 @@ impl Columns {
             dynamic,
             actuated,
             tracking: None,
+            guided: None,
             t: col(1),
             q: col(6),
             v: col(4),
@@ -135,12 +144,23 @@ impl Columns {
             saturated: flags(1),
             saturation: flags(SATURATION_FLAGS),
             time_saturated: SaturationTime::default(),
+            path_s: Vec::new(),
+            segment: Vec::new(),
+            track_error: Vec::new(),
+            heading_d: Vec::new(),
+            pitch_d: Vec::new(),
+            law_states: Vec::new(),
         }
     }
 
     pub(crate) fn push(&mut self, sample: &ScenarioSample) {
         let s = &sample.base;
         self.tracking.get_or_insert(s.reference.is_some());
+        let guided = *self.guided.get_or_insert(sample.guidance.is_some());
+        if guided {
+            self.push_guided(sample);
+            return;
+        }
         // A point stabilizer has no reference: it is the origin (zeros) in every column, and
         // the errors are taken against it. The sample is read in place, not copied.
         let origin;
@@ -174,6 +194,37 @@ impl Columns {
                 angle_of_attack: f64::NAN,
                 actuators: None,
             });
+            self.nu.extend_from_slice(d.nu.as_slice());
+            self.tau.extend_from_slice(d.tau.as_slice());
+            self.sideslip.push(d.sideslip);
+            self.angle_of_attack.push(d.angle_of_attack);
+            if self.actuated {
+                self.push_actuators(s.t, d.actuators.as_ref());
+            }
+        }
+    }
+
+    /// A line-of-sight sample: the common and 6-DOF columns, and the path following's (its
+    /// chained, reference and error columns do not exist).
+    fn push_guided(&mut self, sample: &ScenarioSample) {
+        let s = &sample.base;
+        self.t.push(s.t);
+        self.q.extend_from_slice(s.q.as_slice());
+        self.v.extend_from_slice(s.v.as_slice());
+        self.zeta.extend(s.zeta.iter().take(self.compensator_dim));
+        if let Some(g) = sample.guidance {
+            self.path_s.push(g.s);
+            self.segment.push(g.segment as u64);
+            self.track_error.extend_from_slice(&[
+                g.errors.along,
+                g.errors.cross,
+                g.errors.vertical,
+            ]);
+            self.heading_d.push(g.heading);
+            self.pitch_d.push(g.pitch);
+            self.law_states.extend_from_slice(&g.law_states);
+        }
+        if let Some(d) = sample.dynamics {
             self.nu.extend_from_slice(d.nu.as_slice());
             self.tau.extend_from_slice(d.tau.as_slice());
             self.sideslip.push(d.sideslip);
@@ -234,6 +285,11 @@ impl Columns {
         let vector = |flat: Vec<f64>| dynamic.then(|| column(py, flat));
         let act_array = |flat: Vec<f64>, k: usize| actuated.then(|| array(flat, k)).transpose();
         let act_vector = |flat: Vec<f64>| actuated.then(|| column(py, flat));
+        let guided = self.guided.unwrap_or(false);
+        // Without a chained form (line-of-sight runs) these columns do not exist.
+        let chained = |flat: Vec<f64>, k: usize| (!guided).then(|| array(flat, k)).transpose();
+        let path = |flat: Vec<f64>, k: usize| guided.then(|| array(flat, k)).transpose();
+        let path_vector = |flat: Vec<f64>| guided.then(|| column(py, flat));
         let status = match summary.status {
             Status::Failed => -1,
             Status::Finished => 0,
@@ -244,16 +300,16 @@ impl Columns {
             t: column(py, self.t),
             q: array(self.q, 6)?,
             v: array(self.v, 4)?,
-            x: array(self.x, 6)?,
-            u: array(self.u, 4)?,
+            x: chained(self.x, 6)?,
+            u: chained(self.u, 4)?,
             zeta: array(self.zeta, self.compensator_dim)?,
-            q_ref: array(self.q_ref, 6)?,
-            v_ref: array(self.v_ref, 4)?,
-            x_ref: array(self.x_ref, 6)?,
-            u_ref: array(self.u_ref, 4)?,
-            q_error: array(self.q_error, 6)?,
-            x_error: array(self.x_error, 6)?,
-            u_error: array(self.u_error, 4)?,
+            q_ref: chained(self.q_ref, 6)?,
+            v_ref: chained(self.v_ref, 4)?,
+            x_ref: chained(self.x_ref, 6)?,
+            u_ref: chained(self.u_ref, 4)?,
+            q_error: chained(self.q_error, 6)?,
+            x_error: chained(self.x_error, 6)?,
+            u_error: chained(self.u_error, 4)?,
             nu: optional(self.nu, 6)?,
             tau: optional(self.tau, 6)?,
             sideslip: vector(self.sideslip),
@@ -269,7 +325,13 @@ impl Columns {
                 .then(|| matrix(py, self.saturation, n, SATURATION_FLAGS))
                 .transpose()?,
             time_saturated: actuated.then_some(self.time_saturated.total()),
-            tracking: self.tracking.unwrap_or(true),
+            path_s: path_vector(self.path_s),
+            segment: guided.then(|| column(py, self.segment)),
+            track_error: path(self.track_error, 3)?,
+            heading_d: path_vector(self.heading_d),
+            pitch_d: path_vector(self.pitch_d),
+            law_states: path(self.law_states, 2)?,
+            tracking: self.tracking.unwrap_or(true) && !guided,
             status,
             message: summary.message.clone(),
             nfev: summary.stats.nfev,

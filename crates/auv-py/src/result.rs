@@ -28,34 +28,34 @@ pub struct SimResult {
     pub(crate) v: Py<PyAny>,
     /// Chained state x = T(q) (eq. 3.23), shape (n, 6).
     #[pyo3(get)]
-    pub(crate) x: Py<PyAny>,
+    pub(crate) x: Option<Py<PyAny>>,
     /// Chained inputs u (eq. 3.25), shape (n, 4).
     #[pyo3(get)]
-    pub(crate) u: Py<PyAny>,
+    pub(crate) u: Option<Py<PyAny>>,
     /// Compensator state ζ, shape (n, k) (k = 2 for dynamic feedback, else 0).
     #[pyo3(get)]
     pub(crate) zeta: Py<PyAny>,
     /// Reference configuration q_d, shape (n, 6) (zeros for a point stabilizer).
     #[pyo3(get)]
-    pub(crate) q_ref: Py<PyAny>,
+    pub(crate) q_ref: Option<Py<PyAny>>,
     /// Reference body inputs v_d, shape (n, 4).
     #[pyo3(get)]
-    pub(crate) v_ref: Py<PyAny>,
+    pub(crate) v_ref: Option<Py<PyAny>>,
     /// Reference chained state x_d, shape (n, 6).
     #[pyo3(get)]
-    pub(crate) x_ref: Py<PyAny>,
+    pub(crate) x_ref: Option<Py<PyAny>>,
     /// Reference chained inputs u_d, shape (n, 4).
     #[pyo3(get)]
-    pub(crate) u_ref: Py<PyAny>,
+    pub(crate) u_ref: Option<Py<PyAny>>,
     /// q − q_d with the angle differences wrapped to (−π, π], shape (n, 6).
     #[pyo3(get)]
-    pub(crate) q_error: Py<PyAny>,
+    pub(crate) q_error: Option<Py<PyAny>>,
     /// x − x_d, shape (n, 6).
     #[pyo3(get)]
-    pub(crate) x_error: Py<PyAny>,
+    pub(crate) x_error: Option<Py<PyAny>>,
     /// u − u_d, shape (n, 4).
     #[pyo3(get)]
-    pub(crate) u_error: Py<PyAny>,
+    pub(crate) u_error: Option<Py<PyAny>>,
     /// On the REMUS 100 model (`[model] kind = "remus100"`): body velocity
     /// ν = [u, v, w, p, q, r], shape (n, 6); None for the other models.
     #[pyo3(get)]
@@ -109,7 +109,30 @@ pub struct SimResult {
     /// output grid); None without actuators.
     #[pyo3(get)]
     pub(crate) time_saturated: Option<f64>,
-    /// Whether the scenario tracks a reference (False for a point stabilizer).
+    /// On a line-of-sight run (`[controller] kind = "line-of-sight"`): the arc length (m) of
+    /// the virtual target on the `[mission]` path, shape (n,); None for the other runs.
+    #[pyo3(get)]
+    pub(crate) path_s: Option<Py<PyAny>>,
+    /// On a line-of-sight run: the active leg, the index of the path's segment holding the
+    /// target, int, shape (n,).
+    #[pyo3(get)]
+    pub(crate) segment: Option<Py<PyAny>>,
+    /// On a line-of-sight run: the track errors [along, cross, vertical] (m; ahead, to
+    /// starboard, below positive), shape (n, 3).
+    #[pyo3(get)]
+    pub(crate) track_error: Option<Py<PyAny>>,
+    /// On a line-of-sight run: the desired heading ψ_d (rad), shape (n,).
+    #[pyo3(get)]
+    pub(crate) heading_d: Option<Py<PyAny>>,
+    /// On a line-of-sight run: the desired pitch θ_d (rad), shape (n,).
+    #[pyo3(get)]
+    pub(crate) pitch_d: Option<Py<PyAny>>,
+    /// On a line-of-sight run: the horizontal and vertical laws' states (e_i or β̂),
+    /// shape (n, 2).
+    #[pyo3(get)]
+    pub(crate) law_states: Option<Py<PyAny>>,
+    /// Whether the scenario tracks a reference (False for a point stabilizer and a
+    /// line-of-sight run).
     #[pyo3(get)]
     pub(crate) tracking: bool,
     /// -1 failed (singularity, integrator failure), 0 reached the end of the time span.
@@ -266,7 +289,13 @@ impl SimResult {
         for (k, v) in r.arrays() {
             d.set_item(k, v)?;
         }
+        for (k, v) in r.chained_arrays() {
+            d.set_item(k, v)?;
+        }
         for (k, v) in r.dynamic_arrays() {
+            d.set_item(k, v)?;
+        }
+        for (k, v) in r.guidance_arrays() {
             d.set_item(k, v)?;
         }
         for (k, v) in r.actuator_arrays() {
@@ -338,16 +367,16 @@ impl SimResult {
             t: arr("t")?,
             q: arr("q")?,
             v: arr("v")?,
-            x: arr("x")?,
-            u: arr("u")?,
+            x: optional("x")?,
+            u: optional("u")?,
             zeta: arr("zeta")?,
-            q_ref: arr("q_ref")?,
-            v_ref: arr("v_ref")?,
-            x_ref: arr("x_ref")?,
-            u_ref: arr("u_ref")?,
-            q_error: arr("q_error")?,
-            x_error: arr("x_error")?,
-            u_error: arr("u_error")?,
+            q_ref: optional("q_ref")?,
+            v_ref: optional("v_ref")?,
+            x_ref: optional("x_ref")?,
+            u_ref: optional("u_ref")?,
+            q_error: optional("q_error")?,
+            x_error: optional("x_error")?,
+            u_error: optional("u_error")?,
             nu: optional("nu")?,
             tau: optional("tau")?,
             sideslip: optional("sideslip")?,
@@ -363,6 +392,12 @@ impl SimResult {
             time_saturated: state
                 .get_item("time_saturated")?
                 .map_or(Ok(None), |v| v.extract())?,
+            path_s: optional("path_s")?,
+            segment: optional("segment")?,
+            track_error: optional("track_error")?,
+            heading_d: optional("heading_d")?,
+            pitch_d: optional("pitch_d")?,
+            law_states: optional("law_states")?,
             tracking: get("tracking")?.extract()?,
             status: get("status")?.extract()?,
             message: get("message")?.extract()?,
@@ -383,14 +418,20 @@ impl SimResult {
 }
 
 impl SimResult {
-    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 13] {
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 4] {
         [
             ("t", &self.t),
             ("q", &self.q),
             ("v", &self.v),
+            ("zeta", &self.zeta),
+        ]
+    }
+
+    /// The chained, reference and error arrays (each None for a line-of-sight run).
+    fn chained_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 9] {
+        [
             ("x", &self.x),
             ("u", &self.u),
-            ("zeta", &self.zeta),
             ("q_ref", &self.q_ref),
             ("v_ref", &self.v_ref),
             ("x_ref", &self.x_ref),
@@ -398,6 +439,18 @@ impl SimResult {
             ("q_error", &self.q_error),
             ("x_error", &self.x_error),
             ("u_error", &self.u_error),
+        ]
+    }
+
+    /// The path following's arrays (each None but on a line-of-sight run).
+    fn guidance_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 6] {
+        [
+            ("path_s", &self.path_s),
+            ("segment", &self.segment),
+            ("track_error", &self.track_error),
+            ("heading_d", &self.heading_d),
+            ("pitch_d", &self.pitch_d),
+            ("law_states", &self.law_states),
         ]
     }
 

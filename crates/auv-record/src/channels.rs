@@ -18,6 +18,7 @@ pub(crate) struct Channels {
     pub(crate) events: u16,
     pub(crate) state: u16,
     pub(crate) actuators: u16,
+    pub(crate) guidance: u16,
 }
 
 impl Channels {
@@ -41,6 +42,7 @@ impl Channels {
             events: add(schemas::LOG, topics::EVENTS)?,
             state: add(schemas::STATE, topics::STATE)?,
             actuators: add(schemas::ACTUATORS, topics::ACTUATORS)?,
+            guidance: add(schemas::GUIDANCE, topics::GUIDANCE)?,
         })
     }
 }

@@ -117,7 +117,21 @@ pub(crate) fn result(outcome: &Outcome<'_>, t: f64, summary: &RecordSummary) -> 
         m.insert("error".to_owned(), error.to_string());
         m.insert("error_kind".to_owned(), error_kind(error).to_owned());
     }
-    if let Some(s) = &summary.last {
+    if let Some(g) = summary.last.as_ref().and_then(|s| s.guidance) {
+        // A line-of-sight run: its errors are the track errors.
+        let e = g.errors;
+        m.insert(
+            "final_error".to_owned(),
+            format!(
+                "{{\"along_track\":{},\"cross_track\":{},\"vertical_track\":{}}}",
+                e.along, e.cross, e.vertical
+            ),
+        );
+        m.insert(
+            "final_position_error".to_owned(),
+            e.cross.hypot(e.vertical).to_string(),
+        );
+    } else if let Some(s) = &summary.last {
         let e = messages::errors(s);
         let mut json = Vec::new();
         e.write_json(&mut json);

@@ -13,8 +13,8 @@ use crate::event::{Level, end_event};
 use crate::frames;
 use crate::mcap_writer::{McapWriter, WriterOptions};
 use crate::messages::{
-    Actuators, FrameTransform, Log, Pose, PoseInFrame, PoseJson, PosesInFrame, Quaternion, State,
-    Time, Vector3,
+    Actuators, FrameTransform, Guidance, Log, Pose, PoseInFrame, PoseJson, PosesInFrame,
+    Quaternion, State, Time, Vector3,
 };
 use crate::metadata;
 use crate::outcome::{Outcome, failure_time};
@@ -313,6 +313,10 @@ impl<W: Write + Seek> Recorder<W> {
             self.time_saturated
                 .get_or_insert_default()
                 .push(s.t, a.saturation.any());
+        }
+        if let Some(g) = &s.guidance {
+            self.sink
+                .write(ch.guidance, ns, &Guidance::new(timestamp, s.t, g))?;
         }
         self.path.push(&self.vehicle);
         self.samples += 1;

@@ -65,3 +65,12 @@ pub const ACTUATORS: SchemaDef = SchemaDef {
     encoding: SCHEMA_ENCODING,
     data: include_str!("schemas/Actuators.json"),
 };
+
+/// `auv.Guidance`: the path following of a line-of-sight run at one output time (the virtual
+/// target's arc length, the active leg, the track errors, the commanded heading and pitch), for
+/// Foxglove Plot paths such as `/auv/guidance.cross_track`.
+pub const GUIDANCE: SchemaDef = SchemaDef {
+    name: "auv.Guidance",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/Guidance.json"),
+};

@@ -14,5 +14,16 @@ pub const EVENTS: &str = "/auv/events";
 pub const STATE: &str = "/auv/state";
 /// The propeller and fins (`auv.Actuators`), on runs with `[model.actuators]` only.
 pub const ACTUATORS: &str = "/auv/actuators";
+/// The path following (`auv.Guidance`), on line-of-sight runs only.
+pub const GUIDANCE: &str = "/auv/guidance";
 /// Every topic, in the order the channels are added.
-pub const ALL: [&str; 7] = [TF, POSE, PATH, REFERENCE_PATH, EVENTS, STATE, ACTUATORS];
+pub const ALL: [&str; 8] = [
+    TF,
+    POSE,
+    PATH,
+    REFERENCE_PATH,
+    EVENTS,
+    STATE,
+    ACTUATORS,
+    GUIDANCE,
+];

@@ -177,14 +177,18 @@ fn final_errors(last: Option<&ScenarioSample>) -> String {
     let Some(s) = last else {
         return "no samples".to_owned();
     };
-    let errors = match (s.q_error(), s.x_error()) {
-        (Some(eq), Some(ex)) => format!(
+    let errors = match (s.guidance, s.q_error(), s.x_error()) {
+        (Some(g), _, _) => format!(
+            "cross-track {:+.3} m, vertical-track {:+.3} m, leg {}, s = {:.1} m",
+            g.errors.cross, g.errors.vertical, g.segment, g.s
+        ),
+        (None, Some(eq), Some(ex)) => format!(
             "|p - p_d| = {:.3e} m, |q - q_d| = {:.3e}, |x - x_d| = {:.3e}",
             eq.fixed_rows::<3>(0).norm(),
             eq.norm(),
             ex.norm()
         ),
-        _ => format!(
+        (None, ..) => format!(
             "|p| = {:.3e} m, |q| = {:.3e}, |x| = {:.3e} (target: the origin)",
             s.q.fixed_rows::<3>(0).norm(),
             s.q.norm(),

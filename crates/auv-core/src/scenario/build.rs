@@ -17,7 +17,7 @@ use crate::controllers::{
     TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, place_chained,
 };
 use crate::disturbance::{BandLimitedNoise, InputDisturbance};
-use crate::guidance::{Path, PathLimits, PathReference, SpeedLimits};
+use crate::guidance::{Path, PathFollower, PathLimits, PathReference, SpeedLimits};
 use crate::integrate::SolveOptions;
 use crate::models::ReducedDynamics;
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine, Turn};
@@ -25,7 +25,7 @@ use crate::simulate::SimulationOptions;
 use crate::transforms::{from_chained, from_power, to_chained};
 
 /// A controller built from its spec.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 #[allow(clippy::large_enum_variant)] // built once per run; boxing buys nothing
 pub(crate) enum BuiltController {
     Approx(ApproxLinearization),
@@ -34,6 +34,8 @@ pub(crate) enum BuiltController {
     TrackingRedesign(TrackingRedesign),
     PointRedesign(PointStabilizerRedesign),
     Backstepping(Backstepping),
+    /// Line-of-sight guidance: flown by its own loop, without chained coordinates.
+    Guidance(PathFollower),
 }
 
 impl BuiltController {
@@ -113,6 +115,8 @@ impl Scenario {
         let controller = self.build_controller(&s.controller)?;
         let dynamic = matches!(controller, BuiltController::Backstepping(_));
         let remus100 = self.build_remus100()?;
+        let guided = matches!(controller, BuiltController::Guidance(_));
+        self.check_guidance(guided, remus100.as_ref())?;
         if remus100.is_some() && s.uncertainty.is_some_and(|u| u.force.is_some()) {
             return Err(self.key_error(
                 "uncertainty.force",
@@ -136,6 +140,7 @@ impl Scenario {
         }
         let tracks = controller.tracks();
         let reference = match (&s.reference, tracks) {
+            (None, false) if guided => None,
             (Some(r), true) => Some(self.build_reference(r)?),
             (None, true) => {
                 return Err(self.key_error(
@@ -151,7 +156,11 @@ impl Scenario {
             }
             (None, false) => None,
         };
-        let q0 = self.build_initial(&s.initial)?;
+        let q0 = if guided {
+            self.build_guided_initial(&s.initial)?
+        } else {
+            self.build_initial(&s.initial)?
+        };
         let t = &s.time;
         for (key, v) in [("time.start", t.start), ("time.end", t.end)] {
             if !v.is_finite() {
@@ -291,6 +300,16 @@ impl Scenario {
     fn build_controller(&self, c: &ControllerSpec) -> Result<BuiltController, ScenarioError> {
         let err = |e| self.core_error("controller", e);
         Ok(match c {
+            ControllerSpec::LineOfSight(g) => {
+                let Some(m) = &self.spec.mission else {
+                    return Err(self.key_error(
+                        "mission",
+                        "a line-of-sight controller follows a path: add a [mission] table",
+                    ));
+                };
+                let path = self.build_mission(m)?;
+                BuiltController::Guidance(self.build_follower(g, path)?)
+            }
             ControllerSpec::ApproximateLinearization { poles, gains } => {
                 let k = match (poles, gains) {
                     (Some(p), None) => place_chained(

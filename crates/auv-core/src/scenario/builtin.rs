@@ -88,6 +88,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../../examples/scenarios/remus100-actuated-4.4-waypoints.toml"),
     ),
     (
+        "remus100-survey-ilos",
+        include_str!("../../../../examples/scenarios/remus100-survey-ilos.toml"),
+    ),
+    (
+        "remus100-survey-los",
+        include_str!("../../../../examples/scenarios/remus100-survey-los.toml"),
+    ),
+    (
         "remus100-actuated-6.1-turn-current",
         include_str!("../../../../examples/scenarios/remus100-actuated-6.1-turn-current.toml"),
     ),

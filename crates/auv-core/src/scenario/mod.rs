@@ -34,12 +34,16 @@ mod build_remus100;
 mod builtin;
 mod error;
 mod load;
+pub mod mission;
 mod run;
+mod run_guided;
 pub mod schema;
 
 pub use builtin::BUILTIN;
 pub use error::ScenarioError;
-pub use run::{DynamicState, MAX_COMPENSATOR, RunOverrides, ScenarioRun, ScenarioSample};
+pub use run::{
+    DynamicState, GuidanceState, MAX_COMPENSATOR, RunOverrides, ScenarioRun, ScenarioSample,
+};
 pub use schema::ScenarioSpec;
 
 /// A validated scenario.
@@ -85,7 +89,7 @@ impl Scenario {
                 *matched = None;
                 *unmatched = None;
             }
-            C::ApproximateLinearization { .. } => {}
+            C::ApproximateLinearization { .. } | C::LineOfSight(_) => {}
         }
         spec.name = format!("{}-nominal", spec.name);
         Self { spec, source: None }

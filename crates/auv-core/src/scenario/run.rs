@@ -20,6 +20,9 @@ use crate::simulate_dynamic::{
 };
 use crate::{Error, Failed};
 
+pub use super::run_guided::GuidanceState;
+use super::run_guided::run_guided;
+
 /// The largest compensator of the built-in controllers (backstepping: the four power-form
 /// inputs of the reduced dynamics).
 pub const MAX_COMPENSATOR: usize = 4;
@@ -53,12 +56,28 @@ pub struct DynamicState {
 ///
 /// The kinematic [`Sample`] type is left unchanged (no per-sample cost for kinematic runs); the
 /// 6-DOF quantities are added here, at the scenario level.
+///
+/// A line-of-sight run (`[controller] kind = "line-of-sight"`) has no chained coordinates: its
+/// `guidance` is set, `x` and `u` hold NaN and `reference` is `None` (read
+/// [`has_chained`](Self::has_chained) before `x`, `u`), `v` is the guidance's command
+/// `[u, p, q, r]` and `zeta` the follower's state `(s, ξ_h, ξ_v)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScenarioSample {
     /// The quantities every closed loop has.
     pub base: Sample<MAX_COMPENSATOR>,
     /// The 6-DOF quantities (`None` unless the model is `remus100`).
     pub dynamics: Option<DynamicState>,
+    /// The path following of a line-of-sight run.
+    pub guidance: Option<GuidanceState>,
+}
+
+impl ScenarioSample {
+    /// Whether the sample has chained coordinates `x` and inputs `u` (every run but a
+    /// line-of-sight one).
+    #[must_use]
+    pub const fn has_chained(&self) -> bool {
+        self.guidance.is_none()
+    }
 }
 
 impl Deref for ScenarioSample {
@@ -149,6 +168,7 @@ fn pad<const NC: usize>(s: &Sample<NC>) -> ScenarioSample {
             reference: s.reference,
         },
         dynamics: None,
+        guidance: None,
     }
 }
 
@@ -170,6 +190,7 @@ fn pad_dynamic<const NC: usize>(s: &DynamicSample<NC>) -> ScenarioSample {
             angle_of_attack: s.angle_of_attack,
             actuators: s.actuators,
         }),
+        guidance: None,
     }
 }
 
@@ -180,6 +201,7 @@ impl Scenario {
         match self.spec.controller {
             ControllerSpec::Backstepping { .. } => 4,
             ControllerSpec::DynamicFeedbackLinearization { .. } => 2,
+            ControllerSpec::LineOfSight(_) => 3,
             ControllerSpec::ApproximateLinearization { .. }
             | ControllerSpec::TimeVaryingPointStabilization { .. } => 0,
         }
@@ -238,18 +260,21 @@ impl Scenario {
         let (b, f) = (&built, &mut on_sample);
         // The const parameters: kinematic state [q; ζ], 6-DOF state [η; ν; ζ], actuated
         // state [η; ν; n; δ; ζ], compensator.
-        match built.controller {
-            BuiltController::Approx(c) => run_uncertain::<_, 6, 12, 17, 0>(c, b, reference, f),
-            BuiltController::Dynamic(c) => run_uncertain::<_, 8, 14, 19, 2>(c, b, reference, f),
-            BuiltController::TimeVarying(c) => run_uncertain::<_, 6, 12, 17, 0>(c, b, reference, f),
+        match &built.controller {
+            BuiltController::Approx(c) => run_uncertain::<_, 6, 12, 17, 0>(*c, b, reference, f),
+            BuiltController::Dynamic(c) => run_uncertain::<_, 8, 14, 19, 2>(*c, b, reference, f),
+            BuiltController::TimeVarying(c) => {
+                run_uncertain::<_, 6, 12, 17, 0>(*c, b, reference, f)
+            }
             BuiltController::TrackingRedesign(c) => {
-                run_uncertain::<_, 8, 14, 19, 2>(c, b, reference, f)
+                run_uncertain::<_, 8, 14, 19, 2>(*c, b, reference, f)
             }
             BuiltController::PointRedesign(c) => {
-                run_uncertain::<_, 6, 12, 17, 0>(c, b, reference, f)
+                run_uncertain::<_, 6, 12, 17, 0>(*c, b, reference, f)
             }
+            BuiltController::Guidance(follower) => run_guided(follower, b, f),
             BuiltController::Backstepping(c) => {
-                run_uncertain::<_, 10, 16, 21, 4>(c, b, reference, f)
+                run_uncertain::<_, 10, 16, 21, 4>(*c, b, reference, f)
             }
         }
     }
@@ -386,13 +411,26 @@ impl ScenarioRun {
     pub fn error_table(&self, times: &[f64]) -> String {
         use std::fmt::Write;
         let tracking = self.samples.first().is_some_and(|s| s.reference.is_some());
+        let guided = self.samples.first().is_some_and(|s| s.guidance.is_some());
         let mut out = String::new();
-        if tracking {
+        if guided {
+            out.push_str("      t    along (m)    cross (m)    vertical (m)  leg\n");
+            for &t in times {
+                if let Some((s, g)) = self.sample_near(t).and_then(|s| Some((s, s.guidance?))) {
+                    let e = g.errors;
+                    let _ = writeln!(
+                        out,
+                        "{:7.2}  {:11.3e}  {:11.3e}  {:11.3e}  {:4}",
+                        s.t, e.along, e.cross, e.vertical, g.segment
+                    );
+                }
+            }
+        } else if tracking {
             out.push_str("      t    |x − x_d|    |q − q_d|    |u − u_d|\n");
         } else {
             out.push_str("      t    |p| (power form)    |q|\n");
         }
-        for &t in times {
+        for &t in times.iter().filter(|_| !guided) {
             let Some(s) = self.sample_near(t) else {
                 continue;
             };

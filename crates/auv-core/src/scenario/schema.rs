@@ -20,6 +20,9 @@ pub struct ScenarioSpec {
     /// The reference trajectory (absent for point stabilization).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceSpec>,
+    /// The path a line-of-sight controller follows (`[controller] kind = "line-of-sight"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mission: Option<super::mission::MissionSpec>,
     /// The controller and its gains.
     pub controller: ControllerSpec,
     /// The initial state of the vehicle.
@@ -346,6 +349,9 @@ pub enum ControllerSpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         unmatched: Option<RedesignSpec>,
     },
+    /// Line-of-sight guidance along the `[mission]` path (Fossen 2021, ch. 12), on the
+    /// actuated REMUS 100 ([`crate::guidance::PathFollower`]).
+    LineOfSight(super::mission::GuidanceSpec),
 }
 
 /// One gain for every chain, or one per chain.

@@ -37,6 +37,8 @@ pub struct GuidedSample {
     pub nu: Vector6<f64>,
     /// The guidance's command `[u, p, q, r]`.
     pub v_c: Vector4<f64>,
+    /// The actuators' generalized force (N, N m).
+    pub tau: Vector6<f64>,
     /// The virtual target's arc length `s` and the laws' states `(ξ_h, ξ_v)`.
     pub follower: Vector3<f64>,
     /// The track errors relative to the target.
@@ -210,6 +212,7 @@ impl<'a> GuidedClosedLoop<'a> {
             q,
             nu,
             v_c: e.command.v_c,
+            tau: e.tau,
             follower,
             errors: e.command.errors,
             heading: e.command.heading,

@@ -8,6 +8,7 @@
 mod actuators;
 mod dynamics;
 mod foxglove;
+mod guidance;
 mod pose;
 mod state;
 #[cfg(test)]
@@ -15,5 +16,6 @@ mod tests;
 
 pub(crate) use actuators::Actuators;
 pub(crate) use foxglove::{FrameTransform, Log, PoseInFrame, PosesInFrame, Time};
+pub(crate) use guidance::Guidance;
 pub(crate) use pose::{Pose, PoseJson, Quaternion, Vector3};
 pub(crate) use state::{State, errors};

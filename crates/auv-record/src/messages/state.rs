@@ -138,14 +138,19 @@ pub(crate) struct State<'a> {
     pub t: f64,
     pub q: Configuration,
     pub v: BodyInputs,
-    pub x: Chained,
-    pub u: ChainedInputs,
+    /// Absent on a line-of-sight run, which has no chained form.
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
+    pub x: Option<Chained>,
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
+    pub u: Option<ChainedInputs>,
     pub zeta: &'a [f64],
     #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     pub reference: Option<Reference>,
     #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     pub dynamics: Option<Dynamics>,
-    pub error: Errors,
+    /// Absent on a line-of-sight run: its errors are the track errors of `/auv/guidance`.
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
+    pub error: Option<Errors>,
 }
 
 /// The configuration error `q − q_d` (angles wrapped) and chained error `x − x_d`; without a
@@ -184,8 +189,8 @@ impl<'a> State<'a> {
             t: s.t,
             q: Configuration::from(&s.q),
             v: BodyInputs::from(&s.v),
-            x: Chained::from(&s.x),
-            u: ChainedInputs::from(&s.u),
+            x: s.has_chained().then(|| Chained::from(&s.x)),
+            u: s.has_chained().then(|| ChainedInputs::from(&s.u)),
             zeta,
             reference: s.reference.as_ref().map(|r| Reference {
                 q: Configuration::from(&r.q),
@@ -194,7 +199,7 @@ impl<'a> State<'a> {
                 u: ChainedInputs::from(&r.u),
             }),
             dynamics: s.dynamics.as_ref().map(Dynamics::from),
-            error: errors(s),
+            error: s.has_chained().then(|| errors(s)),
         }
     }
 }
@@ -271,11 +276,18 @@ impl WriteJson for State<'_> {
             t: self.t,
             q: self.q,
             v: self.v,
-            x: self.x,
-            u: self.u,
-            zeta: self.zeta,
         );
         out.pop();
+        if let Some(x) = &self.x {
+            out.extend_from_slice(b",\"x\":");
+            x.write_json(out);
+        }
+        if let Some(u) = &self.u {
+            out.extend_from_slice(b",\"u\":");
+            u.write_json(out);
+        }
+        out.extend_from_slice(b",\"zeta\":");
+        self.zeta.write_json(out);
         if let Some(reference) = &self.reference {
             out.extend_from_slice(b",\"reference\":");
             reference.write_json(out);
@@ -284,8 +296,10 @@ impl WriteJson for State<'_> {
             out.extend_from_slice(b",\"dynamics\":");
             dynamics.write_json(out);
         }
-        out.extend_from_slice(b",\"error\":");
-        self.error.write_json(out);
+        if let Some(error) = &self.error {
+            out.extend_from_slice(b",\"error\":");
+            error.write_json(out);
+        }
         out.push(b'}');
     }
 }
