@@ -20,7 +20,7 @@ fn grid_size(s: &Scenario) -> usize {
     n + 1 + usize::from(last < t.end - 1e-12 * step)
 }
 
-const SCHEMAS: [(&str, &str); 8] = [
+const SCHEMAS: [(&str, &str); 10] = [
     ("/tf", "foxglove.FrameTransform"),
     ("/auv/pose", "foxglove.PoseInFrame"),
     ("/auv/path", "foxglove.PosesInFrame"),
@@ -29,6 +29,8 @@ const SCHEMAS: [(&str, &str); 8] = [
     ("/auv/state", "auv.State"),
     ("/auv/actuators", "auv.Actuators"),
     ("/auv/guidance", "auv.Guidance"),
+    ("/auv/mission/path", "foxglove.PosesInFrame"),
+    ("/auv/mission/waypoints", "foxglove.PosesInFrame"),
 ];
 
 fn check_channels(rec: &common::Recording) {
@@ -99,6 +101,13 @@ fn every_builtin_scenario_records_a_valid_file() {
             // A line-of-sight run has no chained form: its errors are on /auv/guidance.
             assert_eq!(s.json["error"]["y"].is_number(), !guided, "{name}");
             assert_eq!(s.json["x"].is_object(), !guided, "{name}");
+        }
+        for topic in ["/auv/mission/path", "/auv/mission/waypoints"] {
+            assert_eq!(rec.on(topic).len(), usize::from(guided), "{name}: {topic}");
+        }
+        if guided {
+            let planned = &rec.on("/auv/mission/path")[0].json["poses"];
+            assert!(planned.as_array().unwrap().len() > 100, "{name}");
         }
         let guidance = rec.on("/auv/guidance");
         assert_eq!(guidance.len(), if guided { n } else { 0 }, "{name}");

@@ -19,6 +19,8 @@ pub(crate) struct Channels {
     pub(crate) state: u16,
     pub(crate) actuators: u16,
     pub(crate) guidance: u16,
+    pub(crate) mission_path: u16,
+    pub(crate) mission_waypoints: u16,
 }
 
 impl Channels {
@@ -43,6 +45,8 @@ impl Channels {
             state: add(schemas::STATE, topics::STATE)?,
             actuators: add(schemas::ACTUATORS, topics::ACTUATORS)?,
             guidance: add(schemas::GUIDANCE, topics::GUIDANCE)?,
+            mission_path: add(schemas::POSES_IN_FRAME, topics::MISSION_PATH)?,
+            mission_waypoints: add(schemas::POSES_IN_FRAME, topics::MISSION_WAYPOINTS)?,
         })
     }
 }

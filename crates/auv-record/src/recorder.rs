@@ -236,7 +236,51 @@ impl<W: Write + Seek> Recorder<W> {
             pose: &ned_in_enu,
         };
         recorder.sink.write(channels.tf, start, &ned_in_enu)?;
+        recorder.write_mission(scenario, start)?;
         Ok(recorder)
+    }
+
+    /// `/auv/mission/path` and `/auv/mission/waypoints` at log time `start`, for a scenario
+    /// with a `[mission]`: the planned path sampled every metre or so (at most 2001 poses),
+    /// each pose along the path's course and flight-path angle, and the waypoints.
+    fn write_mission(&mut self, scenario: &Scenario, start: u64) -> Result<(), RecordError> {
+        let Some(path) = scenario.mission_path() else {
+            return Ok(());
+        };
+        let pose = |p: nalgebra::Vector3<f64>, pitch: f64, yaw: f64| {
+            Pose::of_configuration(&nalgebra::Vector6::new(p.x, p.y, p.z, 0.0, pitch, yaw))
+        };
+        let n = (path.length().ceil() as usize).clamp(1, 2000);
+        let poses: Vec<Pose> = (0..=n)
+            .map(|i| {
+                let s = path.length() * i as f64 / n as f64;
+                pose(path.point(s), path.flight_path_angle(s), path.course(s))
+            })
+            .collect();
+        let waypoints: Vec<Pose> = scenario
+            .mission_waypoints()
+            .into_iter()
+            .map(|p| pose(p, 0.0, 0.0))
+            .collect();
+        let timestamp = Time::from_ns(start);
+        for (channel, poses) in [
+            (self.channels.mission_path, &poses),
+            (self.channels.mission_waypoints, &waypoints),
+        ] {
+            if poses.is_empty() {
+                continue;
+            }
+            self.sink.write(
+                channel,
+                start,
+                &PosesInFrame {
+                    timestamp,
+                    frame_id: frames::NED,
+                    poses: poses.as_slice(),
+                },
+            )?;
+        }
+        Ok(())
     }
 
     /// Log time of simulation time `t` (ns; monotone even when two times round alike).

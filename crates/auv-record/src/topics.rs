@@ -16,8 +16,12 @@ pub const STATE: &str = "/auv/state";
 pub const ACTUATORS: &str = "/auv/actuators";
 /// The path following (`auv.Guidance`), on line-of-sight runs only.
 pub const GUIDANCE: &str = "/auv/guidance";
+/// The planned path of a `[mission]` (`foxglove.PosesInFrame`), once at the start.
+pub const MISSION_PATH: &str = "/auv/mission/path";
+/// The waypoints of a `[mission]` (`foxglove.PosesInFrame`), once at the start.
+pub const MISSION_WAYPOINTS: &str = "/auv/mission/waypoints";
 /// Every topic, in the order the channels are added.
-pub const ALL: [&str; 8] = [
+pub const ALL: [&str; 10] = [
     TF,
     POSE,
     PATH,
@@ -26,4 +30,6 @@ pub const ALL: [&str; 8] = [
     STATE,
     ACTUATORS,
     GUIDANCE,
+    MISSION_PATH,
+    MISSION_WAYPOINTS,
 ];

@@ -374,3 +374,45 @@ impl Scenario {
         }
     }
 }
+
+impl Scenario {
+    /// The `[mission]` path, if the scenario has one.
+    #[must_use]
+    pub fn mission_path(&self) -> Option<Path> {
+        self.spec
+            .mission
+            .as_ref()
+            .and_then(|m| self.build_mission(m).ok())
+    }
+
+    /// The `[mission]`'s waypoints: those given, or a survey's line ends (none for a helix).
+    #[must_use]
+    pub fn mission_waypoints(&self) -> Vec<Vector3<f64>> {
+        match &self.spec.mission {
+            Some(MissionSpec::Waypoints { waypoints, .. }) => {
+                waypoints.iter().map(|&p| Vector3::from(p)).collect()
+            }
+            Some(MissionSpec::Survey {
+                origin,
+                course_deg,
+                length,
+                width,
+                spacing,
+                depth,
+                starboard,
+                ..
+            }) => Survey {
+                origin: Vector2::from(*origin),
+                course: course_deg.to_radians(),
+                length: *length,
+                width: *width,
+                spacing: *spacing,
+                depth: *depth,
+                starboard: *starboard,
+            }
+            .waypoints()
+            .unwrap_or_default(),
+            _ => Vec::new(),
+        }
+    }
+}
