@@ -132,6 +132,31 @@ pub struct GuidanceSpec {
     pub progress_gain: f64,
 }
 
+/// The [`Survey`] of a `[mission] kind = "survey"` (None for the other kinds).
+fn survey_of(m: &MissionSpec) -> Option<Survey> {
+    match *m {
+        MissionSpec::Survey {
+            origin,
+            course_deg,
+            length,
+            width,
+            spacing,
+            depth,
+            starboard,
+            ..
+        } => Some(Survey {
+            origin: Vector2::from(origin),
+            course: course_deg.to_radians(),
+            length,
+            width,
+            spacing,
+            depth,
+            starboard,
+        }),
+        _ => None,
+    }
+}
+
 impl Scenario {
     /// The path of `[mission]`.
     pub(super) fn build_mission(&self, m: &MissionSpec) -> Result<Path, ScenarioError> {
@@ -165,25 +190,9 @@ impl Scenario {
                 let points: Vec<_> = waypoints.iter().map(|&p| Vector3::from(p)).collect();
                 Path::from_waypoints(&points, &limits).map_err(err)
             }
-            MissionSpec::Survey {
-                origin,
-                course_deg,
-                length,
-                width,
-                spacing,
-                depth,
-                starboard,
-                turn_radius,
-            } => {
-                let survey = Survey {
-                    origin: Vector2::from(origin),
-                    course: course_deg.to_radians(),
-                    length,
-                    width,
-                    spacing,
-                    depth,
-                    starboard,
-                };
+            MissionSpec::Survey { turn_radius, .. } => {
+                let survey =
+                    survey_of(m).ok_or_else(|| self.key_error("mission", "not a survey"))?;
                 let limits =
                     PathLimits::new(turn_radius, std::f64::consts::FRAC_PI_2).map_err(err)?;
                 survey.path(&limits).map_err(|e| match e {
@@ -392,26 +401,9 @@ impl Scenario {
             Some(MissionSpec::Waypoints { waypoints, .. }) => {
                 waypoints.iter().map(|&p| Vector3::from(p)).collect()
             }
-            Some(MissionSpec::Survey {
-                origin,
-                course_deg,
-                length,
-                width,
-                spacing,
-                depth,
-                starboard,
-                ..
-            }) => Survey {
-                origin: Vector2::from(*origin),
-                course: course_deg.to_radians(),
-                length: *length,
-                width: *width,
-                spacing: *spacing,
-                depth: *depth,
-                starboard: *starboard,
-            }
-            .waypoints()
-            .unwrap_or_default(),
+            Some(m @ MissionSpec::Survey { .. }) => survey_of(m)
+                .and_then(|survey| survey.waypoints().ok())
+                .unwrap_or_default(),
             _ => Vec::new(),
         }
     }

@@ -85,6 +85,30 @@ pub(super) fn trim_shaft_speed(
         .shaft_speed_for(-drag, u_r, design.limits().shaft_speed)
 }
 
+/// The actuators at the craft state `craft` (`[η; ν; n; δ]`), given the allocation there and
+/// the force the actuators give: the saturation flags with the fins' rate limit added.
+pub(super) fn actuator_sample(
+    plant: &ActuatedCraft,
+    allocator: &Allocator,
+    craft: &SVector<f64, ACTUATED_STATE>,
+    allocation: &Allocation,
+    tau: &Vector6<f64>,
+) -> ActuatorSample {
+    let limits = plant.limits();
+    let mut saturation = allocation.saturation;
+    saturation.fin_rate = std::array::from_fn(|i| {
+        limits.fin_rate_limited(craft[FIN + i], allocation.command.fins[i])
+    });
+    ActuatorSample {
+        shaft_speed: craft[SHAFT],
+        fins: plant.applied_fins(craft),
+        command: allocation.command,
+        tau_wanted: allocation.wanted,
+        tau_achieved: allocator.equivalent_force(tau),
+        saturation,
+    }
+}
+
 /// A kinematic controller driving a craft through its propeller and four fins.
 ///
 /// The state is `s = [η; ν; n; δ₁ … δ₄; ζ]`, `N = 17 + NC` (checked at compile time). At every
@@ -263,19 +287,13 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ActuatedClosedLoop<
         let nu = s.fixed_rows::<6>(6).into_owned();
         let x = to_chained(&q)?;
         let e = self.evaluate(t, s, feedforward)?;
-        let limits = self.plant.limits();
-        let mut saturation = e.allocation.saturation;
-        saturation.fin_rate = std::array::from_fn(|i| {
-            limits.fin_rate_limited(s[FIN + i], e.allocation.command.fins[i])
-        });
-        let actuators = ActuatorSample {
-            shaft_speed: s[SHAFT],
-            fins: self.plant.applied_fins(&Self::craft_state(s)),
-            command: e.allocation.command,
-            tau_wanted: e.allocation.wanted,
-            tau_achieved: self.allocator.equivalent_force(&e.tau),
-            saturation,
-        };
+        let actuators = actuator_sample(
+            self.plant,
+            self.allocator,
+            &Self::craft_state(s),
+            &e.allocation,
+            &e.tau,
+        );
         Ok(DynamicSample {
             t,
             q,

@@ -11,7 +11,7 @@ use std::cell::RefCell;
 
 use nalgebra::{SVector, Vector3, Vector4, Vector6};
 
-use super::actuated::{ActuatorSample, trim_shaft_speed};
+use super::actuated::{ActuatorSample, actuator_sample, trim_shaft_speed};
 use super::command::check_feedforward;
 use super::{CommandFeedforward, DynamicSimulationOptions};
 use crate::controllers::{Allocation, Allocator, VelocityLoopGains};
@@ -201,12 +201,14 @@ impl<'a> GuidedClosedLoop<'a> {
     ) -> Result<GuidedSample> {
         let (q, nu, follower) = Self::parts(s);
         let e = self.evaluate(s, feedforward)?;
-        let limits = self.plant.limits();
-        let mut saturation = e.allocation.saturation;
-        saturation.fin_rate = std::array::from_fn(|i| {
-            limits.fin_rate_limited(s[FIN + i], e.allocation.command.fins[i])
-        });
         let craft_state = SVector::<f64, ACTUATED_STATE>::from_fn(|i, _| s[i]);
+        let actuators = actuator_sample(
+            self.plant,
+            self.allocator,
+            &craft_state,
+            &e.allocation,
+            &e.tau,
+        );
         Ok(GuidedSample {
             t,
             q,
@@ -218,14 +220,7 @@ impl<'a> GuidedClosedLoop<'a> {
             heading: e.command.heading,
             pitch: e.command.pitch,
             segment: e.command.segment,
-            actuators: ActuatorSample {
-                shaft_speed: s[SHAFT],
-                fins: self.plant.applied_fins(&craft_state),
-                command: e.allocation.command,
-                tau_wanted: e.allocation.wanted,
-                tau_achieved: self.allocator.equivalent_force(&e.tau),
-                saturation,
-            },
+            actuators,
         })
     }
 
