@@ -173,22 +173,9 @@ def _with_attributes(wrapper: Callable[..., Any], event: Any) -> Callable[..., A
 
 
 def _event_list(events: Any) -> list[Any]:
-    """The event functions, their ``terminal`` attributes checked as scipy's
-    ``prepare_events`` does (with its message)."""
     if events is None:
         return []
-    events = [events] if callable(events) else list(events)
-    for event in events:
-        terminal = getattr(event, "terminal", None)
-        if not (
-            terminal is None
-            or terminal == 0
-            or (isinstance(terminal, (int, float, np.number)) and int(terminal) == terminal > 0)
-        ):
-            raise ValueError(
-                "The `terminal` attribute of each event must be a boolean or positive integer."
-            )
-    return events
+    return [events] if callable(events) else list(events)
 
 
 def integrate(

@@ -158,11 +158,11 @@ fn event_list<'py>(events: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<Bound<'py
 /// scipy's rules: `terminal` None, False or 0 is not terminal, True or a positive integer is
 /// the number of occurrences after which to stop.
 fn event_settings(event: &Bound<'_, PyAny>, index: usize) -> PyResult<(usize, Direction)> {
+    // scipy's message, word for word.
     let message = || {
-        PyValueError::new_err(format!(
-            "The `terminal` attribute of each event must be a boolean or positive integer \
-             (events[{index}])."
-        ))
+        PyValueError::new_err(
+            "The `terminal` attribute of each event must be a boolean or positive integer.",
+        )
     };
     let count = match event.getattr_opt("terminal")? {
         None => 0,

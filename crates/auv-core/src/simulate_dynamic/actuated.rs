@@ -69,13 +69,27 @@ impl SaturationTime {
     }
 }
 
-/// The shaft speed whose thrust balances the surge force on the allocator's design model at
-/// the pose `q0` and body velocity `nu0`, within the shaft limit: trim at the initial speed.
-pub(super) fn trim_shaft_speed(
+/// The initial state `[q₀; ν₀; n₀; 0; extra]` of a loop on the actuated craft: the fins
+/// centred, the shaft at its trim speed (see [`trim_shaft_speed`]), then the loop's own states.
+pub(super) fn initial_actuated_state<const N: usize>(
     allocator: &Allocator,
     q0: &Vector6<f64>,
     nu0: &Vector6<f64>,
-) -> f64 {
+    extra: &[f64],
+) -> SVector<f64, N> {
+    let n0 = trim_shaft_speed(allocator, q0, nu0);
+    SVector::from_fn(|i, _| match i {
+        0..6 => q0[i],
+        6..12 => nu0[i - 6],
+        SHAFT => n0,
+        FIN..ACTUATED_STATE => 0.0,
+        _ => extra[i - ACTUATED_STATE],
+    })
+}
+
+/// The shaft speed whose thrust balances the surge force on the allocator's design model at
+/// the pose `q0` and body velocity `nu0`, within the shaft limit: trim at the initial speed.
+fn trim_shaft_speed(allocator: &Allocator, q0: &Vector6<f64>, nu0: &Vector6<f64>) -> f64 {
     let design = allocator.design();
     let drag = design.hull().generalized_forces(q0, nu0)[0]
         + design.actuator_force(q0, nu0, 0.0, &[0.0; 4])[0];
@@ -263,14 +277,12 @@ impl<'a, C: Controller<NC>, const N: usize, const NC: usize> ActuatedClosedLoop<
         nu0: Option<&Vector6<f64>>,
     ) -> Result<SVector<f64, N>> {
         let (zeta0, nu0) = self.commander.start(t0, q0, nu0)?;
-        let n0 = trim_shaft_speed(self.allocator, q0, &nu0);
-        Ok(SVector::from_fn(|i, _| match i {
-            0..6 => q0[i],
-            6..12 => nu0[i - 6],
-            SHAFT => n0,
-            FIN..ACTUATED_STATE => 0.0,
-            _ => zeta0[i - ACTUATED_STATE],
-        }))
+        Ok(initial_actuated_state(
+            self.allocator,
+            q0,
+            &nu0,
+            zeta0.as_slice(),
+        ))
     }
 
     /// The closed loop at `(t, s)`: every recorded quantity.

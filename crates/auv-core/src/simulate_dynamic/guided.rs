@@ -11,13 +11,13 @@ use std::cell::RefCell;
 
 use nalgebra::{SVector, Vector3, Vector4, Vector6};
 
-use super::actuated::{ActuatorSample, actuator_sample, trim_shaft_speed};
+use super::actuated::{ActuatorSample, actuator_sample, initial_actuated_state};
 use super::command::check_feedforward;
 use super::{CommandFeedforward, DynamicSimulationOptions};
 use crate::controllers::{Allocation, Allocator, VelocityLoopGains};
 use crate::guidance::{FollowerCommand, PathErrors, PathFollower};
 use crate::integrate::{IntegrationError, Stats, Status, solve_ivp_streaming};
-use crate::models::{ACTUATED_STATE, ActuatedCraft, FIN, SHAFT};
+use crate::models::{ACTUATED_STATE, ActuatedCraft, SHAFT};
 use crate::simulate::{Interrupt, RunSummary, failed, sample_failed, unwrap_rhs};
 use crate::{Error, Failed, Result};
 
@@ -178,15 +178,13 @@ impl<'a> GuidedClosedLoop<'a> {
             }
             None => Vector6::new(self.follower.speed(), 0.0, 0.0, 0.0, 0.0, 0.0),
         };
-        let n0 = trim_shaft_speed(self.allocator, q0, &nu0);
         let follower = self.follower.initial_state(q0);
-        Ok(State::from_fn(|i, _| match i {
-            0..6 => q0[i],
-            6..12 => nu0[i - 6],
-            SHAFT => n0,
-            FIN..ACTUATED_STATE => 0.0,
-            _ => follower[i - ACTUATED_STATE],
-        }))
+        Ok(initial_actuated_state(
+            self.allocator,
+            q0,
+            &nu0,
+            follower.as_slice(),
+        ))
     }
 
     /// The loop at `(t, s)`: every recorded quantity.
