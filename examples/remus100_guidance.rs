@@ -19,7 +19,7 @@
 
 use auv_core::controllers::{AllocationWeights, Allocator, RollControl, VelocityLoopGains};
 use auv_core::guidance::{
-    FollowerGains, LineOfSight, LosLaw, Path, PathFollower, PathLimits, Survey,
+    FollowerGains, Level, LineOfSight, LosLaw, Path, PathFollower, PathLimits, Survey,
 };
 use auv_core::integrate::OutputTimes;
 use auv_core::models::{
@@ -59,7 +59,7 @@ fn survey() -> Result<Path> {
         length: 200.0,
         width: 120.0,
         spacing: 40.0,
-        depth: 8.0,
+        level: Level::Depth(8.0),
         starboard: true,
     }
     .path(&PathLimits::new(15.0, 0.5)?)

@@ -67,6 +67,46 @@ def test_a_survey_and_a_helix() -> None:
     assert "segments=13" in repr(survey)
 
 
+def test_a_survey_at_an_altitude_over_a_seabed() -> None:
+    seabed = {"depth": 30.0, "gradient": [0.02, 0.03]}
+    survey = Path.survey([0, 0], 0.0, 200.0, 120.0, 40.0, altitude=10.0, seabed=seabed)
+    # Sharp corners: every point is on the plane, 10 m above the seabed.
+    p = survey.point(np.linspace(0, survey.length, 200))
+    np.testing.assert_allclose(30.0 + p[:, :2] @ [0.02, 0.03] - p[:, 2], 10.0, atol=1e-9)
+    with pytest.raises(ValueError, match="seabed"):
+        Path.survey([0, 0], 0.0, 200.0, 120.0, 40.0, altitude=10.0)
+    with pytest.raises(ValueError, match="depth, altitude"):
+        Path.survey([0, 0], 0.0, 200.0, 120.0, 40.0, 8.0, altitude=10.0, seabed=seabed)
+    with pytest.raises(ValueError, match="seabed.gradient"):
+        Path.survey([0, 0], 0, 200, 120, 40, altitude=10, seabed={"depth": 30, "gradient": [2, 0]})
+    with pytest.raises(ValueError, match="unknown key"):
+        Path.survey([0, 0], 0, 200, 120, 40, altitude=10, seabed={"depth": 30, "slope": 0.1})
+    with pytest.raises(ValueError, match="altitude"):
+        Path.survey([0, 0], 0.0, 200.0, 120.0, 40.0, altitude=40.0, seabed=seabed)
+
+
+def test_a_run_over_a_seabed_reports_the_altitude_and_stops_on_it() -> None:
+    d = auv.Scenario.builtin("remus100-survey-altitude").to_dict()
+    d["time"]["end"] = 100.0
+    r = auv.simulate(d)
+    assert r.success and r.altitude is not None and r.altitude.shape == r.t.shape
+    np.testing.assert_allclose(r.altitude, 30.0 + r.q[:, :2] @ [0.02, 0.03] - r.q[:, 2])
+    pytest.importorskip("pandas")
+    np.testing.assert_array_equal(r.to_pandas()["guidance.altitude"], r.altitude)
+    # Without a seabed there is no altitude.
+    assert auv.simulate(short_survey(end=5.0)).altitude is None
+    # A survey at 25 m over a flat seabed at 20 m: the vehicle, diving to it, meets the seabed.
+    d["seabed"] = {"depth": 20.0}
+    del d["mission"]["altitude"]
+    d["mission"]["depth"] = 25.0
+    with pytest.raises(auv.DomainError, match="seabed") as e:
+        auv.simulate(d)
+    assert e.value.quantity == "altitude"
+    r = auv.simulate(d, ignore_errors=True)
+    assert not r.success and "altitude" in r.message
+    assert r.t.size > 0 and np.all(r.altitude > 0.0)
+
+
 def test_bad_paths_raise_value_errors_naming_the_waypoint() -> None:
     with pytest.raises(ValueError, match=r"waypoints\[2\]"):
         Path.from_waypoints([[0, 0, 0], [50, 0, 0], [50, 0, 0]])
@@ -121,6 +161,22 @@ def test_the_line_of_sight_built_ins_run(name: str) -> None:
     assert (
         r.path_s[-1] > auv.guidance.Path.survey([0, 0], 0.0, 200, 120, 40, 8, turn_radius=15).length
     )
+
+
+def test_waypoint_legs_switch_by_an_acceptance_radius() -> None:
+    d = auv.Scenario.builtin("remus100-waypoints-ilos").to_dict()
+    assert d["controller"]["acceptance_radius"] == 10.0
+    r = auv.simulate(d)
+    assert r.success and r.t.size == 7201
+    switches = np.flatnonzero(np.diff(r.segment.astype(int)))
+    np.testing.assert_array_equal(r.segment[switches + 1], [1, 2, 3])
+    waypoints = np.array(d["mission"]["waypoints"])
+    # At each switch the vehicle is within the radius of the waypoint ending the leg.
+    dist = np.linalg.norm(r.q[switches + 1, :3] - waypoints[1:4], axis=1)
+    assert np.all(dist <= 10.0 + 1.2 * 0.1 + 0.01), dist
+    d["controller"]["acceptance_radius"] = 0.0
+    with pytest.raises(auv.ScenarioError, match="controller.acceptance_radius"):
+        auv.simulate(d)
 
 
 def test_a_line_of_sight_run_from_python() -> None:

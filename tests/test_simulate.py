@@ -86,7 +86,11 @@ def test_missing_file_and_unknown_builtin() -> None:
 
 
 # The line-of-sight built-ins have no chained form: tests/test_guidance.py runs them.
-CHAINED = [n for n in auv.scenarios() if not n.startswith("remus100-survey")]
+CHAINED = [
+    n
+    for n in auv.scenarios()
+    if auv.Scenario.builtin(n).to_dict()["controller"]["kind"] != "line-of-sight"
+]
 
 
 @pytest.mark.parametrize("name", CHAINED)

@@ -152,8 +152,10 @@ class Path:
         length: float,
         width: float,
         spacing: float,
-        depth: float,
+        depth: float | None = None,
         *,
+        altitude: float | None = None,
+        seabed: dict[str, Any] | None = None,
         starboard: bool = True,
         turn_radius: float = 0.0,
         max_dive_angle: float = ...,
@@ -308,6 +310,8 @@ class Result:
     def pitch_d(self) -> npt.NDArray[np.float64] | None: ...
     @property
     def law_states(self) -> npt.NDArray[np.float64] | None: ...
+    @property
+    def altitude(self) -> npt.NDArray[np.float64] | None: ...
     @property
     def tracking(self) -> bool: ...
     @property

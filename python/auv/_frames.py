@@ -91,6 +91,8 @@ def _guidance_columns(c: dict[str, np.ndarray], r: Result) -> None:
     states = np.asarray(r.law_states)
     c["guidance.horizontal_state"] = states[:, 0]
     c["guidance.vertical_state"] = states[:, 1]
+    if r.altitude is not None:
+        c["guidance.altitude"] = np.asarray(r.altitude)
 
 
 def _actuator_columns(c: dict[str, np.ndarray], r: Result) -> None:

@@ -46,10 +46,13 @@ from_waypoints(waypoints, turn_radius=0.0, max_dive_angle=pi/2)
     allows, a leg steeper than ``max_dive_angle`` (rad).
 helix(center, radius, z_start, z_end, turns=1.0, start_angle=0.0, starboard=True)
     ``turns`` turns of ``radius`` about ``center`` (north, east).
-survey(origin, course, length, width, spacing, depth, *, starboard=True, turn_radius=0.0, \
-max_dive_angle=pi/2)
+survey(origin, course, length, width, spacing, depth=None, *, altitude=None, seabed=None, \
+starboard=True, turn_radius=0.0, max_dive_angle=pi/2)
     ``floor(width / spacing) + 1`` lines of ``length`` along ``course`` (rad), flown out and
-    back at ``depth``; the U-turns need ``spacing >= 2 turn_radius``.
+    back at ``depth``, or at ``altitude`` above the planar ``seabed``
+    ``{"depth": d0, "gradient": [g_north, g_east]}`` (the seabed's depth
+    ``d0 + g_north x + g_east y``, as a scenario's ``[seabed]``); the U-turns need
+    ``spacing >= 2 turn_radius``.
 point(s), tangent(s)
     Shape (3,) or (n, 3).
 course(s), flight_path_angle(s), curvature(s)

@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use auv_core::Error;
-use auv_core::guidance::{Path, PathLimits, Segment, Survey};
+use auv_core::guidance::{Level, Path, PathLimits, Seabed, Segment, Survey};
 use nalgebra::{Vector2, Vector3};
 use proptest::prelude::*;
 
@@ -185,7 +185,7 @@ fn a_survey_is_lines_joined_by_u_turns() {
         length: 200.0,
         width: 100.0,
         spacing: 25.0,
-        depth: 10.0,
+        level: Level::Depth(10.0),
         starboard: true,
     };
     assert_eq!(survey.lines(), 5);
@@ -221,7 +221,7 @@ fn a_survey_is_lines_joined_by_u_turns() {
         })
     ));
     let bad = Survey {
-        depth: f64::NAN,
+        level: Level::Depth(f64::NAN),
         ..survey
     };
     assert!(matches!(
@@ -264,4 +264,91 @@ fn bad_waypoints_are_named_with_their_index() {
     // Sharp corners (R = 0) are allowed.
     let sharp = Path::from_waypoints(&tight, &limits(0.0)).unwrap();
     assert_eq!(sharp.segments().len(), 3);
+}
+
+#[test]
+fn a_survey_at_an_altitude_keeps_it_over_a_sloping_seabed() {
+    let gradient = Vector2::new(0.04, -0.03);
+    let seabed = Seabed::new(40.0, gradient).unwrap();
+    let altitude = 10.0;
+    let survey = Survey {
+        origin: Vector2::new(0.0, 0.0),
+        course: 0.3,
+        length: 200.0,
+        width: 100.0,
+        spacing: 25.0,
+        level: Level::Altitude { altitude, seabed },
+        starboard: true,
+    };
+    let r = 10.0;
+    let path = survey.path(&limits(r)).unwrap();
+    for w in survey.waypoints().unwrap() {
+        assert!((seabed.altitude(&w) - altitude).abs() < 1e-12);
+    }
+    // On the lines and the crossings (straight, on the plane) the altitude is exact; on the
+    // quarter turns it departs by at most 0.3 |g| R, and by a good part of it.
+    let bound = 0.3 * gradient.norm() * r;
+    let mut worst_turn = 0.0f64;
+    for (i, seg) in path.segments().iter().enumerate() {
+        for k in 0..=50 {
+            let s = path.segment_start(i) + seg.length() * f64::from(k) / 50.0;
+            let off = (seabed.altitude(&path.point(s)) - altitude).abs();
+            match seg {
+                Segment::Line { .. } => assert!(off < 1e-9, "line {i}: {off}"),
+                Segment::Arc { .. } => worst_turn = worst_turn.max(off),
+            }
+        }
+    }
+    assert!(
+        worst_turn <= bound && worst_turn > 0.3 * bound,
+        "{worst_turn} vs {bound}"
+    );
+    // An altitude above the seabed's depth would put lines above the surface.
+    let high = Survey {
+        level: Level::Altitude {
+            altitude: 45.0,
+            seabed,
+        },
+        ..survey
+    };
+    assert!(matches!(
+        high.waypoints(),
+        Err(Error::InvalidParameter {
+            name: "altitude",
+            ..
+        })
+    ));
+    for bad in [0.0, -1.0, f64::NAN] {
+        let s = Survey {
+            level: Level::Altitude {
+                altitude: bad,
+                seabed,
+            },
+            ..survey
+        };
+        assert!(matches!(
+            s.waypoints(),
+            Err(Error::InvalidParameter {
+                name: "altitude",
+                ..
+            })
+        ));
+    }
+}
+
+#[test]
+fn bad_seabeds_are_named() {
+    let name = |r: Result<Seabed, Error>| match r {
+        Err(Error::InvalidParameter { name, .. }) => name,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(name(Seabed::flat(0.0)), "depth");
+    assert_eq!(name(Seabed::flat(f64::NAN)), "depth");
+    assert_eq!(name(Seabed::new(10.0, Vector2::new(1.0, 0.0))), "gradient");
+    assert_eq!(
+        name(Seabed::new(10.0, Vector2::new(f64::NAN, 0.0))),
+        "gradient"
+    );
+    let flat = Seabed::flat(30.0).unwrap();
+    assert_eq!(flat.altitude(&Vector3::new(5.0, -7.0, 12.0)), 18.0);
 }

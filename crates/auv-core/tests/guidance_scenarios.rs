@@ -217,6 +217,11 @@ fn line_of_sight_scenarios_name_their_bad_keys() {
         ),
         ("speed = 1.2", "speed = 0.0", "controller.speed"),
         (
+            "speed = 1.2",
+            "speed = 1.2\nacceptance_radius = -3.0",
+            "controller.acceptance_radius",
+        ),
+        (
             "turn_radius = 15.0",
             "turn_radius = 25.0",
             "mission.turn_radius",
@@ -246,4 +251,89 @@ fn line_of_sight_scenarios_name_their_bad_keys() {
         WAYPOINTS
     );
     assert_eq!(key_of(&mission_for_a_tracker).0, "mission");
+}
+
+#[test]
+fn the_built_in_waypoint_mission_switches_by_its_acceptance_radius() {
+    let scenario = Scenario::builtin("remus100-waypoints-ilos").unwrap();
+    let waypoints = scenario.mission_waypoints();
+    let run = scenario.run().unwrap();
+    let guided: Vec<_> = run
+        .samples
+        .iter()
+        .filter_map(|s| s.guidance.map(|g| (s, g)))
+        .collect();
+    let mut legs: Vec<usize> = guided.iter().map(|(_, g)| g.segment).collect();
+    legs.dedup();
+    assert_eq!(legs, [0, 1, 2, 3]);
+    // Each switch within the 10 m radius of the waypoint ending the leg (at the first sample
+    // on the next leg, 0.1 s after the event at most: 0.12 m at 1.2 m/s).
+    for w in guided
+        .windows(2)
+        .filter(|w| w[1].1.segment != w[0].1.segment)
+    {
+        let (s, g) = w[1];
+        let d = (s.q.xyz() - waypoints[g.segment]).norm();
+        assert!(d <= 10.0 + 0.13, "leg {} at t = {}: {d} m", g.segment, s.t);
+    }
+    // Past the transient of each corner (the second half of each leg after the first, which
+    // starts 10 m off): on the track within 0.25 m, at depth within 0.05 m.
+    for leg in 1..4 {
+        let on: Vec<_> = guided.iter().filter(|(_, g)| g.segment == leg).collect();
+        let late = &on[on.len() / 2..];
+        let cross = late
+            .iter()
+            .map(|(_, g)| g.errors.cross.abs())
+            .fold(0.0, f64::max);
+        let depth = late
+            .iter()
+            .map(|(_, g)| g.errors.vertical.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            cross < 0.25 && depth < 0.05,
+            "leg {leg}: {cross} m, {depth} m"
+        );
+    }
+}
+
+#[test]
+fn a_survey_at_an_altitude_keeps_it_and_names_its_bad_keys() {
+    let scenario = Scenario::builtin("remus100-survey-altitude").unwrap();
+    let run = scenario.run().unwrap();
+    let guided: Vec<_> = run.samples.iter().filter_map(|s| s.guidance).collect();
+    let mut legs: Vec<usize> = guided.iter().map(|g| g.segment).collect();
+    legs.dedup();
+    assert_eq!(legs, (0..13).collect::<Vec<_>>());
+    // After the first line, within the U-turns' 0.3 |g| R of the altitude (|g| = 0.036,
+    // R = 15 m) plus 0.1 m for the vertical law.
+    let first_turn = guided.iter().position(|g| g.segment == 1).unwrap();
+    let worst = guided[first_turn..]
+        .iter()
+        .map(|g| (g.altitude.unwrap() - 10.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.3 * 0.036 * 15.0 + 0.1, "{worst}");
+    let text = include_str!("../../../examples/scenarios/remus100-survey-altitude.toml");
+    let cases = [
+        (
+            "[seabed]\ndepth = 30.0\ngradient = [0.02, 0.03]\n",
+            "",
+            "mission.altitude",
+        ),
+        ("altitude = 10.0", "altitude = 10.0\ndepth = 8.0", "mission"),
+        ("altitude = 10.0", "altitude = 35.0", "mission.altitude"),
+        ("altitude = 10.0", "altitude = -2.0", "mission.altitude"),
+        ("depth = 30.0", "depth = -30.0", "seabed.depth"),
+        (
+            "gradient = [0.02, 0.03]",
+            "gradient = [1.2, 0.0]",
+            "seabed.gradient",
+        ),
+    ];
+    for (from, to, key) in cases {
+        assert!(text.contains(from), "{from}");
+        let (k, message) = key_of(&text.replace(from, to));
+        assert_eq!(k, key, "{to}: {message}");
+    }
+    let tracker_over_a_seabed = format!("{WAYPOINTS}\n[seabed]\ndepth = 50.0\n");
+    assert_eq!(key_of(&tracker_over_a_seabed).0, "seabed");
 }

@@ -96,6 +96,7 @@ pub(crate) struct Columns {
     heading_d: Vec<f64>,
     pitch_d: Vec<f64>,
     law_states: Vec<f64>,
+    altitude: Vec<f64>,
 }
 
 impl Columns {
@@ -150,6 +151,7 @@ impl Columns {
             heading_d: Vec::new(),
             pitch_d: Vec::new(),
             law_states: Vec::new(),
+            altitude: Vec::new(),
         }
     }
 
@@ -223,6 +225,9 @@ impl Columns {
             self.heading_d.push(g.heading);
             self.pitch_d.push(g.pitch);
             self.law_states.extend_from_slice(&g.law_states);
+            if let Some(a) = g.altitude {
+                self.altitude.push(a);
+            }
         }
         if let Some(d) = sample.dynamics {
             self.nu.extend_from_slice(d.nu.as_slice());
@@ -331,6 +336,7 @@ impl Columns {
             heading_d: path_vector(self.heading_d),
             pitch_d: path_vector(self.pitch_d),
             law_states: path(self.law_states, 2)?,
+            altitude: (guided && self.altitude.len() == n).then(|| column(py, self.altitude)),
             tracking: self.tracking.unwrap_or(true) && !guided,
             status,
             message: summary.message.clone(),

@@ -1,7 +1,9 @@
 //! `auv.guidance`: the core's paths (`auv_core::guidance::Path`: waypoints with fillets,
 //! circles, helices, surveys) and line-of-sight laws, numpy in and out.
 
-use auv_core::guidance::{LineOfSight, LosLaw, Path as CorePath, PathLimits, Segment, Survey};
+use auv_core::guidance::{
+    Level, LineOfSight, LosLaw, Path as CorePath, PathLimits, Seabed, Segment, Survey,
+};
 use nalgebra::{Vector2, Vector3};
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
@@ -23,6 +25,37 @@ fn path_error(py: Python<'_>, e: auv_core::Error) -> PyErr {
         }
         e => to_pyerr(py, e, None),
     }
+}
+
+/// The seabed of a mapping `{"depth": d, "gradient": [g_north, g_east]}` (gradient optional).
+fn seabed_of(py: Python<'_>, b: &Bound<'_, PyDict>) -> PyResult<Seabed> {
+    for key in b.keys() {
+        let k: String = key.extract()?;
+        if k != "depth" && k != "gradient" {
+            return Err(PyValueError::new_err(format!(
+                "seabed: unknown key {k:?} (expected \"depth\" and \"gradient\")"
+            )));
+        }
+    }
+    let depth: f64 = b
+        .get_item("depth")?
+        .ok_or_else(|| PyValueError::new_err("seabed: needs \"depth\" (m)"))?
+        .extract()?;
+    let gradient = match b.get_item("gradient")? {
+        Some(g) => {
+            let g = vector_of_len(&g, "seabed.gradient", 2)?;
+            Vector2::new(g[0], g[1])
+        }
+        None => Vector2::zeros(),
+    };
+    Seabed::new(depth, gradient).map_err(|e| match e {
+        auv_core::Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => PyValueError::new_err(format!("seabed.{name} = {value}: {reason}")),
+        e => to_pyerr(py, e, None),
+    })
 }
 
 /// A path parametrized by arc length (see `auv.guidance.Path`).
@@ -104,7 +137,7 @@ impl Path {
 
     /// A lawnmower survey (core `Survey`), with fillets of `turn_radius` at its corners.
     #[staticmethod]
-    #[pyo3(signature = (origin, course, length, width, spacing, depth, *, starboard=true, turn_radius=0.0, max_dive_angle=std::f64::consts::FRAC_PI_2))]
+    #[pyo3(signature = (origin, course, length, width, spacing, depth=None, *, altitude=None, seabed=None, starboard=true, turn_radius=0.0, max_dive_angle=std::f64::consts::FRAC_PI_2))]
     #[allow(clippy::too_many_arguments)]
     fn survey(
         py: Python<'_>,
@@ -113,19 +146,39 @@ impl Path {
         length: f64,
         width: f64,
         spacing: f64,
-        depth: f64,
+        depth: Option<f64>,
+        altitude: Option<f64>,
+        seabed: Option<&Bound<'_, PyDict>>,
         starboard: bool,
         turn_radius: f64,
         max_dive_angle: f64,
     ) -> PyResult<Self> {
         let o = vector_of_len(origin, "origin", 2)?;
+        let level = match (depth, altitude, seabed) {
+            (Some(d), None, None) => Level::Depth(d),
+            (None, Some(altitude), Some(b)) => Level::Altitude {
+                altitude,
+                seabed: seabed_of(py, b)?,
+            },
+            (None, Some(_), None) => {
+                return Err(PyValueError::new_err(
+                    "altitude: a survey at an altitude needs the seabed, \
+                     seabed={\"depth\": ..., \"gradient\": [g_north, g_east]}",
+                ));
+            }
+            _ => {
+                return Err(PyValueError::new_err(
+                    "depth, altitude: give the depth, or the altitude with the seabed",
+                ));
+            }
+        };
         let survey = Survey {
             origin: Vector2::new(o[0], o[1]),
             course,
             length,
             width,
             spacing,
-            depth,
+            level,
             starboard,
         };
         let limits = limits(py, turn_radius, max_dive_angle)?;

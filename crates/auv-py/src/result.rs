@@ -131,6 +131,9 @@ pub struct SimResult {
     /// shape (n, 2).
     #[pyo3(get)]
     pub(crate) law_states: Option<Py<PyAny>>,
+    /// On a line-of-sight run over a `[seabed]`: the altitude above it (m), shape (n,).
+    #[pyo3(get)]
+    pub(crate) altitude: Option<Py<PyAny>>,
     /// Whether the scenario tracks a reference (False for a point stabilizer and a
     /// line-of-sight run).
     #[pyo3(get)]
@@ -398,6 +401,7 @@ impl SimResult {
             heading_d: optional("heading_d")?,
             pitch_d: optional("pitch_d")?,
             law_states: optional("law_states")?,
+            altitude: optional("altitude")?,
             tracking: get("tracking")?.extract()?,
             status: get("status")?.extract()?,
             message: get("message")?.extract()?,
@@ -442,8 +446,8 @@ impl SimResult {
         ]
     }
 
-    /// The path following's arrays (each None but on a line-of-sight run).
-    fn guidance_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 6] {
+    /// The path following's arrays (each None but on a line-of-sight run; `altitude` needs a `[seabed]` too).
+    fn guidance_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 7] {
         [
             ("path_s", &self.path_s),
             ("segment", &self.segment),
@@ -451,6 +455,7 @@ impl SimResult {
             ("heading_d", &self.heading_d),
             ("pitch_d", &self.pitch_d),
             ("law_states", &self.law_states),
+            ("altitude", &self.altitude),
         ]
     }
 

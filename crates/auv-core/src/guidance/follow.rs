@@ -26,6 +26,19 @@
 //! The heading is commanded, not the course: in a current the vehicle crabs, which plain LOS
 //! leaves as a cross-track offset and the integral and adaptive laws remove
 //! ([`los`](super::los)).
+//!
+//! # Switching legs
+//!
+//! [`Switching::AlongTrack`] (the default) lets the target run along the whole path: it passes
+//! from a leg to the next at their joint, so the switch is continuous. With
+//! [`Switching::AcceptanceRadius`] the target is held on the *active leg*, continued beyond its
+//! end along its end tangent ([`command_on_leg`](PathFollower::command_on_leg)), and the leg
+//! advances when the vehicle enters the sphere of acceptance about the leg's end,
+//! `‖p − p_{k+1}‖ ≤ R` (Fossen 2021, ch. 12: the circle of acceptance, in 3-D), or when the
+//! target passes the leg's end, so that a vehicle that misses the sphere still goes on. The
+//! switch is a discrete event of the closed loop
+//! ([`GuidedClosedLoop`](crate::simulate_dynamic::GuidedClosedLoop)), after which the target is
+//! placed at the point of the next leg nearest to the vehicle ([`leg_start_state`](PathFollower::leg_start_state)).
 
 use nalgebra::{Vector3, Vector4, Vector6};
 
@@ -43,6 +56,17 @@ pub struct FollowerGains {
     pub pitch: f64,
     /// `k_s`, of the virtual target's along-track gap.
     pub progress: f64,
+}
+
+/// How the follower passes from one leg of the path to the next (see the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Switching {
+    /// The virtual target runs along the whole path and passes the joints continuously.
+    #[default]
+    AlongTrack,
+    /// The target stays on the active leg until the vehicle comes within this distance (m) of
+    /// the leg's end, or the target passes that end.
+    AcceptanceRadius(f64),
 }
 
 /// What the follower commands at one state, and why.
@@ -71,6 +95,9 @@ pub struct PathFollower {
     speed: f64,
     max_pitch: f64,
     gains: FollowerGains,
+    switching: Switching,
+    /// One single-segment path per leg, for [`Switching::AcceptanceRadius`] (empty otherwise).
+    legs: Vec<Path>,
 }
 
 impl PathFollower {
@@ -116,7 +143,40 @@ impl PathFollower {
             speed,
             max_pitch,
             gains,
+            switching: Switching::AlongTrack,
+            legs: Vec::new(),
         })
+    }
+
+    /// The follower with the leg-switching rule `switching`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `acceptance_radius` (positive and finite).
+    pub fn with_switching(mut self, switching: Switching) -> Result<Self> {
+        self.legs.clear();
+        if let Switching::AcceptanceRadius(r) = switching {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::InvalidParameter {
+                    name: "acceptance_radius",
+                    value: r,
+                    reason: "must be positive and finite",
+                });
+            }
+            self.legs = self
+                .path
+                .segments()
+                .iter()
+                .map(|seg| Path::new(vec![*seg]))
+                .collect::<Result<_>>()?;
+        }
+        self.switching = switching;
+        Ok(self)
+    }
+
+    /// The leg-switching rule.
+    #[must_use]
+    pub const fn switching(&self) -> Switching {
+        self.switching
     }
 
     /// The path.
@@ -138,8 +198,23 @@ impl PathFollower {
         Vector3::new(self.path.closest(&q.xyz()), 0.0, 0.0)
     }
 
+    /// The follower's state on entering leg `leg` at the pose `q`: the target at the point of
+    /// the leg nearest to the position (as an arc length of the whole path), the laws' states
+    /// `law_states` kept.
+    #[must_use]
+    pub fn leg_start_state(
+        &self,
+        leg: usize,
+        q: &Vector6<f64>,
+        law_states: (f64, f64),
+    ) -> Vector3<f64> {
+        let leg = leg.min(self.path.segments().len() - 1);
+        let s = self.path.segment_start(leg) + self.path.segments()[leg].closest(&q.xyz());
+        Vector3::new(s, law_states.0, law_states.1)
+    }
+
     /// The command at the pose `q`, moving over the ground at `p_dot`, with the follower's
-    /// state `state = (s, ξ_h, ξ_v)`.
+    /// state `state = (s, ξ_h, ξ_v)`, the target on the whole path ([`Switching::AlongTrack`]).
     #[must_use]
     pub fn command(
         &self,
@@ -147,17 +222,51 @@ impl PathFollower {
         p_dot: &Vector3<f64>,
         state: &Vector3<f64>,
     ) -> FollowerCommand {
-        let s = state[0];
-        let errors = self.path.errors(s, &q.xyz());
-        let tangent = self.path.tangent(s);
+        let segment = self.path.segment_at(state[0]);
+        self.command_along(&self.path, 0.0, segment, q, p_dot, state)
+    }
+
+    /// The command with the target held on leg `leg` (the path's segment of that index, last
+    /// one if beyond), continued beyond its ends along its end tangents
+    /// ([`Switching::AcceptanceRadius`]); `state[0]` is still an arc length of the whole path.
+    /// Without that switching rule, the same as [`command`](Self::command).
+    #[must_use]
+    pub fn command_on_leg(
+        &self,
+        leg: usize,
+        q: &Vector6<f64>,
+        p_dot: &Vector3<f64>,
+        state: &Vector3<f64>,
+    ) -> FollowerCommand {
+        if self.legs.is_empty() {
+            return self.command(q, p_dot, state);
+        }
+        let leg = leg.min(self.legs.len() - 1);
+        let offset = self.path.segment_start(leg);
+        self.command_along(&self.legs[leg], offset, leg, q, p_dot, state)
+    }
+
+    /// The command on `path`, whose arc length 0 is the follower's `offset`.
+    fn command_along(
+        &self,
+        path: &Path,
+        offset: f64,
+        segment: usize,
+        q: &Vector6<f64>,
+        p_dot: &Vector3<f64>,
+        state: &Vector3<f64>,
+    ) -> FollowerCommand {
+        let s = state[0] - offset;
+        let errors = path.errors(s, &q.xyz());
+        let tangent = path.tangent(s);
         let s_dot = tangent.dot(p_dot) + self.gains.progress * errors.along;
-        let course = self.path.course(s);
-        let gamma = self.path.flight_path_angle(s);
+        let course = path.course(s);
+        let gamma = path.flight_path_angle(s);
         let (heading, h_rate) = self.horizontal.command(course, errors.cross, state[1]);
         let (pitch, v_rate) = self.vertical.command(gamma, -errors.vertical, state[2]);
         let pitch = pitch.clamp(-self.max_pitch, self.max_pitch);
         let (phi, theta, psi) = (q[3], q[4], q[5]);
-        let course_rate = self.path.horizontal_curvature(s) * s_dot * gamma.cos();
+        let course_rate = path.horizontal_curvature(s) * s_dot * gamma.cos();
         let psi_dot = self
             .gains
             .heading
@@ -177,7 +286,7 @@ impl PathFollower {
             errors,
             heading: wrap_angle(heading),
             pitch,
-            segment: self.path.segment_at(s),
+            segment,
         }
     }
 }

@@ -6,7 +6,8 @@
 //!   closest point;
 //! * [`waypoints`](mod@waypoints): [`Path::from_waypoints`] (legs joined by fillets of the turn
 //!   radius, checked against [`PathLimits`]), [`Path::circle`], [`Path::helix`];
-//! * [`survey`]: the lawnmower [`Survey`];
+//! * [`survey`]: the lawnmower [`Survey`], at a depth or an altitude ([`Level`]);
+//! * [`seabed`]: a planar [`Seabed`], for altitudes;
 //! * [`los`]: the LOS, integral LOS and adaptive LOS laws ([`LineOfSight`], [`LosLaw`]);
 //! * [`follow`]: a path followed by those laws with a virtual target, as the body-velocity
 //!   command of an inner loop ([`PathFollower`]);
@@ -20,13 +21,15 @@
 pub mod follow;
 pub mod los;
 pub mod path;
+pub mod seabed;
 pub mod survey;
 pub mod timing;
 pub mod waypoints;
 
-pub use follow::{FollowerCommand, FollowerGains, PathFollower};
+pub use follow::{FollowerCommand, FollowerGains, PathFollower, Switching};
 pub use los::{LineOfSight, LosLaw};
 pub use path::{Path, PathErrors, Segment};
-pub use survey::Survey;
+pub use seabed::Seabed;
+pub use survey::{Level, Survey};
 pub use timing::{PathReference, SpeedLimits};
 pub use waypoints::PathLimits;

@@ -1,14 +1,34 @@
-//! The lawnmower survey: parallel lines over a rectangle at one depth, joined by U-turns.
+//! The lawnmower survey: parallel lines over a rectangle at one depth, or at one altitude over
+//! a planar seabed, joined by U-turns.
 
 use nalgebra::{Vector2, Vector3};
 
 use super::path::Path;
+use super::seabed::Seabed;
 use super::waypoints::PathLimits;
 use crate::{Error, Result};
 
+/// The level a survey is flown at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Level {
+    /// A depth (m, down).
+    Depth(f64),
+    /// An altitude (m) above a planar seabed: each line end at the depth `d(x, y) − altitude`,
+    /// so the lines, straight on the plane, keep the altitude all along. The U-turns' quarter
+    /// circles descend linearly in their angle between their ends, which departs from the
+    /// plane by at most `0.3 ‖g‖ R` (`R` the turn radius, `g` the gradient: the largest gap
+    /// between `cos α` or `sin α` and its linear interpolation over a quarter turn is 0.211).
+    Altitude {
+        /// The altitude (m, > 0).
+        altitude: f64,
+        /// The seabed.
+        seabed: Seabed,
+    },
+}
+
 /// A lawnmower survey over a rectangle: `lines` parallel legs of `length` along `course`,
 /// spaced `spacing` apart, the first from `origin`, the next ones offset to starboard
-/// (`starboard = true`) or to port, flown alternately out and back at `depth`.
+/// (`starboard = true`) or to port, flown alternately out and back at `level`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Survey {
     /// The start of the first leg (north, east).
@@ -21,8 +41,8 @@ pub struct Survey {
     pub width: f64,
     /// The distance between neighbouring legs (m).
     pub spacing: f64,
-    /// The depth of the survey (m, down).
-    pub depth: f64,
+    /// The depth, or the altitude above the seabed, of the lines.
+    pub level: Level,
     /// Whether the legs step to starboard of the first one.
     pub starboard: bool,
 }
@@ -38,8 +58,9 @@ impl Survey {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `length` or `spacing` (not positive and finite),
-    /// `width` (negative or not finite), `origin`, `course` or `depth` (not finite), or a
-    /// survey of more than 10,000 legs (`width`).
+    /// `width` (negative or not finite), `origin`, `course` or `depth` (not finite), `altitude`
+    /// (not positive and finite, or putting a waypoint above the surface), or a survey of more
+    /// than 10,000 legs (`width`).
     pub fn waypoints(&self) -> Result<Vec<Vector3<f64>>> {
         let bad = |name: &'static str, value: f64, reason: &'static str| Error::InvalidParameter {
             name,
@@ -58,11 +79,20 @@ impl Survey {
             ("origin", self.origin.x),
             ("origin", self.origin.y),
             ("course", self.course),
-            ("depth", self.depth),
         ] {
             if !v.is_finite() {
                 return Err(bad(name, v, "must be finite"));
             }
+        }
+        if let Level::Depth(d) = self.level
+            && !d.is_finite()
+        {
+            return Err(bad("depth", d, "must be finite"));
+        }
+        if let Level::Altitude { altitude, .. } = self.level
+            && !(altitude.is_finite() && altitude > 0.0)
+        {
+            return Err(bad("altitude", altitude, "must be positive and finite"));
         }
         let lines = self.lines();
         if lines > 10_000 {
@@ -79,10 +109,27 @@ impl Survey {
             } else {
                 (start + along * self.length, start)
             };
-            points.push(Vector3::new(a.x, a.y, self.depth));
-            points.push(Vector3::new(b.x, b.y, self.depth));
+            points.push(Vector3::new(a.x, a.y, self.depth_at(&a)));
+            points.push(Vector3::new(b.x, b.y, self.depth_at(&b)));
+        }
+        if let Level::Altitude { altitude, .. } = self.level
+            && points.iter().any(|p| p.z < 0.0)
+        {
+            return Err(bad(
+                "altitude",
+                altitude,
+                "puts a survey line above the surface: the seabed is shallower than the altitude",
+            ));
         }
         Ok(points)
+    }
+
+    /// The depth of the lines at `(x, y)`.
+    fn depth_at(&self, xy: &Vector2<f64>) -> f64 {
+        match self.level {
+            Level::Depth(d) => d,
+            Level::Altitude { altitude, seabed } => seabed.depth_at(xy) - altitude,
+        }
     }
 
     /// The survey as a path with fillets of `limits.turn_radius`: each U-turn is two quarter

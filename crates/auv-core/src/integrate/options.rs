@@ -229,6 +229,42 @@ impl OutputTimes {
             && step >= 4.0 * ulp(largest)
     }
 
+    /// The output times later than `t` (of an integration going forward), for a run restarted
+    /// at `t`. A uniform grid stays one: its first point is the first output time after `t`,
+    /// so the later points may differ from the original grid's by a rounding.
+    #[must_use]
+    pub fn after(&self, t: f64) -> Self {
+        match *self {
+            Self::Points(ref p) => Self::Points(p.iter().copied().filter(|&x| x > t).collect()),
+            Self::Uniform {
+                start,
+                step,
+                n,
+                end,
+            } => {
+                let len = self.len();
+                // The first index past `t`, from an estimate corrected by the grid itself.
+                let mut i = (((t - start) / step).floor().max(0.0) as usize).min(len);
+                while i > 0 && self.get(i - 1).is_some_and(|x| x > t) {
+                    i -= 1;
+                }
+                while self.get(i).is_some_and(|x| x <= t) {
+                    i += 1;
+                }
+                match self.get(i) {
+                    None => Self::Points(Vec::new()),
+                    Some(first) if i > n => Self::Points(vec![first]),
+                    Some(first) => Self::Uniform {
+                        start: first,
+                        step,
+                        n: n - i,
+                        end,
+                    },
+                }
+            }
+        }
+    }
+
     /// The output times in order.
     pub fn iter(&self) -> impl Iterator<Item = f64> + '_ {
         (0..self.len()).filter_map(|i| self.get(i))
@@ -547,6 +583,29 @@ mod tests {
         let points = OutputTimes::from(vec![0.0, 1.0]);
         assert_eq!(points.to_vec(), vec![0.0, 1.0]);
         assert_eq!(OutputTimes::from(&[2.0][..]).get(0), Some(2.0));
+    }
+
+    /// The times after a restart are the grid's later ones, each once.
+    #[test]
+    fn output_times_after_a_time_are_the_later_ones() {
+        for (start, end, step) in [
+            (0.0_f64, 10.0_f64, 0.5_f64),
+            (0.0, 10.2, 0.5),
+            (1.0, 1.001, 0.5),
+        ] {
+            let grid = OutputTimes::uniform(start, end, step);
+            let all = grid.to_vec();
+            for t in [-1.0, 0.0, 0.25, 0.5, 3.7, 9.5, 9.99, 10.0, 10.2, 11.0] {
+                let later: Vec<f64> = all.iter().copied().filter(|&x| x > t).collect();
+                let after = grid.after(t).to_vec();
+                assert_eq!(after.len(), later.len(), "{start} {end} {step} after {t}");
+                for (a, b) in after.iter().zip(&later) {
+                    assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+                }
+            }
+        }
+        let points = OutputTimes::from(vec![0.0, 1.0, 2.0]);
+        assert_eq!(points.after(1.0).to_vec(), vec![2.0]);
     }
 
     use super::*;

@@ -17,7 +17,7 @@ use crate::controllers::{
     TimeVaryingStabilizer, TimeVaryingStabilizerParams, TrackingRedesign, place_chained,
 };
 use crate::disturbance::{BandLimitedNoise, InputDisturbance};
-use crate::guidance::{Path, PathFollower, PathLimits, PathReference, SpeedLimits};
+use crate::guidance::{Path, PathFollower, PathLimits, PathReference, Seabed, SpeedLimits};
 use crate::integrate::SolveOptions;
 use crate::models::ReducedDynamics;
 use crate::reference::{FlatTrajectory, Helix, Sinusoid, StraightLine, Turn};
@@ -35,7 +35,7 @@ pub(crate) enum BuiltController {
     PointRedesign(PointStabilizerRedesign),
     Backstepping(Backstepping),
     /// Line-of-sight guidance: flown by its own loop, without chained coordinates.
-    Guidance(PathFollower),
+    Guidance(PathFollower, Option<Seabed>),
 }
 
 impl BuiltController {
@@ -115,7 +115,7 @@ impl Scenario {
         let controller = self.build_controller(&s.controller)?;
         let dynamic = matches!(controller, BuiltController::Backstepping(_));
         let remus100 = self.build_remus100()?;
-        let guided = matches!(controller, BuiltController::Guidance(_));
+        let guided = matches!(controller, BuiltController::Guidance(..));
         self.check_guidance(guided, remus100.as_ref())?;
         if remus100.is_some() && s.uncertainty.is_some_and(|u| u.force.is_some()) {
             return Err(self.key_error(
@@ -308,7 +308,7 @@ impl Scenario {
                     ));
                 };
                 let path = self.build_mission(m)?;
-                BuiltController::Guidance(self.build_follower(g, path)?)
+                BuiltController::Guidance(self.build_follower(g, path)?, self.build_seabed()?)
             }
             ControllerSpec::ApproximateLinearization { poles, gains } => {
                 let k = match (poles, gains) {

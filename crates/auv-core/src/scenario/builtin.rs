@@ -92,6 +92,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../../examples/scenarios/remus100-survey-ilos.toml"),
     ),
     (
+        "remus100-waypoints-ilos",
+        include_str!("../../../../examples/scenarios/remus100-waypoints-ilos.toml"),
+    ),
+    (
+        "remus100-survey-altitude",
+        include_str!("../../../../examples/scenarios/remus100-survey-altitude.toml"),
+    ),
+    (
         "remus100-survey-los",
         include_str!("../../../../examples/scenarios/remus100-survey-los.toml"),
     ),

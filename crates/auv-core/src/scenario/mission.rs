@@ -10,7 +10,10 @@ use super::build_remus100::Remus100Plant;
 use super::error::ScenarioError;
 use super::schema::InitialSpec;
 use crate::Error;
-use crate::guidance::{FollowerGains, LineOfSight, LosLaw, Path, PathFollower, PathLimits, Survey};
+use crate::guidance::{
+    FollowerGains, Level, LineOfSight, LosLaw, Path, PathFollower, PathLimits, Seabed, Survey,
+    Switching,
+};
 
 fn thirty() -> f64 {
     30.0
@@ -54,8 +57,12 @@ pub enum MissionSpec {
         width: f64,
         /// The distance between lines (m).
         spacing: f64,
-        /// The depth (m).
-        depth: f64,
+        /// The depth (m); or give `altitude`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        depth: Option<f64>,
+        /// The altitude above the `[seabed]` (m); or give `depth`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        altitude: Option<f64>,
         /// Whether the lines step to starboard (default true).
         #[serde(default = "yes")]
         starboard: bool,
@@ -81,6 +88,17 @@ pub enum MissionSpec {
         #[serde(default = "yes")]
         starboard: bool,
     },
+}
+
+/// `[seabed]`: a planar seabed ([`Seabed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeabedSpec {
+    /// The depth below the origin (m).
+    pub depth: f64,
+    /// How much deeper it gets per metre north and east (m/m), default `[0, 0]`: flat.
+    #[serde(default)]
+    pub gradient: [f64; 2],
 }
 
 /// The law of one plane of `[controller] kind = "line-of-sight"`.
@@ -130,30 +148,75 @@ pub struct GuidanceSpec {
     /// `k_s` of the virtual target (1/s, default 0.5).
     #[serde(default = "half")]
     pub progress_gain: f64,
+    /// Switch legs when the vehicle comes within this distance (m) of a leg's end, or its
+    /// target passes that end ([`Switching::AcceptanceRadius`]); without it, the target passes
+    /// the joints continuously ([`Switching::AlongTrack`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceptance_radius: Option<f64>,
 }
 
-/// The [`Survey`] of a `[mission] kind = "survey"` (None for the other kinds).
-fn survey_of(m: &MissionSpec) -> Option<Survey> {
-    match *m {
-        MissionSpec::Survey {
+impl Scenario {
+    /// The `[seabed]`, if given.
+    pub(super) fn build_seabed(&self) -> Result<Option<Seabed>, ScenarioError> {
+        let Some(b) = self.spec.seabed else {
+            return Ok(None);
+        };
+        Seabed::new(b.depth, Vector2::from(b.gradient))
+            .map(Some)
+            .map_err(|e| match e {
+                Error::InvalidParameter {
+                    name,
+                    value,
+                    reason,
+                } => self.key_error(&format!("seabed.{name}"), format!("{value}: {reason}")),
+                e => self.core_error("seabed", e),
+            })
+    }
+
+    /// The [`Survey`] of a `[mission] kind = "survey"` (None for the other kinds).
+    fn survey_of(&self, m: &MissionSpec) -> Result<Option<Survey>, ScenarioError> {
+        let MissionSpec::Survey {
             origin,
             course_deg,
             length,
             width,
             spacing,
             depth,
+            altitude,
             starboard,
             ..
-        } => Some(Survey {
+        } = *m
+        else {
+            return Ok(None);
+        };
+        let level = match (depth, altitude) {
+            (Some(d), None) => Level::Depth(d),
+            (None, Some(altitude)) => {
+                let Some(seabed) = self.build_seabed()? else {
+                    return Err(self.key_error(
+                        "mission.altitude",
+                        "a survey at an altitude needs a [seabed] table (depth, gradient)",
+                    ));
+                };
+                Level::Altitude { altitude, seabed }
+            }
+            _ => {
+                return Err(self.key_error(
+                    "mission",
+                    "a survey is flown at a depth or at an altitude: give one of `depth` and \
+                     `altitude`",
+                ));
+            }
+        };
+        Ok(Some(Survey {
             origin: Vector2::from(origin),
             course: course_deg.to_radians(),
             length,
             width,
             spacing,
-            depth,
+            level,
             starboard,
-        }),
-        _ => None,
+        }))
     }
 }
 
@@ -169,6 +232,11 @@ impl Scenario {
                 "mission.waypoints",
                 format!("waypoint {value} (counting from 0): {reason}"),
             ),
+            Error::InvalidParameter {
+                name: name @ ("altitude" | "depth"),
+                value,
+                reason,
+            } => self.key_error(&format!("mission.{name}"), format!("{value}: {reason}")),
             Error::InvalidParameter {
                 name: name @ ("max_dive_angle" | "start_angle" | "course"),
                 value,
@@ -191,8 +259,9 @@ impl Scenario {
                 Path::from_waypoints(&points, &limits).map_err(err)
             }
             MissionSpec::Survey { turn_radius, .. } => {
-                let survey =
-                    survey_of(m).ok_or_else(|| self.key_error("mission", "not a survey"))?;
+                let survey = self
+                    .survey_of(m)?
+                    .ok_or_else(|| self.key_error("mission", "not a survey"))?;
                 let limits =
                     PathLimits::new(turn_radius, std::f64::consts::FRAC_PI_2).map_err(err)?;
                 survey.path(&limits).map_err(|e| match e {
@@ -293,6 +362,12 @@ impl Scenario {
             g.max_pitch_deg.to_radians(),
             gains,
         )
+        .and_then(|f| {
+            f.with_switching(
+                g.acceptance_radius
+                    .map_or(Switching::AlongTrack, Switching::AcceptanceRadius),
+            )
+        })
         .map_err(|e| match e {
             Error::InvalidParameter {
                 name,
@@ -327,6 +402,13 @@ impl Scenario {
     ) -> Result<(), ScenarioError> {
         let s = &self.spec;
         if !guided {
+            if s.seabed.is_some() {
+                return Err(self.key_error(
+                    "seabed",
+                    "a [seabed] is used by line-of-sight missions ([controller] kind = \
+                     \"line-of-sight\")",
+                ));
+            }
             if s.mission.is_some() {
                 return Err(self.key_error(
                     "mission",
@@ -401,7 +483,10 @@ impl Scenario {
             Some(MissionSpec::Waypoints { waypoints, .. }) => {
                 waypoints.iter().map(|&p| Vector3::from(p)).collect()
             }
-            Some(m @ MissionSpec::Survey { .. }) => survey_of(m)
+            Some(m @ MissionSpec::Survey { .. }) => self
+                .survey_of(m)
+                .ok()
+                .flatten()
                 .and_then(|survey| survey.waypoints().ok())
                 .unwrap_or_default(),
             _ => Vec::new(),

@@ -272,7 +272,7 @@ impl Scenario {
             BuiltController::PointRedesign(c) => {
                 run_uncertain::<_, 6, 12, 17, 0>(*c, b, reference, f)
             }
-            BuiltController::Guidance(follower) => run_guided(follower, b, f),
+            BuiltController::Guidance(follower, seabed) => run_guided(follower, *seabed, b, f),
             BuiltController::Backstepping(c) => {
                 run_uncertain::<_, 10, 16, 21, 4>(*c, b, reference, f)
             }

@@ -6,7 +6,7 @@ use nalgebra::{SVector, Vector4, Vector6};
 use super::build::Built;
 use super::build_remus100::Remus100Plant;
 use super::run::{DynamicState, MAX_COMPENSATOR, ScenarioSample};
-use crate::guidance::{PathErrors, PathFollower};
+use crate::guidance::{PathErrors, PathFollower, Seabed};
 use crate::simulate::{RunSummary, Sample, failed};
 use crate::simulate_dynamic::{
     CommandFeedforward, DynamicSimulationOptions, GuidedClosedLoop, GuidedSample,
@@ -28,6 +28,8 @@ pub struct GuidanceState {
     pub pitch: f64,
     /// The horizontal and vertical laws' states (`e_i` or `β̂`; 0 for plain LOS).
     pub law_states: [f64; 2],
+    /// The altitude above the `[seabed]` (m), if the scenario has one.
+    pub altitude: Option<f64>,
 }
 
 fn scenario_sample(s: &GuidedSample) -> ScenarioSample {
@@ -60,6 +62,7 @@ fn scenario_sample(s: &GuidedSample) -> ScenarioSample {
             heading: s.heading,
             pitch: s.pitch,
             law_states: [s.follower[1], s.follower[2]],
+            altitude: s.altitude,
         }),
     }
 }
@@ -68,6 +71,7 @@ fn scenario_sample(s: &GuidedSample) -> ScenarioSample {
 #[allow(clippy::result_large_err)]
 pub(super) fn run_guided(
     follower: &PathFollower,
+    seabed: Option<Seabed>,
     built: &Built,
     on_sample: &mut impl FnMut(&ScenarioSample),
 ) -> Result<RunSummary, Failed<RunSummary>> {
@@ -87,7 +91,10 @@ pub(super) fn run_guided(
             },
         );
     };
-    let cl = GuidedClosedLoop::new(follower, plant, *gains, allocator);
+    let mut cl = GuidedClosedLoop::new(follower, plant, *gains, allocator);
+    if let Some(seabed) = seabed {
+        cl = cl.with_seabed(seabed);
+    }
     let options = DynamicSimulationOptions {
         simulation: built.options.clone(),
         feedforward: CommandFeedforward::default(),

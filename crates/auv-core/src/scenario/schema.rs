@@ -23,6 +23,10 @@ pub struct ScenarioSpec {
     /// The path a line-of-sight controller follows (`[controller] kind = "line-of-sight"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mission: Option<super::mission::MissionSpec>,
+    /// The seabed under a line-of-sight mission: its altitude in the samples, a survey at an
+    /// altitude, and a run that stops if the vehicle reaches it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seabed: Option<super::mission::SeabedSpec>,
     /// The controller and its gains.
     pub controller: ControllerSpec,
     /// The initial state of the vehicle.

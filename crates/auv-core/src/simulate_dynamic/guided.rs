@@ -15,8 +15,8 @@ use super::actuated::{ActuatorSample, actuator_sample, initial_actuated_state};
 use super::command::check_feedforward;
 use super::{CommandFeedforward, DynamicSimulationOptions};
 use crate::controllers::{Allocation, Allocator, VelocityLoopGains};
-use crate::guidance::{FollowerCommand, PathErrors, PathFollower};
-use crate::integrate::{IntegrationError, Stats, Status, solve_ivp_streaming};
+use crate::guidance::{FollowerCommand, PathErrors, PathFollower, Seabed, Switching};
+use crate::integrate::{Direction, Event, IntegrationError, Stats, Status, solve_ivp_streaming};
 use crate::models::{ACTUATED_STATE, ActuatedCraft, SHAFT};
 use crate::simulate::{Interrupt, RunSummary, failed, sample_failed, unwrap_rhs};
 use crate::{Error, Failed, Result};
@@ -49,6 +49,8 @@ pub struct GuidedSample {
     pub pitch: f64,
     /// The active leg: the index of the path's segment holding the target.
     pub segment: usize,
+    /// The altitude above the seabed (m), with one ([`GuidedClosedLoop::with_seabed`]).
+    pub altitude: Option<f64>,
     /// The actuators.
     pub actuators: ActuatorSample,
 }
@@ -66,6 +68,26 @@ pub struct GuidedRun {
     pub message: String,
 }
 
+/// The error of a vehicle at `altitude` (≤ 0) above the seabed.
+fn grounded(altitude: f64) -> Error {
+    crate::DomainError {
+        map: "the seabed",
+        condition: "altitude > 0 (the vehicle above the seabed)",
+        quantity: "altitude",
+        value: altitude,
+    }
+    .into()
+}
+
+/// The work counters of two phases of one run.
+const fn add_stats(a: Stats, b: Stats) -> Stats {
+    Stats {
+        nfev: a.nfev + b.nfev,
+        naccept: a.naccept + b.naccept,
+        nreject: a.nreject + b.nreject,
+    }
+}
+
 /// A path follower driving a craft through its propeller and four fins.
 ///
 /// The state is `[η; ν; n; δ₁ … δ₄; s, ξ_h, ξ_v]` ([`GUIDED_STATE`]): the craft's, and the
@@ -80,6 +102,7 @@ pub struct GuidedClosedLoop<'a> {
     plant: &'a ActuatedCraft,
     gains: VelocityLoopGains,
     allocator: &'a Allocator,
+    seabed: Option<Seabed>,
 }
 
 struct Evaluation {
@@ -104,7 +127,16 @@ impl<'a> GuidedClosedLoop<'a> {
             plant,
             gains,
             allocator,
+            seabed: None,
         }
+    }
+
+    /// The loop over `seabed`: the samples report the altitude, and a run that reaches the
+    /// seabed stops there with a [`DomainError`](crate::DomainError) (`altitude > 0`).
+    #[must_use]
+    pub const fn with_seabed(mut self, seabed: Seabed) -> Self {
+        self.seabed = Some(seabed);
+        self
     }
 
     fn parts(s: &State) -> (Vector6<f64>, Vector6<f64>, Vector3<f64>) {
@@ -126,17 +158,24 @@ impl<'a> GuidedClosedLoop<'a> {
             .into_owned())
     }
 
-    fn evaluate(&self, s: &State, feedforward: CommandFeedforward) -> Result<Evaluation> {
+    fn evaluate(
+        &self,
+        s: &State,
+        leg: usize,
+        feedforward: CommandFeedforward,
+    ) -> Result<Evaluation> {
         let (q, nu, state) = Self::parts(s);
         let q_dot = self.pose_rate(s)?;
-        let command = self.follower.command(&q, &q_dot.xyz(), &state);
+        let command = self.follower.command_on_leg(leg, &q, &q_dot.xyz(), &state);
         let v_c_dot = match feedforward {
             CommandFeedforward::Off => Vector4::zeros(),
             CommandFeedforward::AlongMotion { step: h } => {
                 let along = |k: f64| {
                     let q = q + q_dot * (k * h);
                     let state = state + command.state_rate * (k * h);
-                    self.follower.command(&q, &q_dot.xyz(), &state).v_c
+                    self.follower
+                        .command_on_leg(leg, &q, &q_dot.xyz(), &state)
+                        .v_c
                 };
                 (along(1.0) - along(-1.0)) / (2.0 * h)
             }
@@ -178,6 +217,11 @@ impl<'a> GuidedClosedLoop<'a> {
             }
             None => Vector6::new(self.follower.speed(), 0.0, 0.0, 0.0, 0.0, 0.0),
         };
+        if let Some(altitude) = self.seabed.map(|b| b.altitude(&q0.xyz()))
+            && altitude < 0.0
+        {
+            return Err(grounded(altitude));
+        }
         let follower = self.follower.initial_state(q0);
         Ok(initial_actuated_state(
             self.allocator,
@@ -187,7 +231,8 @@ impl<'a> GuidedClosedLoop<'a> {
         ))
     }
 
-    /// The loop at `(t, s)`: every recorded quantity.
+    /// The loop at `(t, s)` with the active leg `leg` (used with
+    /// [`Switching::AcceptanceRadius`] only): every recorded quantity.
     ///
     /// # Errors
     /// A singular attitude or a failing allocation.
@@ -195,10 +240,11 @@ impl<'a> GuidedClosedLoop<'a> {
         &self,
         t: f64,
         s: &State,
+        leg: usize,
         feedforward: CommandFeedforward,
     ) -> Result<GuidedSample> {
         let (q, nu, follower) = Self::parts(s);
-        let e = self.evaluate(s, feedforward)?;
+        let e = self.evaluate(s, leg, feedforward)?;
         let craft_state = SVector::<f64, ACTUATED_STATE>::from_fn(|i, _| s[i]);
         let actuators = actuator_sample(
             self.plant,
@@ -218,16 +264,72 @@ impl<'a> GuidedClosedLoop<'a> {
             heading: e.command.heading,
             pitch: e.command.pitch,
             segment: e.command.segment,
+            altitude: self.seabed.map(|b| b.altitude(&q.xyz())),
             actuators,
         })
     }
 
-    /// The right-hand side `ṡ = [J(η)ν; M⁻¹(τ_act + n(η, ν)); ṅ; δ̇; ṡ, ξ̇_h, ξ̇_v]`.
+    /// The right-hand side `ṡ = [J(η)ν; M⁻¹(τ_act + n(η, ν)); ṅ; δ̇; ṡ, ξ̇_h, ξ̇_v]` with the
+    /// active leg `leg` (used with [`Switching::AcceptanceRadius`] only).
     ///
     /// # Errors
     /// A singular attitude or a failing allocation.
-    pub fn rhs(&self, s: &State, feedforward: CommandFeedforward) -> Result<State> {
-        self.evaluate(s, feedforward).map(|e| e.s_dot)
+    pub fn rhs(&self, s: &State, leg: usize, feedforward: CommandFeedforward) -> Result<State> {
+        self.evaluate(s, leg, feedforward).map(|e| e.s_dot)
+    }
+
+    /// The terminal event of reaching the seabed, if there is one.
+    fn seabed_event(&self) -> Option<Event<'static, nalgebra::Const<GUIDED_STATE>>> {
+        self.seabed.map(|b| {
+            Event::new(move |_t, y: &State| b.altitude(&y.fixed_rows::<3>(0).into_owned()))
+                .terminal()
+                .direction(Direction::Decreasing)
+        })
+    }
+
+    /// With [`Switching::AcceptanceRadius`], the leg to fly from the state `s` on leg `leg`:
+    /// the first leg, from `leg` on, whose end is farther than the radius and not yet passed by
+    /// the target; the state with the target placed on it if the leg changed.
+    fn enter_leg(&self, mut leg: usize, s: &mut State) -> usize {
+        let Switching::AcceptanceRadius(radius) = self.follower.switching() else {
+            return leg;
+        };
+        let path = self.follower.path();
+        let last = path.segments().len() - 1;
+        while leg < last
+            && ((s.fixed_rows::<3>(0) - path.segments()[leg].end()).norm() <= radius
+                || s[ACTUATED_STATE] >= path.segment_start(leg + 1))
+        {
+            leg += 1;
+            let q = s.fixed_rows::<6>(0).into_owned();
+            let laws = (s[ACTUATED_STATE + 1], s[ACTUATED_STATE + 2]);
+            s.fixed_rows_mut::<3>(ACTUATED_STATE)
+                .copy_from(&self.follower.leg_start_state(leg, &q, laws));
+        }
+        leg
+    }
+
+    /// The terminal events that end leg `leg`: the vehicle enters the sphere of acceptance
+    /// about its end, or the target passes that end (none on the last leg, or without
+    /// [`Switching::AcceptanceRadius`]).
+    fn leg_events(&self, leg: usize) -> Vec<Event<'static, nalgebra::Const<GUIDED_STATE>>> {
+        let Switching::AcceptanceRadius(radius) = self.follower.switching() else {
+            return Vec::new();
+        };
+        let path = self.follower.path();
+        if leg + 1 >= path.segments().len() {
+            return Vec::new();
+        }
+        let end = path.segments()[leg].end();
+        let s_end = path.segment_start(leg + 1);
+        vec![
+            Event::new(move |_t, y: &State| (y.fixed_rows::<3>(0) - end).norm() - radius)
+                .terminal()
+                .direction(Direction::Decreasing),
+            Event::new(move |_t, y: &State| y[ACTUATED_STATE] - s_end)
+                .terminal()
+                .direction(Direction::Increasing),
+        ]
     }
 
     /// Runs the loop from the pose `q0` (and `nu0`, see [`initial_state`](Self::initial_state))
@@ -258,53 +360,87 @@ impl<'a> GuidedClosedLoop<'a> {
         let interrupt = options.simulation.interrupt.as_ref();
         // A sample that fails stops the run at the next evaluation, with its error.
         let sample_error: RefCell<Option<Error>> = RefCell::new(None);
-        let rhs = |t: f64, s: &State| {
-            if let Some(e) = sample_error.borrow().as_ref() {
-                return Err(e.clone());
-            }
-            if interrupt.is_some_and(Interrupt::requested) {
-                return Err(IntegrationError::Interrupted { t }.into());
-            }
-            self.rhs(s, feedforward)
-        };
+        let mut solve = options.simulation.solve.clone();
+        let (mut t0, mut y0) = (t_span.0, s0);
+        let mut leg = self.follower.path().segment_at(y0[ACTUATED_STATE]);
         let mut samples = 0;
-        let result = solve_ivp_streaming(
-            rhs,
-            t_span,
-            s0,
-            &options.simulation.solve,
-            &mut [],
-            |t, s| {
-                if sample_error.borrow().is_some() {
-                    return;
+        // One phase per leg with acceptance-radius switching (a single one otherwise): each
+        // ends at the terminal event that switches legs, and the next restarts from its state.
+        loop {
+            leg = self.enter_leg(leg, &mut y0);
+            let phase_leg = leg;
+            let rhs = |t: f64, s: &State| {
+                if let Some(e) = sample_error.borrow().as_ref() {
+                    return Err(e.clone());
                 }
-                match self.sample(t, s, feedforward) {
-                    Ok(x) => {
-                        samples += 1;
-                        on_sample(&x);
+                if interrupt.is_some_and(Interrupt::requested) {
+                    return Err(IntegrationError::Interrupted { t }.into());
+                }
+                self.rhs(s, phase_leg, feedforward)
+            };
+            // Without output times, a restart's first point is the last phase's event point.
+            let mut skip_first = t0 > t_span.0 && solve.t_eval.is_none();
+            let mut events = self.leg_events(leg);
+            let switch_events = events.len();
+            events.extend(self.seabed_event());
+            let result =
+                solve_ivp_streaming(rhs, (t0, t_span.1), y0, &solve, &mut events, |t, s| {
+                    if std::mem::take(&mut skip_first) || sample_error.borrow().is_some() {
+                        return;
                     }
-                    Err(e) => *sample_error.borrow_mut() = Some(sample_failed(e, t)),
+                    match self.sample(t, s, phase_leg, feedforward) {
+                        Ok(x) => {
+                            samples += 1;
+                            on_sample(&x);
+                        }
+                        Err(e) => *sample_error.borrow_mut() = Some(sample_failed(e, t)),
+                    }
+                });
+            summary.samples = samples;
+            match result {
+                Ok(s) => {
+                    summary.t = s.t;
+                    summary.stats = add_stats(summary.stats, s.stats);
+                    if s.t_events.get(switch_events).is_some_and(|t| !t.is_empty()) {
+                        let altitude = self
+                            .seabed
+                            .map_or(0.0, |b| b.altitude(&s.y.fixed_rows::<3>(0).into_owned()));
+                        return failed(summary, grounded(altitude));
+                    }
+                    if s.status == Status::TerminalEvent && s.t < t_span.1 {
+                        // A leg switch: go on from the event.
+                        t0 = s.t;
+                        y0 = s.y;
+                        leg += 1;
+                        let s_new = self.follower.leg_start_state(
+                            leg,
+                            &y0.fixed_rows::<6>(0).into_owned(),
+                            (y0[ACTUATED_STATE + 1], y0[ACTUATED_STATE + 2]),
+                        );
+                        y0.fixed_rows_mut::<3>(ACTUATED_STATE).copy_from(&s_new);
+                        solve.t_eval = solve.t_eval.map(|te| te.after(t0));
+                        solve.max_steps = solve.max_steps.saturating_sub(s.stats.naccept).max(1);
+                        continue;
+                    }
+                    if let Some(e) = sample_error.take() {
+                        return failed(summary, e);
+                    }
+                    summary.status = Status::Finished;
+                    summary.message = if s.status == Status::TerminalEvent {
+                        crate::integrate::solve_ivp::MESSAGE_FINISHED.to_owned()
+                    } else {
+                        s.message
+                    };
+                    return Ok(summary);
                 }
-            },
-        );
-        summary.samples = samples;
-        match result {
-            Ok(s) => {
-                summary.t = s.t;
-                summary.stats = s.stats;
-                summary.status = s.status;
-                summary.message = s.message;
-                Ok(summary)
-            }
-            Err(f) => {
-                summary.t = f.partial.t;
-                summary.stats = f.partial.stats;
-                // A failed sample, or the right-hand side's failure (an interruption raised
-                // there comes out of `unwrap_rhs` as itself).
-                let error = sample_error
-                    .into_inner()
-                    .unwrap_or_else(|| unwrap_rhs(f.error));
-                failed(summary, error)
+                Err(f) => {
+                    summary.t = f.partial.t;
+                    summary.stats = add_stats(summary.stats, f.partial.stats);
+                    // A failed sample, or the right-hand side's failure (an interruption
+                    // raised there comes out of `unwrap_rhs` as itself).
+                    let error = sample_error.take().unwrap_or_else(|| unwrap_rhs(f.error));
+                    return failed(summary, error);
+                }
             }
         }
     }

@@ -24,6 +24,7 @@ pub(crate) struct Guidance {
     pub pitch_deg: f64,
     pub horizontal_state: f64,
     pub vertical_state: f64,
+    pub altitude: Option<f64>,
 }
 
 impl Guidance {
@@ -41,6 +42,7 @@ impl Guidance {
             pitch_deg: g.pitch.to_degrees(),
             horizontal_state: g.law_states[0],
             vertical_state: g.law_states[1],
+            altitude: g.altitude,
         }
     }
 }
@@ -60,5 +62,12 @@ impl WriteJson for Guidance {
             horizontal_state: self.horizontal_state,
             vertical_state: self.vertical_state,
         );
+        if let Some(altitude) = self.altitude {
+            // Reopen the object for the optional field.
+            out.pop();
+            out.extend_from_slice(b",\"altitude\":");
+            altitude.write_json(out);
+            out.push(b'}');
+        }
     }
 }
