@@ -199,7 +199,11 @@ fn the_foxglove_layout_plots_fields_that_exist() {
         &std::fs::read_to_string(common::root().join("examples/foxglove/auv-layout.json")).unwrap(),
     )
     .unwrap();
-    let schema: serde_json::Value = serde_json::from_str(auv_record::schemas::STATE.data).unwrap();
+    let schemas = [
+        ("/auv/state.", auv_record::schemas::STATE),
+        ("/auv/actuators.", auv_record::schemas::ACTUATORS),
+        ("/auv/guidance.", auv_record::schemas::GUIDANCE),
+    ];
     let mut n = 0;
     for (id, panel) in layout["configById"].as_object().unwrap() {
         let Some(paths) = panel["paths"].as_array() else {
@@ -207,13 +211,15 @@ fn the_foxglove_layout_plots_fields_that_exist() {
         };
         for p in paths {
             let path = p["value"].as_str().unwrap();
-            let field = path
-                .strip_prefix("/auv/state.")
+            let (field, def) = schemas
+                .iter()
+                .find_map(|(prefix, def)| path.strip_prefix(prefix).map(|f| (f, def)))
                 .unwrap_or_else(|| panic!("{id}: {path}"));
+            let schema: serde_json::Value = serde_json::from_str(def.data).unwrap();
             let mut s = &schema;
             for part in field.split('.') {
                 s = &s["properties"][part];
-                assert!(s.is_object(), "{id}: {path} is not in auv.State");
+                assert!(s.is_object(), "{id}: {path} is not in {}", def.name);
             }
             assert_eq!(s["type"], "number", "{path}");
             n += 1;

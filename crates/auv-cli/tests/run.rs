@@ -117,15 +117,29 @@ fn every_builtin_scenario_records_a_valid_file() {
         let t_end = states.last().unwrap().json["t"].as_f64().unwrap();
         assert!((t_end - scenario.spec().time.end).abs() < 1e-9);
 
+        // The run's end last; before it, only leg switches (INFO) and saturation onsets.
         let events = rec.on("/auv/events");
-        assert_eq!(events.len(), 1);
-        assert_eq!(events[0].json["level"], 2);
+        let (end, others) = events.split_last().unwrap();
+        assert_eq!(end.json["level"], 2);
         assert!(
-            events[0].json["message"]
+            end.json["message"]
                 .as_str()
                 .unwrap()
                 .contains("run completed")
         );
+        for e in others {
+            let m = e.json["message"].as_str().unwrap();
+            assert!(
+                m.starts_with("leg ") || m.starts_with("actuators saturated"),
+                "{name}: {m}"
+            );
+        }
+        assert_eq!(
+            rec.on("/auv/mission/scene").len(),
+            usize::from(guided),
+            "{name}"
+        );
+        assert!(!rec.on("/auv/scene").is_empty(), "{name}");
 
         let meta = &rec.metadata["scenario"];
         assert_eq!(meta["name"], *name);

@@ -21,6 +21,8 @@ pub(crate) struct Channels {
     pub(crate) guidance: u16,
     pub(crate) mission_path: u16,
     pub(crate) mission_waypoints: u16,
+    pub(crate) scene: u16,
+    pub(crate) mission_scene: u16,
 }
 
 impl Channels {
@@ -47,6 +49,8 @@ impl Channels {
             guidance: add(schemas::GUIDANCE, topics::GUIDANCE)?,
             mission_path: add(schemas::POSES_IN_FRAME, topics::MISSION_PATH)?,
             mission_waypoints: add(schemas::POSES_IN_FRAME, topics::MISSION_WAYPOINTS)?,
+            scene: add(schemas::SCENE_UPDATE, topics::SCENE)?,
+            mission_scene: add(schemas::SCENE_UPDATE, topics::MISSION_SCENE)?,
         })
     }
 }

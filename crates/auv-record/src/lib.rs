@@ -22,6 +22,8 @@
 //! | `/auv/reference_path` | `foxglove.PosesInFrame` | the same for the reference (tracking only) |
 //! | `/auv/events` | `foxglove.Log` | singularities, the run's end, warnings |
 //! | `/auv/state` | `auv.State` | `t`, `q.{x,y,z,roll,pitch,yaw}`, `v.{v_x,omega_x,omega_y,omega_z}`, `x.{x1..x6}`, `u.{u1..u4}`, `zeta[]`, `reference.{q,v,x,u}`, `error.{x,y,z,roll,pitch,yaw,position,chained,chained_norm,input}` |
+//! | `/auv/scene` | `foxglove.SceneUpdate` | the vehicle's body with its fins at their angles, the reference's ghost, the active leg, the current (at most every [`RecordSettings::scene_period`]) |
+//! | `/auv/mission/scene` | `foxglove.SceneUpdate` | a mission's planned path and waypoints, once |
 //!
 //! The world frame `ned` is North–East–Down as in the book (z down). Foxglove's 3-D panel is
 //! z-up, so the recording also publishes the fixed frame `enu` as the parent of `ned`
@@ -62,6 +64,7 @@ mod metadata;
 mod outcome;
 mod path;
 mod recorder;
+mod scene;
 pub mod schemas;
 mod settings;
 mod sink;

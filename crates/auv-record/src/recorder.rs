@@ -14,11 +14,12 @@ use crate::frames;
 use crate::mcap_writer::{McapWriter, WriterOptions};
 use crate::messages::{
     Actuators, FrameTransform, Guidance, Log, Pose, PoseInFrame, PoseJson, PosesInFrame,
-    Quaternion, State, Time, Vector3,
+    Quaternion, SceneUpdate, State, Time, Vector3,
 };
 use crate::metadata;
 use crate::outcome::{Outcome, failure_time};
 use crate::path::DecimatedPath;
+use crate::scene::{self, SceneState};
 use crate::settings::{PATH_POSES_PER_SAMPLE, RecordSettings};
 use crate::sink::{Sink, io_error};
 
@@ -91,6 +92,8 @@ pub struct Recorder<W: Write + Seek = BufWriter<File>> {
     samples: usize,
     /// With actuators: the time at a limit so far.
     time_saturated: Option<SaturationTime>,
+    /// When `/auv/scene` is drawn, and with what.
+    scene: SceneState,
 }
 
 impl Recorder<BufWriter<File>> {
@@ -210,6 +213,7 @@ impl<W: Write + Seek> Recorder<W> {
             last_ns: 0,
             samples: 0,
             time_saturated: None,
+            scene: SceneState::new(scenario, settings.scene_period),
             settings,
         };
         let start = recorder.ns(spec.time.start);
@@ -257,12 +261,16 @@ impl<W: Write + Seek> Recorder<W> {
                 pose(path.point(s), path.flight_path_angle(s), path.course(s))
             })
             .collect();
-        let waypoints: Vec<Pose> = scenario
-            .mission_waypoints()
-            .into_iter()
-            .map(|p| pose(p, 0.0, 0.0))
-            .collect();
+        let points = scenario.mission_waypoints();
+        let waypoints: Vec<Pose> = points.iter().map(|&p| pose(p, 0.0, 0.0)).collect();
         let timestamp = Time::from_ns(start);
+        self.sink.write(
+            self.channels.mission_scene,
+            start,
+            &SceneUpdate {
+                entities: &scene::mission(timestamp, &path, &points),
+            },
+        )?;
         for (channel, poses) in [
             (self.channels.mission_path, &poses),
             (self.channels.mission_waypoints, &waypoints),
@@ -351,6 +359,16 @@ impl<W: Write + Seek> Recorder<W> {
         let zeta = &s.zeta.as_slice()[..self.compensator_dim.min(s.zeta.len())];
         self.sink
             .write(ch.state, ns, &State::new(timestamp, s, zeta))?;
+        self.log_changes(s)?;
+        if let Some(entities) = self.scene.at(s, timestamp, false) {
+            self.sink.write(
+                ch.scene,
+                ns,
+                &SceneUpdate {
+                    entities: &entities,
+                },
+            )?;
+        }
         if let Some(a) = s.dynamics.as_ref().and_then(|d| d.actuators.as_ref()) {
             self.sink
                 .write(ch.actuators, ns, &Actuators::new(timestamp, s.t, a))?;
@@ -378,6 +396,53 @@ impl<W: Write + Seek> Recorder<W> {
             self.path_credit -= len;
             self.publish_paths(ns)?;
             self.last_path_t = Some(s.t);
+        }
+        Ok(())
+    }
+
+    /// Logs, at sample `s`, a switch of the active leg (INFO) and the onset of actuator
+    /// saturation (WARNING, naming the limits reached), against the previous sample.
+    fn log_changes(&mut self, s: &ScenarioSample) -> Result<(), RecordError> {
+        let before_sample = self.last;
+        let before = before_sample.as_ref();
+        if let (Some(g), Some(g0)) = (s.guidance, before.and_then(|b| b.guidance))
+            && g.segment != g0.segment
+        {
+            let message = format!(
+                "leg {} -> {} at t = {} (s = {:.1} m)",
+                g0.segment, g.segment, s.t, g.s
+            );
+            self.event(Level::Info, &message)?;
+        }
+        let saturation = |x: Option<&ScenarioSample>| {
+            x.and_then(|x| x.dynamics)
+                .and_then(|d| d.actuators)
+                .map(|a| a.saturation)
+        };
+        if let Some(now) = saturation(Some(s))
+            && now.any()
+            && !saturation(before).is_some_and(|b| b.any())
+        {
+            const FINS: [&str; 4] = [
+                "upper rudder",
+                "lower rudder",
+                "port plane",
+                "starboard plane",
+            ];
+            let mut limits: Vec<String> = Vec::new();
+            if now.shaft {
+                limits.push("shaft speed".to_owned());
+            }
+            for (i, name) in FINS.iter().enumerate() {
+                if now.fin_angle[i] {
+                    limits.push(format!("{name} angle"));
+                }
+                if now.fin_rate[i] {
+                    limits.push(format!("{name} rate"));
+                }
+            }
+            let message = format!("actuators saturated at t = {}: {}", s.t, limits.join(", "));
+            self.event(Level::Warning, &message)?;
         }
         Ok(())
     }
@@ -457,6 +522,18 @@ impl<W: Write + Seek> Recorder<W> {
     ) -> Result<(RecordSummary, W), RecordError> {
         if self.since_path > 0 {
             self.publish_paths(self.last_ns)?;
+        }
+        if let Some(last) = self.last.filter(|_| self.scene.pending()) {
+            let ns = self.last_ns;
+            if let Some(entities) = self.scene.at(&last, Time::from_ns(ns), true) {
+                self.sink.write(
+                    self.channels.scene,
+                    ns,
+                    &SceneUpdate {
+                        entities: &entities,
+                    },
+                )?;
+            }
         }
         let mut t = self.last.map_or(self.start, |s| s.t);
         if let Outcome::Failed { error, .. } = outcome

@@ -48,6 +48,14 @@ pub const LOG: SchemaDef = SchemaDef {
     data: include_str!("schemas/Log.json"),
 };
 
+/// `foxglove.SceneUpdate`: entities of the 3-D panel (the vehicle's body and fins, the
+/// reference's ghost, the mission, the current).
+pub const SCENE_UPDATE: SchemaDef = SchemaDef {
+    name: "foxglove.SceneUpdate",
+    encoding: SCHEMA_ENCODING,
+    data: include_str!("schemas/SceneUpdate.json"),
+};
+
 /// `auv.State`: the closed loop at one output time (configuration, inputs, chained
 /// coordinates, reference and errors), named for Foxglove Plot paths such as
 /// `/auv/state.error.y`.

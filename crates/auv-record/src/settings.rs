@@ -20,6 +20,10 @@ pub struct RecordSettings {
     pub path_period: f64,
     /// Most poses kept in a path message (default `500`); older poses are decimated evenly.
     pub path_max_poses: usize,
+    /// Least simulated time between two `/auv/scene` messages, in seconds (default `0.1`).
+    /// The scene is drawn again only when it changes (a fin turns, the active leg switches,
+    /// the current's arrow falls behind the vehicle); the last sample is always drawn.
+    pub scene_period: f64,
     /// zstd compression level (default `1`, the fastest positive level; `0` means zstd's own
     /// default, 3). Higher levels make smaller files for more CPU time (see
     /// `benches/record_throughput.rs`, `AUV_BENCH_ZSTD_LEVEL`).
@@ -54,6 +58,7 @@ impl Default for RecordSettings {
         Self {
             path_period: 0.5,
             path_max_poses: 500,
+            scene_period: 0.1,
             compression_level: 1,
             compression_threads: 0,
             writer_thread: true,

@@ -20,8 +20,14 @@ pub const GUIDANCE: &str = "/auv/guidance";
 pub const MISSION_PATH: &str = "/auv/mission/path";
 /// The waypoints of a `[mission]` (`foxglove.PosesInFrame`), once at the start.
 pub const MISSION_WAYPOINTS: &str = "/auv/mission/waypoints";
+/// The 3-D scene (`foxglove.SceneUpdate`): the vehicle with its fins, the reference's ghost,
+/// the active leg and the current.
+pub const SCENE: &str = "/auv/scene";
+/// The mission's planned path and waypoints as 3-D entities (`foxglove.SceneUpdate`), once
+/// at the start.
+pub const MISSION_SCENE: &str = "/auv/mission/scene";
 /// Every topic, in the order the channels are added.
-pub const ALL: [&str; 10] = [
+pub const ALL: [&str; 12] = [
     TF,
     POSE,
     PATH,
@@ -32,4 +38,6 @@ pub const ALL: [&str; 10] = [
     GUIDANCE,
     MISSION_PATH,
     MISSION_WAYPOINTS,
+    SCENE,
+    MISSION_SCENE,
 ];

@@ -5,29 +5,11 @@ use std::io::Cursor;
 
 use auv_core::scenario::{Scenario, ScenarioRun, ScenarioSample};
 use auv_record::{Outcome, RecordSettings, RecordSummary, Recorder, schemas, topics};
+
+mod common;
+use common::messages;
 use mcap::MessageStream;
 use serde_json::Value;
-
-fn messages(bytes: &[u8]) -> Vec<(String, String, u64, Value)> {
-    MessageStream::new(bytes)
-        .unwrap()
-        .map(|m| {
-            let m = m.unwrap();
-            let schema = m
-                .channel
-                .schema
-                .as_ref()
-                .map(|s| s.name.clone())
-                .unwrap_or_default();
-            (
-                m.channel.topic.clone(),
-                schema,
-                m.log_time,
-                serde_json::from_slice(&m.data).unwrap(),
-            )
-        })
-        .collect()
-}
 
 #[test]
 fn write_run_to_records_a_computed_run() {

@@ -283,9 +283,16 @@ pub fn check_messages(rec: &Recording) {
         assert!(m.log_time >= *prev, "{}: log time goes back", m.topic);
         *prev = m.log_time;
         assert_eq!(m.log_time, m.publish_time);
-        let ts = &m.json["timestamp"];
-        let ns = ts["sec"].as_u64().unwrap() * 1_000_000_000 + ts["nsec"].as_u64().unwrap();
-        assert_eq!(ns, m.log_time, "{}: timestamp ≠ log time", m.topic);
+        let ns =
+            |ts: &Value| ts["sec"].as_u64().unwrap() * 1_000_000_000 + ts["nsec"].as_u64().unwrap();
+        // A scene update has no timestamp of its own: its entities carry it.
+        let stamps: Vec<&Value> = match m.json["entities"].as_array() {
+            Some(entities) => entities.iter().map(|e| &e["timestamp"]).collect(),
+            None => vec![&m.json["timestamp"]],
+        };
+        for ts in stamps {
+            assert_eq!(ns(ts), m.log_time, "{}: timestamp ≠ log time", m.topic);
+        }
     }
     let times: Vec<u64> = rec.messages.iter().map(|m| m.log_time).collect();
     assert!(

@@ -10,6 +10,7 @@ mod dynamics;
 mod foxglove;
 mod guidance;
 mod pose;
+mod scene;
 mod state;
 #[cfg(test)]
 mod tests;
@@ -18,4 +19,5 @@ pub(crate) use actuators::Actuators;
 pub(crate) use foxglove::{FrameTransform, Log, PoseInFrame, PosesInFrame, Time};
 pub(crate) use guidance::Guidance;
 pub(crate) use pose::{Pose, PoseJson, Quaternion, Vector3};
+pub(crate) use scene::{Arrow, Color, Cube, Cylinder, Entity, LineStrip, SceneUpdate, Sphere};
 pub(crate) use state::{State, errors};
