@@ -64,3 +64,8 @@ step "cost growth: auv run and auv.simulate against simulated time and output ra
 step "MCAP recording: the recorder alone (auv-record), then auv run for 360 s and 3600 s at 100 Hz (peak RSS flat)"
 RUNS=1 LONG=0 bash crates/auv-cli/benches/record.sh 2>&1 | tee "$out/record.txt" |
     grep -E 'recorder alone|^==|Elapsed|Maximum resident|file size'
+
+if "$PYTHON" -c "import gymnasium" 2>/dev/null; then
+    step "auv.gym: environment steps per second, single and vectorized, against auv.simulate calls"
+    "$PYTHON" bench/gym.py | tee "$out/gym.txt"
+fi

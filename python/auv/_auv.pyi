@@ -17,6 +17,7 @@ __all__ = [
     "IntegrationError",
     "MonteCarloResult",
     "Path",
+    "PathTask",
     "Result",
     "Scenario",
     "SINGULARITY_KINDS",
@@ -128,6 +129,28 @@ class DenseSolution:
         q: Sequence[Sequence[Sequence[float]]],
         dim: int,
     ) -> DenseSolution: ...
+
+@final
+class PathTask:
+    def __new__(cls, scenario: Scenario) -> PathTask: ...
+    @property
+    def q0(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def limits(self) -> tuple[float, float]: ...
+    @property
+    def path_length(self) -> float: ...
+    @property
+    def legs(self) -> int: ...
+    @property
+    def speed(self) -> float: ...
+    def initial_state(
+        self, q0: npt.ArrayLike, nu0: npt.ArrayLike | None = None
+    ) -> tuple[npt.NDArray[np.float64], int]: ...
+    def observe(self, states: npt.ArrayLike, legs: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def baseline(self, states: npt.ArrayLike, legs: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def step(
+        self, states: npt.ArrayLike, legs: npt.ArrayLike, actions: npt.ArrayLike, dt: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], list[BaseException | None]]: ...
 
 @final
 class Path:

@@ -55,6 +55,7 @@ pub mod scenario;
 mod simd;
 pub mod simulate;
 pub mod simulate_dynamic;
+pub mod stepping;
 pub mod transforms;
 pub mod trig;
 

@@ -37,6 +37,7 @@ mod reference;
 mod result;
 mod scenario;
 mod simulate;
+mod stepping;
 mod transforms;
 
 use pyo3::prelude::*;
@@ -73,6 +74,8 @@ mod extension {
     use crate::scenario::{Scenario, scenarios};
     #[pymodule_export]
     use crate::simulate::{simulate, simulate_many};
+    #[pymodule_export]
+    use crate::stepping::PathTask;
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,

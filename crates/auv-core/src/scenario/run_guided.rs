@@ -103,3 +103,42 @@ pub(super) fn run_guided(
         on_sample(&scenario_sample(s));
     })
 }
+
+impl super::Scenario {
+    /// A line-of-sight scenario as a [`PathTask`](crate::stepping::PathTask): its plant, path,
+    /// guidance (the baseline), seabed and tolerances, with its initial pose.
+    ///
+    /// # Errors
+    /// [`ScenarioError`](super::ScenarioError) for an invalid scenario, or one without
+    /// `[controller] kind = "line-of-sight"` (key `controller`).
+    pub fn path_task(
+        &self,
+    ) -> Result<(crate::stepping::PathTask, Vector6<f64>), super::ScenarioError> {
+        let built = self.build()?;
+        let (super::build::BuiltController::Guidance(follower, seabed), Some(remus100)) =
+            (built.controller, built.remus100)
+        else {
+            return Err(self.key_error(
+                "controller",
+                "a path task follows a [mission]: [controller] kind = \"line-of-sight\"",
+            ));
+        };
+        let Remus100Plant::Actuated {
+            plant,
+            allocator,
+            gains,
+        } = remus100
+        else {
+            return Err(self.key_error("model", "a path task needs [model.actuators]"));
+        };
+        let task = crate::stepping::PathTask::new(
+            follower,
+            plant,
+            allocator,
+            gains,
+            seabed,
+            built.options.solve,
+        );
+        Ok((task, built.q0))
+    }
+}

@@ -17,7 +17,7 @@ use super::{CommandFeedforward, DynamicSimulationOptions};
 use crate::controllers::{Allocation, Allocator, VelocityLoopGains};
 use crate::guidance::{FollowerCommand, PathErrors, PathFollower, Seabed, Switching};
 use crate::integrate::{Direction, Event, IntegrationError, Stats, Status, solve_ivp_streaming};
-use crate::models::{ACTUATED_STATE, ActuatedCraft, SHAFT};
+use crate::models::{ACTUATED_STATE, ActuatedCraft, ActuatorCommand, SHAFT};
 use crate::simulate::{Interrupt, RunSummary, failed, sample_failed, unwrap_rhs};
 use crate::{Error, Failed, Result};
 
@@ -287,10 +287,57 @@ impl<'a> GuidedClosedLoop<'a> {
         })
     }
 
+    /// The right-hand side with the actuators under `command`, held, instead of the loop's
+    /// allocation (a learning environment's action); the follower's state moves as in the
+    /// loop, with the active leg `leg`.
+    ///
+    /// # Errors
+    /// A singular attitude or a non-finite command.
+    pub fn rhs_commanded(&self, s: &State, leg: usize, command: &ActuatorCommand) -> Result<State> {
+        let (q, _, state) = Self::parts(s);
+        let q_dot = self.pose_rate(s)?;
+        let follower = self.follower.command_on_leg(leg, &q, &q_dot.xyz(), &state);
+        let craft_state = SVector::<f64, ACTUATED_STATE>::from_fn(|i, _| s[i]);
+        let (d, _) = self.plant.derivative(&craft_state, command)?;
+        Ok(State::from_fn(|i, _| {
+            if i < ACTUATED_STATE {
+                d[i]
+            } else {
+                follower.state_rate[i - ACTUATED_STATE]
+            }
+        }))
+    }
+
+    /// The follower's command at `s` on leg `leg` (its track errors, desired heading and
+    /// pitch), without the velocity loop and the allocation.
+    ///
+    /// # Errors
+    /// A singular attitude.
+    pub fn follower_command(&self, s: &State, leg: usize) -> Result<FollowerCommand> {
+        let (q, _, state) = Self::parts(s);
+        let q_dot = self.pose_rate(s)?;
+        Ok(self.follower.command_on_leg(leg, &q, &q_dot.xyz(), &state))
+    }
+
+    /// What the loop commands at `s` on leg `leg`: the guidance's command through the
+    /// velocity loop and the allocation, with the follower's quantities behind it.
+    ///
+    /// # Errors
+    /// A singular attitude or a failing allocation.
+    pub fn command_at(
+        &self,
+        s: &State,
+        leg: usize,
+        feedforward: CommandFeedforward,
+    ) -> Result<(ActuatorCommand, FollowerCommand)> {
+        self.evaluate(s, leg, feedforward)
+            .map(|e| (e.allocation.command, e.command))
+    }
+
     /// With [`Switching::AcceptanceRadius`], the leg to fly from the state `s` on leg `leg`:
     /// the first leg, from `leg` on, whose end is farther than the radius and not yet passed by
     /// the target; the state with the target placed on it if the leg changed.
-    fn enter_leg(&self, mut leg: usize, s: &mut State) -> usize {
+    pub(crate) fn enter_leg(&self, mut leg: usize, s: &mut State) -> usize {
         let Switching::AcceptanceRadius(radius) = self.follower.switching() else {
             return leg;
         };

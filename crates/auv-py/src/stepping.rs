@@ -1,0 +1,221 @@
+//! `auv._auv.PathTask`: the core's `stepping::PathTask` (the actuated REMUS 100 following a
+//! mission path, stepped under actuator commands), batched over vehicles, numpy in and out.
+
+use auv_core::models::ActuatorCommand;
+use auv_core::stepping::{PATH_STATE, PathTask as CoreTask};
+use nalgebra::{SVector, Vector6};
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+
+use crate::convert::{rows, to_numpy, vector_of_len};
+use crate::errors::to_pyerr;
+use crate::scenario::Scenario;
+
+/// What `step` returns: the states, the legs, and each vehicle's error or None.
+type Stepped<'py> = (
+    Bound<'py, PyAny>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyList>,
+);
+
+/// The number of columns of an observation row (see `observe`).
+const OBSERVATION: usize = 8;
+
+/// A line-of-sight scenario's vehicle and path, stepped under actuator commands.
+#[pyclass(module = "auv._auv", frozen, name = "PathTask")]
+pub struct PathTask {
+    inner: CoreTask,
+    q0: Vector6<f64>,
+}
+
+/// The legs of a batch of `n`, as indices.
+fn legs_of(legs: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<usize>> {
+    let legs: Vec<i64> = legs.extract()?;
+    if legs.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "legs must have one entry per state ({n}), got {}",
+            legs.len()
+        )));
+    }
+    legs.iter()
+        .map(|&l| {
+            usize::try_from(l)
+                .map_err(|_| PyValueError::new_err(format!("legs: {l} is not a leg index")))
+        })
+        .collect()
+}
+
+#[pymethods]
+impl PathTask {
+    /// The task of a line-of-sight `scenario` (`[controller] kind = "line-of-sight"`).
+    #[new]
+    fn new(py: Python<'_>, scenario: &Bound<'_, Scenario>) -> PyResult<Self> {
+        let (inner, q0) = scenario
+            .get()
+            .inner
+            .path_task()
+            .map_err(|e| to_pyerr(py, e.into(), None))?;
+        Ok(Self { inner, q0 })
+    }
+
+    /// The scenario's initial pose `[x, y, z, φ, θ, ψ]`.
+    #[getter]
+    fn q0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.q0.as_slice())
+    }
+
+    /// The largest shaft speed (rev/s) and fin angle (rad).
+    #[getter]
+    fn limits(&self) -> (f64, f64) {
+        let l = self.inner.limits();
+        (l.shaft_speed, l.fin_angle)
+    }
+
+    /// The path's length (m).
+    #[getter]
+    fn path_length(&self) -> f64 {
+        self.inner.follower().path().length()
+    }
+
+    /// The number of legs (segments) of the path.
+    #[getter]
+    fn legs(&self) -> usize {
+        self.inner.follower().path().segments().len()
+    }
+
+    /// The cruise speed of the mission's guidance (m/s).
+    #[getter]
+    fn speed(&self) -> f64 {
+        self.inner.follower().speed()
+    }
+
+    /// The state of shape (20,) at the pose `q0` (with the body velocity `nu0`, the cruise
+    /// speed ahead without it), and its leg.
+    #[pyo3(signature = (q0, nu0=None))]
+    fn initial_state<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'py, PyAny>,
+        nu0: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, usize)> {
+        let q0 = Vector6::from_vec(vector_of_len(q0, "q0", 6)?);
+        let nu0 = nu0
+            .map(|v| vector_of_len(v, "nu0", 6).map(Vector6::from_vec))
+            .transpose()?;
+        let (s, leg) = self
+            .inner
+            .initial_state(&q0, nu0.as_ref())
+            .map_err(|e| to_pyerr(py, e, None))?;
+        Ok((PyArray1::from_slice(py, s.as_slice()), leg))
+    }
+
+    /// Observations of shape (n, 8): along, cross and vertical track errors (m), ψ_d − ψ and
+    /// θ_d − θ (rad), the target's arc length s (m), the leg, the altitude (NaN without a
+    /// seabed).
+    fn observe<'py>(
+        &self,
+        py: Python<'py>,
+        states: &Bound<'py, PyAny>,
+        legs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let states = rows::<PATH_STATE>(states, "states")?.rows;
+        let legs = legs_of(legs, states.len())?;
+        let mut out: Vec<SVector<f64, OBSERVATION>> = Vec::with_capacity(states.len());
+        for (s, &leg) in states.iter().zip(&legs) {
+            let o = self
+                .inner
+                .observe(s, leg)
+                .map_err(|e| to_pyerr(py, e, None))?;
+            out.push(SVector::from([
+                o.errors.along,
+                o.errors.cross,
+                o.errors.vertical,
+                o.heading_error,
+                o.pitch_error,
+                o.s,
+                o.segment as f64,
+                o.altitude.unwrap_or(f64::NAN),
+            ]));
+        }
+        to_numpy(py, &out, true)
+    }
+
+    /// The baseline actions of shape (n, 5), `[n_c, δ₁ … δ₄]`: the mission's line-of-sight
+    /// guidance, velocity loop and allocation at each state.
+    fn baseline<'py>(
+        &self,
+        py: Python<'py>,
+        states: &Bound<'py, PyAny>,
+        legs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let states = rows::<PATH_STATE>(states, "states")?.rows;
+        let legs = legs_of(legs, states.len())?;
+        let mut out: Vec<SVector<f64, 5>> = Vec::with_capacity(states.len());
+        for (s, &leg) in states.iter().zip(&legs) {
+            let c = self
+                .inner
+                .baseline(s, leg)
+                .map_err(|e| to_pyerr(py, e, None))?;
+            out.push(SVector::from([
+                c.shaft_speed,
+                c.fins[0],
+                c.fins[1],
+                c.fins[2],
+                c.fins[3],
+            ]));
+        }
+        to_numpy(py, &out, true)
+    }
+
+    /// Steps each vehicle by `dt` seconds under its action `[n_c, δ₁ … δ₄]` (held): the
+    /// states (n, 20), the legs (n,), and for each vehicle None or the exception that stopped
+    /// it (its state then unchanged).
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        states: &Bound<'py, PyAny>,
+        legs: &Bound<'py, PyAny>,
+        actions: &Bound<'py, PyAny>,
+        dt: f64,
+    ) -> PyResult<Stepped<'py>> {
+        let states = rows::<PATH_STATE>(states, "states")?.rows;
+        let legs = legs_of(legs, states.len())?;
+        let actions = rows::<5>(actions, "actions")?.rows;
+        if actions.len() != states.len() {
+            return Err(PyValueError::new_err(format!(
+                "actions must have one row per state ({}), got {}",
+                states.len(),
+                actions.len()
+            )));
+        }
+        let commands: Vec<ActuatorCommand> = actions
+            .iter()
+            .map(|a| ActuatorCommand {
+                shaft_speed: a[0],
+                fins: [a[1], a[2], a[3], a[4]],
+            })
+            .collect();
+        let outcomes = py.detach(|| self.inner.step_many(&states, &legs, &commands, dt));
+        let mut next = Vec::with_capacity(states.len());
+        let mut next_legs = Vec::with_capacity(states.len());
+        let errors = PyList::empty(py);
+        for ((outcome, s), &leg) in outcomes.into_iter().zip(&states).zip(&legs) {
+            match outcome {
+                Ok(step) => {
+                    next.push(step.state);
+                    next_legs.push(step.leg as i64);
+                    errors.append(py.None())?;
+                }
+                Err(e) => {
+                    next.push(*s);
+                    next_legs.push(leg as i64);
+                    errors.append(to_pyerr(py, e, None).value(py))?;
+                }
+            }
+        }
+        let legs = PyArray1::from_vec(py, next_legs);
+        Ok((to_numpy(py, &next, true)?, legs, errors))
+    }
+}
