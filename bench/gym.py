@@ -4,6 +4,7 @@ loop stepped through ``auv.simulate`` calls.
 * ``PathFollowEnv.step`` with the baseline policy's actions (each step a Rust call);
 * ``PathFollowVectorEnv(n).step`` for n = 16 and 256, vehicle-steps per second (one Rust call
   per step of all n);
+* ``TrackEnv.step`` on book-4.3 with its §4.3 law (the kinematic vehicle, ``dt = 0.01 s``);
 * the loop a user without the environment writes: one ``auv.simulate`` of the line-of-sight
   scenario over ``dt`` from the vehicle's pose per step (the scenario's own guidance flies it;
   the step cannot take an outside action, so it bounds what such a loop costs from below).
@@ -29,7 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import auv  # noqa: E402
-from auv.gym import BaselinePolicy, PathFollowEnv, PathFollowVectorEnv  # noqa: E402
+from auv.gym import BaselinePolicy, PathFollowEnv, PathFollowVectorEnv, TrackEnv  # noqa: E402
 from common import machine, table  # noqa: E402
 
 SCENARIO = "remus100-waypoints-ilos"
@@ -38,6 +39,18 @@ DT = 0.1
 
 def single(steps: int) -> float:
     env = PathFollowEnv(SCENARIO, dt=DT)
+    policy = BaselinePolicy(env)
+    obs, _ = env.reset(seed=0)
+    start = time.perf_counter()
+    for _ in range(steps):
+        obs, _, terminated, truncated, _ = env.step(policy(obs))
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return steps / (time.perf_counter() - start)
+
+
+def track(steps: int) -> float:
+    env = TrackEnv()
     policy = BaselinePolicy(env)
     obs, _ = env.reset(seed=0)
     start = time.perf_counter()
@@ -82,6 +95,7 @@ def main() -> None:
         "PathFollowVectorEnv(16).step": lambda: vector(16, steps // 4),
         "PathFollowVectorEnv(256).step": lambda: vector(256, max(steps // 40, 5)),
         "auv.simulate over dt, per step": lambda: simulate_loop(steps // 4),
+        "TrackEnv.step (book-4.3, body inputs, dt = 0.01 s)": lambda: track(steps),
     }
     for run in runs.values():
         run()  # warm-up

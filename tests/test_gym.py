@@ -123,3 +123,55 @@ def test_bad_input_is_named() -> None:
         env.step(np.full(5, np.nan))
     with pytest.raises(ValueError, match="num_envs"):
         PathFollowVectorEnv(0)
+
+
+def test_the_kinematic_environment_passes_the_checker_and_its_baseline_tracks() -> None:
+    from auv.gym import TrackEnv
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(TrackEnv(), skip_render_check=True)
+    check_env(TrackEnv(inputs="chained", obs_noise=0.01), skip_render_check=True)
+    check_env(TrackEnv("book-4.5-point-stabilization", dt=0.05), skip_render_check=True)
+    assert isinstance(gymnasium.make("auv/Track-v0").unwrapped, TrackEnv)
+
+    def episode(env: TrackEnv, policy: object, seed: int) -> tuple[float, dict]:
+        obs, _ = env.reset(seed=seed)
+        total = 0.0
+        while True:
+            obs, reward, terminated, truncated, info = env.step(policy(obs))  # type: ignore[operator]
+            total += reward
+            if terminated or truncated:
+                return total, info
+
+    env = TrackEnv()
+    baseline, info = episode(env, BaselinePolicy(env), 0)
+    # The whole run, tracked: the position error at the end is small.
+    assert info["t"] == pytest.approx(env.tf) and "reason" not in info
+    assert np.linalg.norm(env.unwrapped.state[:3] - env._task.reference(env._t)[0][:3]) < 0.05
+    env.action_space.seed(0)
+    random, _ = episode(env, lambda obs: env.action_space.sample(), 0)
+    assert random < baseline <= 0.0
+    # Seeded runs repeat bit for bit.
+    other = TrackEnv()
+    again, _ = episode(other, BaselinePolicy(other), 0)
+    assert again == baseline
+
+
+def test_the_kinematic_environment_ends_at_a_singularity() -> None:
+    from auv.gym import TrackEnv
+
+    # Chained inputs need the chained form: heading east, cos ψ cos θ = 0, it is singular.
+    env = TrackEnv(inputs="chained")
+    env.reset(seed=0, options={"q0": [0.0, 0.0, 1.0, 0.0, 0.0, np.pi / 2]})
+    _, _, terminated, truncated, info = env.step(np.array([0.1, 0.0, 0.0, 0.0]))
+    assert terminated and not truncated and info["reason"] == "singularity"
+    assert isinstance(info["error"], auv.SingularityError)
+    # Leaving the box ends the episode too.
+    env = TrackEnv(box=0.5)
+    env.reset(seed=0)
+    _, _, terminated, _, info = env.step(np.array([-1.0, 0.0, 0.0, 0.0]))
+    assert terminated and info["reason"] == "box"
+    with pytest.raises(ValueError, match="inputs"):
+        TrackEnv(inputs="thrust")
+    with pytest.raises(auv.ScenarioError, match="model"):
+        TrackEnv("remus100-4.3")

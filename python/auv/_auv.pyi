@@ -15,6 +15,7 @@ __all__ = [
     "DenseSolution",
     "DomainError",
     "IntegrationError",
+    "KinematicTask",
     "MonteCarloResult",
     "Path",
     "PathTask",
@@ -129,6 +130,23 @@ class DenseSolution:
         q: Sequence[Sequence[Sequence[float]]],
         dim: int,
     ) -> DenseSolution: ...
+
+@final
+class KinematicTask:
+    def __new__(cls, scenario: Scenario, inputs: str = "body") -> KinematicTask: ...
+    @property
+    def q0(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def t_span(self) -> tuple[float, float]: ...
+    @property
+    def tracks(self) -> bool: ...
+    @property
+    def has_baseline(self) -> bool: ...
+    def reference(self, t: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def baseline(self, t: float, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def step(
+        self, q: npt.ArrayLike, actions: npt.ArrayLike, dt: float
+    ) -> tuple[npt.NDArray[np.float64], list[BaseException | None]]: ...
 
 @final
 class PathTask:

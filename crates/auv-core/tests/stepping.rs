@@ -92,3 +92,102 @@ fn bad_steps_are_named() {
         .unwrap_err();
     assert_eq!(e.key.as_deref(), Some("controller"));
 }
+
+mod kinematic {
+    use auv_core::Error;
+    use auv_core::scenario::Scenario;
+    use auv_core::stepping::Inputs;
+    use auv_core::transforms::to_chained;
+    use nalgebra::{Vector4, Vector6};
+
+    #[test]
+    fn body_and_chained_steps_are_their_exact_motions() {
+        let (task, _, _) = Scenario::builtin("book-4.3")
+            .unwrap()
+            .kinematic_task()
+            .unwrap();
+        // A constant yaw rate r at speed U: a circle of radius U/r.
+        let (u, r, t) = (1.5, 0.2, 3.0);
+        let q = task
+            .step(
+                &Vector6::zeros(),
+                &Vector4::new(u, 0.0, 0.0, r),
+                Inputs::Body,
+                t,
+            )
+            .unwrap();
+        let exact = Vector6::new(
+            u / r * (r * t).sin(),
+            u / r * (1.0 - (r * t).cos()),
+            0.0,
+            0.0,
+            0.0,
+            r * t,
+        );
+        assert!((q - exact).norm() < 1e-6, "{q} vs {exact}");
+        // Chained inputs held: x₁ advances by u₁ dt, x₂ by u₂ dt.
+        let q0 = Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3);
+        let a = Vector4::new(0.8, 0.1, -0.2, 0.05);
+        let q1 = task.step(&q0, &a, Inputs::Chained, 0.5).unwrap();
+        let (x0, x1) = (to_chained(&q0).unwrap(), to_chained(&q1).unwrap());
+        assert!((x1[0] - x0[0] - 0.4).abs() < 1e-9 && (x1[1] - x0[1] - 0.05).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_baseline_stepped_converges_to_the_closed_loop_with_order_one() {
+        let scenario = Scenario::builtin("book-4.3").unwrap();
+        let (task, q0, (t0, tf)) = scenario.kinematic_task().unwrap();
+        assert!(task.tracks() && task.has_baseline());
+        let continuous = scenario.run().unwrap().samples.last().unwrap().q;
+        let stepped = |dt: f64| {
+            let (mut q, mut t) = (q0, t0);
+            let n = ((tf - t0) / dt).round() as usize;
+            for _ in 0..n {
+                let v = task.baseline(t, &q, Inputs::Body).unwrap();
+                q = task.step(&q, &v, Inputs::Body, dt).unwrap();
+                t += dt;
+            }
+            (q - continuous).xyz().norm()
+        };
+        // The law held for dt (a zero-order hold) departs from the continuous loop by O(dt).
+        let (coarse, fine) = (stepped(0.02), stepped(0.01));
+        assert!(fine < 0.05, "{fine}");
+        assert!((1.6..2.4).contains(&(coarse / fine)), "{coarse} / {fine}");
+    }
+
+    #[test]
+    fn bad_kinematic_steps_are_typed() {
+        let (task, _, _) = Scenario::builtin("book-4.5-point-stabilization")
+            .unwrap()
+            .kinematic_task()
+            .unwrap();
+        assert!(!task.tracks() && task.has_baseline());
+        let q = Vector6::zeros();
+        let a = Vector4::new(1.0, 0.0, 0.0, 0.0);
+        assert!(matches!(
+            task.step(&q, &a, Inputs::Body, 0.0),
+            Err(Error::InvalidParameter { name: "dt", .. })
+        ));
+        let nan = Vector4::new(f64::NAN, 0.0, 0.0, 0.0);
+        assert!(matches!(
+            task.step(&q, &nan, Inputs::Body, 0.1),
+            Err(Error::InvalidParameter { name: "action", .. })
+        ));
+        let sideways = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        assert!(matches!(
+            task.step(&sideways, &a, Inputs::Chained, 0.1),
+            Err(Error::Singularity(_))
+        ));
+        let e = Scenario::builtin("remus100-4.3")
+            .unwrap()
+            .kinematic_task()
+            .unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("model"));
+        let (dfl, _, _) = Scenario::builtin("book-4.4")
+            .unwrap()
+            .kinematic_task()
+            .unwrap();
+        assert!(!dfl.has_baseline());
+        assert!(dfl.baseline(0.0, &q, Inputs::Body).is_err());
+    }
+}

@@ -75,7 +75,7 @@ mod extension {
     #[pymodule_export]
     use crate::simulate::{simulate, simulate_many};
     #[pymodule_export]
-    use crate::stepping::PathTask;
+    use crate::stepping::{KinematicTask, PathTask};
     #[pymodule_export]
     use crate::transforms::{
         body_inputs, chained_inputs, from_chained, from_power, to_chained, to_power,

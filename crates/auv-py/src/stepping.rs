@@ -20,6 +20,9 @@ type Stepped<'py> = (
     Bound<'py, PyList>,
 );
 
+/// Two vectors: a reference's `(q_d, v_d)`.
+type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// The number of columns of an observation row (see `observe`).
 const OBSERVATION: usize = 8;
 
@@ -217,5 +220,136 @@ impl PathTask {
         }
         let legs = PyArray1::from_vec(py, next_legs);
         Ok((to_numpy(py, &next, true)?, legs, errors))
+    }
+}
+
+/// A kinematic scenario's vehicle, reference and static law, stepped under body or chained
+/// inputs.
+#[pyclass(module = "auv._auv", frozen, name = "KinematicTask")]
+pub struct KinematicTask {
+    inner: auv_core::stepping::KinematicTask,
+    inputs: auv_core::stepping::Inputs,
+    q0: Vector6<f64>,
+    t_span: (f64, f64),
+}
+
+#[pymethods]
+impl KinematicTask {
+    /// The task of a kinematic `scenario`, its actions the `inputs` ("body" or "chained").
+    #[new]
+    #[pyo3(signature = (scenario, inputs="body"))]
+    fn new(py: Python<'_>, scenario: &Bound<'_, Scenario>, inputs: &str) -> PyResult<Self> {
+        use auv_core::stepping::Inputs;
+        let inputs = match inputs {
+            "body" => Inputs::Body,
+            "chained" => Inputs::Chained,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "inputs must be \"body\" or \"chained\", got {other:?}"
+                )));
+            }
+        };
+        let (inner, q0, t_span) = scenario
+            .get()
+            .inner
+            .kinematic_task()
+            .map_err(|e| to_pyerr(py, e.into(), None))?;
+        Ok(Self {
+            inner,
+            inputs,
+            q0,
+            t_span,
+        })
+    }
+
+    /// The scenario's initial configuration.
+    #[getter]
+    fn q0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.q0.as_slice())
+    }
+
+    /// The scenario's time span `(t0, tf)`.
+    #[getter]
+    fn t_span(&self) -> (f64, f64) {
+        self.t_span
+    }
+
+    /// Whether the task tracks a reference (False: stabilize at the origin).
+    #[getter]
+    fn tracks(&self) -> bool {
+        self.inner.tracks()
+    }
+
+    /// Whether the scenario's controller is a static law the baseline can use.
+    #[getter]
+    fn has_baseline(&self) -> bool {
+        self.inner.has_baseline()
+    }
+
+    /// The reference `(q_d, v_d)` at `t`, shapes (6,) and (4,); zeros when stabilizing.
+    fn reference<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Pair<'py>> {
+        let r = self
+            .inner
+            .reference_point(t)
+            .map_err(|e| to_pyerr(py, e, None))?;
+        let (q, v) = r.map_or(([0.0; 6], [0.0; 4]), |r| (r.q.into(), r.v.into()));
+        Ok((PyArray1::from_slice(py, &q), PyArray1::from_slice(py, &v)))
+    }
+
+    /// The baseline law's input at `t`, `q` (shape (4,)).
+    fn baseline<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = Vector6::from_vec(vector_of_len(q, "q", 6)?);
+        let a = self
+            .inner
+            .baseline(t, &q, self.inputs)
+            .map_err(|e| to_pyerr(py, e, None))?;
+        Ok(PyArray1::from_slice(py, a.as_slice()))
+    }
+
+    /// Steps each configuration (n, 6) by `dt` under its action (n, 4), held: the next
+    /// configurations, and for each None or the exception that stopped it (unchanged then).
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        actions: &Bound<'py, PyAny>,
+        dt: f64,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyList>)> {
+        let qs = rows::<6>(q, "q")?.rows;
+        let actions = rows::<4>(actions, "actions")?.rows;
+        if actions.len() != qs.len() {
+            return Err(PyValueError::new_err(format!(
+                "actions must have one row per configuration ({}), got {}",
+                qs.len(),
+                actions.len()
+            )));
+        }
+        let inputs = self.inputs;
+        let outcomes: Vec<_> = py.detach(|| {
+            qs.iter()
+                .zip(&actions)
+                .map(|(q, a)| self.inner.step(q, a, inputs, dt))
+                .collect()
+        });
+        let errors = PyList::empty(py);
+        let mut next = Vec::with_capacity(qs.len());
+        for (outcome, q) in outcomes.into_iter().zip(&qs) {
+            match outcome {
+                Ok(q1) => {
+                    next.push(q1);
+                    errors.append(py.None())?;
+                }
+                Err(e) => {
+                    next.push(*q);
+                    errors.append(to_pyerr(py, e, None).value(py))?;
+                }
+            }
+        }
+        Ok((to_numpy(py, &next, true)?, errors))
     }
 }

@@ -6,12 +6,14 @@ environment                         task
 :class:`PathFollowEnv`              the actuated REMUS 100 follows a line-of-sight scenario's
                                     ``[mission]`` path (in its current) on its propeller and fins
 :class:`PathFollowVectorEnv`        the same for many vehicles, stepped in one Rust call
+:class:`TrackEnv`                   the book's kinematic vehicle (body or chained inputs)
+                                    tracking a scenario's reference, or stabilizing (§4.5)
 ==================================  ==========================================================
 
-The environments are registered with Gymnasium as ``auv/PathFollow-v0`` (``gymnasium.make``)
-and ``auv/PathFollow-v0`` for ``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``.
-:class:`BaselinePolicy` is the mission's own line-of-sight guidance, velocity loop and
-allocation as a policy: the score a learned policy is compared with.
+The environments are registered with Gymnasium as ``auv/PathFollow-v0`` (also for
+``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``) and ``auv/Track-v0``.
+:class:`BaselinePolicy` is the scenario's own controller as a policy: the score a learned
+policy is compared with.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ except ImportError as e:  # pragma: no cover - exercised without the extra
         "auv.gym needs Gymnasium: pip install 'auv[gym]' (or pip install gymnasium)"
     ) from e
 
+from auv.gym.kinematic import TrackEnv
 from auv.gym.path_following import (
     OBSERVATION_NAMES,
     BaselinePolicy,
@@ -30,7 +33,13 @@ from auv.gym.path_following import (
     PathFollowVectorEnv,
 )
 
-__all__ = ["OBSERVATION_NAMES", "BaselinePolicy", "PathFollowEnv", "PathFollowVectorEnv"]
+__all__ = [
+    "OBSERVATION_NAMES",
+    "BaselinePolicy",
+    "PathFollowEnv",
+    "PathFollowVectorEnv",
+    "TrackEnv",
+]
 
 if "auv/PathFollow-v0" not in gymnasium.registry:
     gymnasium.register(
@@ -38,3 +47,5 @@ if "auv/PathFollow-v0" not in gymnasium.registry:
         entry_point="auv.gym.path_following:PathFollowEnv",
         vector_entry_point="auv.gym.path_following:PathFollowVectorEnv",
     )
+if "auv/Track-v0" not in gymnasium.registry:
+    gymnasium.register(id="auv/Track-v0", entry_point="auv.gym.kinematic:TrackEnv")

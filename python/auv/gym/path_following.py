@@ -340,12 +340,13 @@ class PathFollowVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
 
 
 class BaselinePolicy:
-    """The mission's line-of-sight guidance, velocity loop and allocation as a policy.
+    """The scenario's own controller as a policy: the score a learned policy is compared with.
 
     It reads the environment's full state (a privileged policy): ``policy(obs)`` returns the
-    action the scenario's own closed loop would command now, for a :class:`PathFollowEnv` (shape
-    (5,)) or a :class:`PathFollowVectorEnv` (shape (n, 5)). Its returns are the scores a
-    learned policy is compared with.
+    action the scenario's closed loop would command now. For :class:`PathFollowEnv` (shape (5,))
+    and :class:`PathFollowVectorEnv` (shape (n, 5)), the mission's line-of-sight guidance,
+    velocity loop and allocation; for :class:`auv.gym.TrackEnv`, the scenario's static
+    chapter-4 law (approximate linearization or the time-varying point stabilizer).
     """
 
     def __init__(self, env: gymnasium.Env[Any, Any] | VectorEnv[Any, Any, Any]) -> None:
@@ -354,6 +355,7 @@ class BaselinePolicy:
     def __call__(self, obs: npt.ArrayLike) -> np.ndarray:
         if isinstance(self.env, PathFollowVectorEnv):
             return self.env.baseline_actions()
-        if isinstance(self.env, PathFollowEnv):
-            return self.env.baseline_action()
-        raise TypeError(f"BaselinePolicy needs a PathFollowEnv, got {type(self.env).__name__}")
+        action = getattr(self.env, "baseline_action", None)
+        if action is None:
+            raise TypeError(f"BaselinePolicy needs an auv.gym environment, got {self.env!r}")
+        return action()

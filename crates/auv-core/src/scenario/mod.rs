@@ -38,6 +38,7 @@ pub mod mission;
 mod run;
 mod run_guided;
 pub mod schema;
+mod tasks;
 
 pub use builtin::BUILTIN;
 pub use error::ScenarioError;
@@ -45,6 +46,7 @@ pub use run::{
     DynamicState, GuidanceState, MAX_COMPENSATOR, RunOverrides, ScenarioRun, ScenarioSample,
 };
 pub use schema::ScenarioSpec;
+pub use tasks::KinematicStart;
 
 /// A validated scenario.
 #[derive(Debug, Clone, PartialEq)]

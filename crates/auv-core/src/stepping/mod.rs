@@ -9,8 +9,13 @@
 //! * [`path`]: the actuated REMUS 100 following a `[mission]` path ([`PathTask`]): actions are
 //!   the shaft-speed and fin-angle commands, the observation is the path following's, and the
 //!   mission's own line-of-sight guidance, velocity loop and allocation give the baseline
-//!   action.
+//!   action;
+//! * [`kinematic`]: the book's kinematic vehicle ([`KinematicTask`]) under body or chained
+//!   inputs, tracking the scenario's reference or stabilizing at the origin, with its static
+//!   chapter-4 law as the baseline.
 
+pub mod kinematic;
 pub mod path;
 
+pub use kinematic::{Inputs, KinematicBaseline, KinematicTask};
 pub use path::{PATH_STATE, PathObservation, PathStep, PathTask};
