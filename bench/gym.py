@@ -37,20 +37,8 @@ SCENARIO = "remus100-waypoints-ilos"
 DT = 0.1
 
 
-def single(steps: int) -> float:
-    env = PathFollowEnv(SCENARIO, dt=DT)
-    policy = BaselinePolicy(env)
-    obs, _ = env.reset(seed=0)
-    start = time.perf_counter()
-    for _ in range(steps):
-        obs, _, terminated, truncated, _ = env.step(policy(obs))
-        if terminated or truncated:
-            obs, _ = env.reset()
-    return steps / (time.perf_counter() - start)
-
-
-def track(steps: int) -> float:
-    env = TrackEnv()
+def looped(env: PathFollowEnv | TrackEnv, steps: int) -> float:
+    """Steps per second of `env` under its baseline, restarting episodes as they end."""
     policy = BaselinePolicy(env)
     obs, _ = env.reset(seed=0)
     start = time.perf_counter()
@@ -91,11 +79,11 @@ def main() -> None:
     steps = 200 if args.quick else 2000
     repeat = args.repeat or (2 if args.quick else 5)
     runs = {
-        "PathFollowEnv.step": lambda: single(steps),
+        "PathFollowEnv.step": lambda: looped(PathFollowEnv(SCENARIO, dt=DT), steps),
         "PathFollowVectorEnv(16).step": lambda: vector(16, steps // 4),
         "PathFollowVectorEnv(256).step": lambda: vector(256, max(steps // 40, 5)),
         "auv.simulate over dt, per step": lambda: simulate_loop(steps // 4),
-        "TrackEnv.step (book-4.3, body inputs, dt = 0.01 s)": lambda: track(steps),
+        "TrackEnv.step (book-4.3, body inputs, dt = 0.01 s)": lambda: looped(TrackEnv(), steps),
     }
     for run in runs.values():
         run()  # warm-up

@@ -50,6 +50,24 @@ fn legs_of(legs: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<usize>> {
         .collect()
 }
 
+/// The rows of `f` at each state of a batch and its leg, as an (n, N) array; the first error
+/// raised.
+fn per_state<'py, const N: usize>(
+    py: Python<'py>,
+    states: &Bound<'py, PyAny>,
+    legs: &Bound<'py, PyAny>,
+    f: impl Fn(&SVector<f64, PATH_STATE>, usize) -> auv_core::Result<SVector<f64, N>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let states = rows::<PATH_STATE>(states, "states")?.rows;
+    let legs = legs_of(legs, states.len())?;
+    let out = states
+        .iter()
+        .zip(&legs)
+        .map(|(s, &leg)| f(s, leg).map_err(|e| to_pyerr(py, e, None)))
+        .collect::<PyResult<Vec<_>>>()?;
+    to_numpy(py, &out, true)
+}
+
 #[pymethods]
 impl PathTask {
     /// The task of a line-of-sight `scenario` (`[controller] kind = "line-of-sight"`).
@@ -123,26 +141,20 @@ impl PathTask {
         states: &Bound<'py, PyAny>,
         legs: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let states = rows::<PATH_STATE>(states, "states")?.rows;
-        let legs = legs_of(legs, states.len())?;
-        let mut out: Vec<SVector<f64, OBSERVATION>> = Vec::with_capacity(states.len());
-        for (s, &leg) in states.iter().zip(&legs) {
-            let o = self
-                .inner
-                .observe(s, leg)
-                .map_err(|e| to_pyerr(py, e, None))?;
-            out.push(SVector::from([
-                o.errors.along,
-                o.errors.cross,
-                o.errors.vertical,
-                o.heading_error,
-                o.pitch_error,
-                o.s,
-                o.segment as f64,
-                o.altitude.unwrap_or(f64::NAN),
-            ]));
-        }
-        to_numpy(py, &out, true)
+        per_state(py, states, legs, |s, leg| {
+            self.inner.observe(s, leg).map(|o| {
+                SVector::<f64, OBSERVATION>::from([
+                    o.errors.along,
+                    o.errors.cross,
+                    o.errors.vertical,
+                    o.heading_error,
+                    o.pitch_error,
+                    o.s,
+                    o.segment as f64,
+                    o.altitude.unwrap_or(f64::NAN),
+                ])
+            })
+        })
     }
 
     /// The baseline actions of shape (n, 5), `[n_c, δ₁ … δ₄]`: the mission's line-of-sight
@@ -153,23 +165,11 @@ impl PathTask {
         states: &Bound<'py, PyAny>,
         legs: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let states = rows::<PATH_STATE>(states, "states")?.rows;
-        let legs = legs_of(legs, states.len())?;
-        let mut out: Vec<SVector<f64, 5>> = Vec::with_capacity(states.len());
-        for (s, &leg) in states.iter().zip(&legs) {
-            let c = self
-                .inner
-                .baseline(s, leg)
-                .map_err(|e| to_pyerr(py, e, None))?;
-            out.push(SVector::from([
-                c.shaft_speed,
-                c.fins[0],
-                c.fins[1],
-                c.fins[2],
-                c.fins[3],
-            ]));
-        }
-        to_numpy(py, &out, true)
+        per_state(py, states, legs, |s, leg| {
+            self.inner.baseline(s, leg).map(|c| {
+                SVector::<f64, 5>::from([c.shaft_speed, c.fins[0], c.fins[1], c.fins[2], c.fins[3]])
+            })
+        })
     }
 
     /// Steps each vehicle by `dt` seconds under its action `[n_c, δ₁ … δ₄]` (held): the

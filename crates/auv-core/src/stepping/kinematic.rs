@@ -61,11 +61,7 @@ impl KinematicTask {
         baseline: Option<KinematicBaseline>,
         solve: SolveOptions,
     ) -> Self {
-        let solve = SolveOptions {
-            t_eval: None,
-            dense_output: false,
-            ..solve
-        };
+        let solve = super::step_options(solve);
         Self {
             reference,
             baseline,

@@ -19,3 +19,12 @@ pub mod path;
 
 pub use kinematic::{Inputs, KinematicBaseline, KinematicTask};
 pub use path::{PATH_STATE, PathObservation, PathStep, PathTask};
+
+/// `solve` for one step: no output times and no dense output (a step needs its end only).
+fn step_options(solve: crate::integrate::SolveOptions) -> crate::integrate::SolveOptions {
+    crate::integrate::SolveOptions {
+        t_eval: None,
+        dense_output: false,
+        ..solve
+    }
+}

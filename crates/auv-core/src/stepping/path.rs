@@ -77,11 +77,7 @@ impl PathTask {
         seabed: Option<Seabed>,
         solve: SolveOptions,
     ) -> Self {
-        let solve = SolveOptions {
-            t_eval: None,
-            dense_output: false,
-            ..solve
-        };
+        let solve = super::step_options(solve);
         Self {
             follower,
             plant,
