@@ -2,7 +2,9 @@
 around `scipy.integrate.solve_ivp(method="RK45")`, cold and warm, alternating in one process.
 
 Each round runs the scipy loop, then one `auv.simulate` call (cold: the caches and the allocator
-as the scipy run left them, as in a user's script), then a loop of calls (warm: their median).
+as the scipy run left them, as in a user's script), then reads every column the Result derives
+from the states when first read (`v`, `x`, `u`, the references and errors, which the scipy loop
+does not compute), then a loop of calls (warm: their median).
 The ratio is taken round by round, scipy's time over the cold call's, so that both sides see the
 same minute of the machine. Every round asserts that the two took the same steps (nfev) and
 ended in the same state (within the tolerance).
@@ -38,6 +40,7 @@ from scipy.integrate import solve_ivp  # noqa: E402
 
 RTOL, ATOL = 1e-6, 1e-9
 WARM_CALLS = 20
+DERIVED = ("v", "x", "u", "q_ref", "v_ref", "x_ref", "u_ref", "q_error", "x_error", "u_error")
 
 
 def scipy_loop(loop: cl.Loop):
@@ -63,16 +66,18 @@ def check(sol, result) -> None:
 
 def rounds(loop: cl.Loop, scenario, n: int) -> dict[str, list[float]]:
     """Per round: the scipy loop, one cold call, the median of a warm loop."""
-    out: dict[str, list[float]] = {"scipy": [], "cold": [], "warm": [], "nfev": []}
+    out: dict[str, list[float]] = {"scipy": [], "cold": [], "columns": [], "warm": [], "nfev": []}
     for _ in range(n):
         t_scipy, sol = timed(lambda: scipy_loop(loop))
         t_cold, result = timed(lambda: auv.simulate(scenario, rtol=RTOL, atol=ATOL))
+        t_columns, _ = timed(lambda: [getattr(result, k) for k in DERIVED])  # noqa: B023
         check(sol, result)
         warm = [timed(lambda: auv.simulate(scenario, rtol=RTOL, atol=ATOL))[0]]
         warm += [timed(lambda: auv.simulate(scenario, rtol=RTOL, atol=ATOL))[0]
                  for _ in range(WARM_CALLS - 1)]  # fmt: skip
         out["scipy"].append(t_scipy)
         out["cold"].append(t_cold)
+        out["columns"].append(t_columns)
         out["warm"].append(median(warm))
         out["nfev"].append(sol.nfev)
     return out
@@ -86,6 +91,8 @@ def spin() -> None:
 def row(label: str, t: dict[str, list[float]]) -> list[object]:
     cold_ratio = [s / c for s, c in zip(t["scipy"], t["cold"], strict=True)]
     warm_ratio = [s / w for s, w in zip(t["scipy"], t["warm"], strict=True)]
+    every = [c + d for c, d in zip(t["cold"], t["columns"], strict=True)]
+    every_ratio = [s / e for s, e in zip(t["scipy"], every, strict=True)]
     return [
         label,
         fmt_time(median(t["scipy"])),
@@ -94,6 +101,8 @@ def row(label: str, t: dict[str, list[float]]) -> list[object]:
         f"**{median(cold_ratio):.0f}×** ({min(cold_ratio):.0f}–{max(cold_ratio):.0f}×)",
         f"{median(warm_ratio):.0f}×",
         f"{median(t['cold']) / median(t['warm']):.2f}",
+        fmt_time(median(t["columns"])),
+        f"{median(every_ratio):.0f}×",
     ]
 
 
@@ -127,7 +136,8 @@ def main() -> None:
     print(
         table(
             ["machine", "scipy loop", "auv.simulate cold, median (range)", "warm",
-             "ratio, cold (range)", "ratio, warm", "cold / warm"],
+             "ratio, cold (range)", "ratio, warm", "cold / warm", "then every column",
+             "ratio, cold with every column"],
             rows,
         )
     )  # fmt: skip

@@ -234,6 +234,13 @@ def simulate(
         bool (any of them) and ``time_saturated`` (s), the sum of ``t[i+1] - t[i]`` over
         the saturated samples ``i``; without actuators these nine are None.
 
+        On the kinematic models the run keeps ``t``, ``q`` and ``zeta``; ``v``, ``x``,
+        ``u``, the references and the errors follow from them and are computed when one of
+        them is first read (all ten at once, with the GIL released): the same numbers, bit
+        for bit, that a run computing them at every sample gives, so a call that reads only
+        the states does not pay for the rest. (With a Python `reference` callable, every
+        column is computed during the run, where the callable is called.)
+
     Raises
     ------
     auv.SingularityError

@@ -1,5 +1,6 @@
-//! The latency of one run of book-4.3 as a caller sees it: the samples collected into a `Vec`
-//! (what `Scenario::run` and the Python `Result` do with them), with the scenario's 1001 output
+//! The latency of one run of book-4.3 as a caller sees it: what the Python `Result` collects
+//! (the times and states of a kinematic run, its other columns derived when read; every sample
+//! of the others) collected into `Vec`s, with the scenario's 1001 output
 //! times and with only the two end points, back to back and after a busy gap of 1 or 20 ms (a
 //! caller's own work between two runs). Minimum, median, 99th percentile and the number of runs
 //! over 2 ms.
@@ -43,11 +44,21 @@ fn latency(reps: usize, gap: Duration, mut f: impl FnMut()) -> (f64, f64, f64, u
     (times[0], times[reps / 2], times[reps * 99 / 100], slow)
 }
 
-/// One run of `scenario` with its samples collected, as the Python `Result` collects them.
+/// One run of `scenario` collected as the Python `Result` collects it: its times and states
+/// when its samples follow from them, else its samples.
 fn collect_run(scenario: &Scenario, o: &RunOverrides<'_>) {
-    let mut samples: Vec<ScenarioSample> = Vec::with_capacity(1001);
-    let end = scenario.run_streaming_with(o, |s| samples.push(*s));
-    black_box((end.is_ok(), samples));
+    if scenario.samples_follow_from_states() {
+        let (mut t, mut states) = (Vec::with_capacity(1001), Vec::with_capacity(1001 * 6));
+        let end = scenario.run_states_with(o, |ti, s| {
+            t.push(ti);
+            states.extend_from_slice(s);
+        });
+        black_box((end.is_ok(), t, states));
+    } else {
+        let mut samples: Vec<ScenarioSample> = Vec::with_capacity(1001);
+        let end = scenario.run_streaming_with(o, |s| samples.push(*s));
+        black_box((end.is_ok(), samples));
+    }
 }
 
 /// The `--serve` mode: answers `runs gap output [scenario]` requests until stdin closes.

@@ -1,7 +1,6 @@
 //! The columns of a `Result`, filled one sample at a time as the run delivers them, then
 //! moved into numpy arrays without a copy.
 
-use auv_core::integrate::Status;
 use auv_core::reference::{FlatOutputs, ReferencePoint};
 use auv_core::scenario::{DynamicState, MAX_COMPENSATOR, ScenarioSample};
 use auv_core::simulate::RunSummary;
@@ -12,7 +11,7 @@ use numpy::{Element, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::result::SimResult;
+use crate::result::{SimResult, status_code};
 
 fn zero_reference(t: f64) -> ReferencePoint {
     ReferencePoint {
@@ -275,13 +274,55 @@ impl Columns {
         }
     }
 
+    /// `v` and the chained, reference and error columns as numpy arrays (moved, not copied),
+    /// in the order `v, x, u, q_ref, v_ref, x_ref, u_ref, q_error, x_error, u_error`; all but
+    /// `v` None on a line-of-sight run, which has no chained form.
+    pub(crate) fn take_chained(&mut self, py: Python<'_>) -> PyResult<[Option<Py<PyAny>>; 10]> {
+        let n = self.t.len();
+        let guided = self.guided.unwrap_or(false);
+        let array = |flat: &mut Vec<f64>, k: usize, always: bool| {
+            (always || !guided)
+                .then(|| matrix(py, std::mem::take(flat), n, k))
+                .transpose()
+        };
+        Ok([
+            array(&mut self.v, 4, true)?,
+            array(&mut self.x, 6, false)?,
+            array(&mut self.u, 4, false)?,
+            array(&mut self.q_ref, 6, false)?,
+            array(&mut self.v_ref, 4, false)?,
+            array(&mut self.x_ref, 6, false)?,
+            array(&mut self.u_ref, 4, false)?,
+            array(&mut self.q_error, 6, false)?,
+            array(&mut self.x_error, 6, false)?,
+            array(&mut self.u_error, 4, false)?,
+        ])
+    }
+
+    /// [`take_chained`](Self::take_chained) of the columns of samples derived afterwards.
+    pub(crate) fn into_chained(mut self, py: Python<'_>) -> PyResult<[Option<Py<PyAny>>; 10]> {
+        self.take_chained(py)
+    }
+
     /// The `Result` holding these columns as numpy arrays (moved, not copied).
     pub(crate) fn into_result(
-        self,
+        mut self,
         py: Python<'_>,
         name: &str,
         summary: &RunSummary,
     ) -> PyResult<SimResult> {
+        let [
+            v,
+            x,
+            u,
+            q_ref,
+            v_ref,
+            x_ref,
+            u_ref,
+            q_error,
+            x_error,
+            u_error,
+        ] = self.take_chained(py)?;
         let n = self.t.len();
         let dynamic = self.dynamic;
         let actuated = self.actuated;
@@ -291,30 +332,23 @@ impl Columns {
         let act_array = |flat: Vec<f64>, k: usize| actuated.then(|| array(flat, k)).transpose();
         let act_vector = |flat: Vec<f64>| actuated.then(|| column(py, flat));
         let guided = self.guided.unwrap_or(false);
-        // Without a chained form (line-of-sight runs) these columns do not exist.
-        let chained = |flat: Vec<f64>, k: usize| (!guided).then(|| array(flat, k)).transpose();
         let path = |flat: Vec<f64>, k: usize| guided.then(|| array(flat, k)).transpose();
         let path_vector = |flat: Vec<f64>| guided.then(|| column(py, flat));
-        let status = match summary.status {
-            Status::Failed => -1,
-            Status::Finished => 0,
-            Status::TerminalEvent => 1,
-        };
         Ok(SimResult {
             name: name.to_owned(),
             t: column(py, self.t),
             q: array(self.q, 6)?,
-            v: array(self.v, 4)?,
-            x: chained(self.x, 6)?,
-            u: chained(self.u, 4)?,
+            v,
+            x,
+            u,
             zeta: array(self.zeta, self.compensator_dim)?,
-            q_ref: chained(self.q_ref, 6)?,
-            v_ref: chained(self.v_ref, 4)?,
-            x_ref: chained(self.x_ref, 6)?,
-            u_ref: chained(self.u_ref, 4)?,
-            q_error: chained(self.q_error, 6)?,
-            x_error: chained(self.x_error, 6)?,
-            u_error: chained(self.u_error, 4)?,
+            q_ref,
+            v_ref,
+            x_ref,
+            u_ref,
+            q_error,
+            x_error,
+            u_error,
             nu: optional(self.nu, 6)?,
             tau: optional(self.tau, 6)?,
             sideslip: vector(self.sideslip),
@@ -338,12 +372,13 @@ impl Columns {
             law_states: path(self.law_states, 2)?,
             altitude: (guided && self.altitude.len() == n).then(|| column(py, self.altitude)),
             tracking: self.tracking.unwrap_or(true) && !guided,
-            status,
+            status: status_code(summary.status),
             message: summary.message.clone(),
             nfev: summary.stats.nfev,
             naccept: summary.stats.naccept,
             nreject: summary.stats.nreject,
             recording: None,
+            lazy: None,
         })
     }
 }

@@ -15,6 +15,7 @@
 //! | `simulate.rs` | `simulate`, `simulate_many` |
 //! | `result.rs` | the run's `Result`: arrays, `to_mcap`, pickling |
 //! | `columns.rs` | a run's samples into the `Result`'s arrays |
+//! | `derived.rs` | a kinematic run's states, its other columns derived when first read |
 //! | `guidance.rs` | paths (waypoints, helices, surveys) and the LOS laws |
 //! | `flatness.rs` | the flat outputs of §4.2 and the chained state and input, both ways |
 //! | `reference.rs` | a Python callable as the core's reference trajectory |
@@ -27,6 +28,7 @@ mod analysis;
 mod batch;
 mod columns;
 mod convert;
+mod derived;
 mod errors;
 mod flatness;
 mod guidance;

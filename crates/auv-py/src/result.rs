@@ -3,12 +3,14 @@
 
 use std::path::PathBuf;
 
+use auv_core::integrate::Status;
 use auv_core::reference::FlatTrajectory;
 use auv_core::scenario::RunOverrides;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::derived::{Derived, Lazy};
 use crate::reference::PyReference;
 
 /// The response of a closed-loop run (`auv.simulate`).
@@ -23,38 +25,18 @@ pub struct SimResult {
     /// Configuration q = [x, y, z, φ, θ, ψ], shape (n, 6).
     #[pyo3(get)]
     pub(crate) q: Py<PyAny>,
-    /// Body inputs v = [v_x, ω_x, ω_y, ω_z], shape (n, 4).
-    #[pyo3(get)]
-    pub(crate) v: Py<PyAny>,
-    /// Chained state x = T(q) (eq. 3.23), shape (n, 6).
-    #[pyo3(get)]
+    pub(crate) v: Option<Py<PyAny>>,
     pub(crate) x: Option<Py<PyAny>>,
-    /// Chained inputs u (eq. 3.25), shape (n, 4).
-    #[pyo3(get)]
     pub(crate) u: Option<Py<PyAny>>,
     /// Compensator state ζ, shape (n, k) (k = 2 for dynamic feedback, else 0).
     #[pyo3(get)]
     pub(crate) zeta: Py<PyAny>,
-    /// Reference configuration q_d, shape (n, 6) (zeros for a point stabilizer).
-    #[pyo3(get)]
     pub(crate) q_ref: Option<Py<PyAny>>,
-    /// Reference body inputs v_d, shape (n, 4).
-    #[pyo3(get)]
     pub(crate) v_ref: Option<Py<PyAny>>,
-    /// Reference chained state x_d, shape (n, 6).
-    #[pyo3(get)]
     pub(crate) x_ref: Option<Py<PyAny>>,
-    /// Reference chained inputs u_d, shape (n, 4).
-    #[pyo3(get)]
     pub(crate) u_ref: Option<Py<PyAny>>,
-    /// q − q_d with the angle differences wrapped to (−π, π], shape (n, 6).
-    #[pyo3(get)]
     pub(crate) q_error: Option<Py<PyAny>>,
-    /// x − x_d, shape (n, 6).
-    #[pyo3(get)]
     pub(crate) x_error: Option<Py<PyAny>>,
-    /// u − u_d, shape (n, 4).
-    #[pyo3(get)]
     pub(crate) u_error: Option<Py<PyAny>>,
     /// On the REMUS 100 model (`[model] kind = "remus100"`): body velocity
     /// ν = [u, v, w, p, q, r], shape (n, 6); None for the other models.
@@ -150,6 +132,9 @@ pub struct SimResult {
     /// What `to_mcap` needs to record the run again: the scenario and the settings of the
     /// call (absent in a `Result` restored from a pickle of a run with a Python reference).
     pub(crate) recording: Option<Recording>,
+    /// On a kinematic run: its states, from which the ten columns above that are None are
+    /// derived when first read (see `derived.rs`).
+    pub(crate) lazy: Option<Lazy>,
 }
 
 /// How a run was made, to record it: the core is deterministic, so running the same scenario
@@ -268,6 +253,67 @@ impl SimResult {
         Ok(d)
     }
 
+    /// Body inputs v = [v_x, ω_x, ω_y, ω_z], shape (n, 4).
+    #[getter]
+    fn v(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.derived_column(py, |r| &r.v, |d| &d.v)?
+            .ok_or_else(|| PyValueError::new_err("internal: a Result without v"))
+    }
+
+    /// Chained state x = T(q) (eq. 3.23), shape (n, 6).
+    #[getter]
+    fn x(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.x, |d| &d.x)
+    }
+
+    /// Chained inputs u (eq. 3.25), shape (n, 4).
+    #[getter]
+    fn u(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.u, |d| &d.u)
+    }
+
+    /// Reference configuration q_d, shape (n, 6) (zeros for a point stabilizer).
+    #[getter]
+    fn q_ref(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.q_ref, |d| &d.q_ref)
+    }
+
+    /// Reference body inputs v_d, shape (n, 4).
+    #[getter]
+    fn v_ref(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.v_ref, |d| &d.v_ref)
+    }
+
+    /// Reference chained state x_d, shape (n, 6).
+    #[getter]
+    fn x_ref(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.x_ref, |d| &d.x_ref)
+    }
+
+    /// Reference chained inputs u_d, shape (n, 4).
+    #[getter]
+    fn u_ref(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.u_ref, |d| &d.u_ref)
+    }
+
+    /// q − q_d with the angle differences wrapped to (−π, π], shape (n, 6).
+    #[getter]
+    fn q_error(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.q_error, |d| &d.q_error)
+    }
+
+    /// x − x_d, shape (n, 6).
+    #[getter]
+    fn x_error(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.x_error, |d| &d.x_error)
+    }
+
+    /// u − u_d, shape (n, 4).
+    #[getter]
+    fn u_error(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.derived_column(py, |r| &r.u_error, |d| &d.u_error)
+    }
+
     /// Whether the run reached the end of its time span.
     #[getter]
     fn success(&self) -> bool {
@@ -292,7 +338,7 @@ impl SimResult {
         for (k, v) in r.arrays() {
             d.set_item(k, v)?;
         }
-        for (k, v) in r.chained_arrays() {
+        for (k, v) in r.chained_arrays(py)? {
             d.set_item(k, v)?;
         }
         for (k, v) in r.dynamic_arrays() {
@@ -369,7 +415,7 @@ impl SimResult {
             name: get("name")?.extract()?,
             t: arr("t")?,
             q: arr("q")?,
-            v: arr("v")?,
+            v: Some(arr("v")?),
             x: optional("x")?,
             u: optional("u")?,
             zeta: arr("zeta")?,
@@ -409,6 +455,7 @@ impl SimResult {
             naccept: get("naccept")?.extract()?,
             nreject: get("nreject")?.extract()?,
             recording,
+            lazy: None,
         })
     }
 
@@ -421,29 +468,73 @@ impl SimResult {
     }
 }
 
+/// A column of a `Result` and its name.
+type NamedColumn = (&'static str, Option<Py<PyAny>>);
+
+/// `Result.status`: -1 failed, 0 reached the end, 1 stopped by a terminal event.
+pub(crate) const fn status_code(status: Status) -> i32 {
+    match status {
+        Status::Failed => -1,
+        Status::Finished => 0,
+        Status::TerminalEvent => 1,
+    }
+}
+
 impl SimResult {
-    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 4] {
-        [
-            ("t", &self.t),
-            ("q", &self.q),
-            ("v", &self.v),
-            ("zeta", &self.zeta),
-        ]
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 3] {
+        [("t", &self.t), ("q", &self.q), ("zeta", &self.zeta)]
     }
 
-    /// The chained, reference and error arrays (each None for a line-of-sight run).
-    fn chained_arrays(&self) -> [(&'static str, &Option<Py<PyAny>>); 9] {
-        [
-            ("x", &self.x),
-            ("u", &self.u),
-            ("q_ref", &self.q_ref),
-            ("v_ref", &self.v_ref),
-            ("x_ref", &self.x_ref),
-            ("u_ref", &self.u_ref),
-            ("q_error", &self.q_error),
-            ("x_error", &self.x_error),
-            ("u_error", &self.u_error),
-        ]
+    /// A column that a kinematic run derives from its states when first read (`derived`),
+    /// or that the run computed (`eager`).
+    fn derived_column(
+        &self,
+        py: Python<'_>,
+        eager: impl Fn(&Self) -> &Option<Py<PyAny>>,
+        derived: impl Fn(&Derived) -> &Py<PyAny>,
+    ) -> PyResult<Option<Py<PyAny>>> {
+        match &self.lazy {
+            Some(lazy) => Ok(Some(derived(lazy.derived(py)?).clone_ref(py))),
+            None => Ok(eager(self).as_ref().map(|a| a.clone_ref(py))),
+        }
+    }
+
+    /// `v` and the chained, reference and error arrays (these None for a line-of-sight run),
+    /// derived if they were not yet.
+    fn chained_arrays(&self, py: Python<'_>) -> PyResult<[NamedColumn; 10]> {
+        Ok([
+            ("v", self.derived_column(py, |r| &r.v, |d| &d.v)?),
+            ("x", self.derived_column(py, |r| &r.x, |d| &d.x)?),
+            ("u", self.derived_column(py, |r| &r.u, |d| &d.u)?),
+            (
+                "q_ref",
+                self.derived_column(py, |r| &r.q_ref, |d| &d.q_ref)?,
+            ),
+            (
+                "v_ref",
+                self.derived_column(py, |r| &r.v_ref, |d| &d.v_ref)?,
+            ),
+            (
+                "x_ref",
+                self.derived_column(py, |r| &r.x_ref, |d| &d.x_ref)?,
+            ),
+            (
+                "u_ref",
+                self.derived_column(py, |r| &r.u_ref, |d| &d.u_ref)?,
+            ),
+            (
+                "q_error",
+                self.derived_column(py, |r| &r.q_error, |d| &d.q_error)?,
+            ),
+            (
+                "x_error",
+                self.derived_column(py, |r| &r.x_error, |d| &d.x_error)?,
+            ),
+            (
+                "u_error",
+                self.derived_column(py, |r| &r.u_error, |d| &d.u_error)?,
+            ),
+        ])
     }
 
     /// The path following's arrays (each None but on a line-of-sight run; `altitude` needs a `[seabed]` too).

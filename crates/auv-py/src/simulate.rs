@@ -16,15 +16,24 @@ use pyo3::types::PyList;
 
 use crate::columns::{Columns, Plant};
 use crate::convert::vector;
+use crate::derived::States;
 use crate::errors::to_pyerr;
 use crate::interrupt::{KeyboardInterrupt, with_ctrl_c};
 use crate::reference::PyReference;
-use crate::result::{Overrides, Recording};
+use crate::result::{Overrides, Recording, SimResult};
 use crate::scenario::Scenario;
+
+/// What a run collected: every column of its samples, or (a kinematic run with no Python
+/// reference) its states, from which the rest is derived when read ([`crate::derived`]).
+#[allow(clippy::large_enum_variant)] // one a run, moved once
+enum Collected {
+    Samples(Columns),
+    States(States),
+}
 
 /// What one run produced, before it meets Python.
 struct Outcome {
-    columns: Columns,
+    collected: Collected,
     summary: RunSummary,
     error: Option<Error>,
 }
@@ -38,16 +47,28 @@ fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
         _ => Plant::Kinematic,
     };
     let n = expected_samples(scenario.inner.output_times(overrides).as_ref());
-    let mut columns = Columns::new(n, scenario.inner.compensator_dim(), plant);
-    let end = scenario
-        .inner
-        .run_streaming_with(overrides, |s| columns.push(s));
+    let dim = scenario.inner.compensator_dim();
+    // A Python reference is called during the run only, never when a column is read later.
+    let (collected, end) =
+        if overrides.reference.is_none() && scenario.inner.samples_follow_from_states() {
+            let mut states = States::new(n, dim);
+            let end = scenario
+                .inner
+                .run_states_with(overrides, |t, s| states.push(t, s));
+            (Collected::States(states), end)
+        } else {
+            let mut columns = Columns::new(n, dim, plant);
+            let end = scenario
+                .inner
+                .run_streaming_with(overrides, |s| columns.push(s));
+            (Collected::Samples(columns), end)
+        };
     let (summary, error) = match end {
         Ok(s) => (s, None),
         Err(f) => (f.partial, Some(f.error)),
     };
     Outcome {
-        columns,
+        collected,
         summary,
         error,
     }
@@ -57,11 +78,19 @@ fn run_one(scenario: &Scenario, overrides: &RunOverrides<'_>) -> Outcome {
 fn result_object(
     py: Python<'_>,
     scenario: &Scenario,
-    columns: Columns,
+    collected: Collected,
     summary: &RunSummary,
     recording: Recording,
 ) -> PyResult<Py<PyAny>> {
-    let mut result = columns.into_result(py, scenario.inner.name(), summary)?;
+    let name = scenario.inner.name();
+    let mut result = match collected {
+        Collected::Samples(columns) => columns.into_result(py, name, summary)?,
+        Collected::States(states) => {
+            let (arrays, lazy) = states.into_arrays(py, scenario.inner.clone())?;
+            let tracking = scenario.inner.tracks_reference();
+            SimResult::of_states(name, arrays, lazy, tracking, summary)
+        }
+    };
     result.recording = Some(recording);
     Ok(Py::new(py, result)?.into_any())
 }
@@ -75,11 +104,11 @@ fn finish(
     ignore_errors: bool,
 ) -> PyResult<Py<PyAny>> {
     let Outcome {
-        columns,
+        collected,
         summary,
         error,
     } = outcome;
-    let result = result_object(py, scenario, columns, &summary, recording)?;
+    let result = result_object(py, scenario, collected, &summary, recording)?;
     match error {
         None => Ok(result),
         Some(Error::InvalidParameter {
@@ -159,7 +188,7 @@ pub fn simulate(
         // The callable's own exception (or Ctrl-C's `KeyboardInterrupt`), unchanged but for
         // `.result`: the samples before it. (One whose class takes no attributes goes
         // without.)
-        let result = result_object(py, scenario, outcome.columns, &outcome.summary, recording)?;
+        let result = result_object(py, scenario, outcome.collected, &outcome.summary, recording)?;
         let _ = e.value(py).setattr("result", result);
         return Err(e);
     }
@@ -216,7 +245,7 @@ pub fn simulate_many<'py>(
                 continue;
             }
             Some(Err(_panic)) => Outcome {
-                columns: Columns::new(0, 0, Plant::Kinematic),
+                collected: Collected::Samples(Columns::new(0, 0, Plant::Kinematic)),
                 summary: RunSummary {
                     t: f64::NAN,
                     samples: 0,

@@ -62,6 +62,20 @@ pub(crate) struct Built {
     pub(crate) remus100: Option<Remus100Plant>,
 }
 
+impl Built {
+    /// The reference a run follows: the override's, for a scenario that has one (a point
+    /// stabilizer has none and takes none), else the scenario's own.
+    pub(crate) fn reference_with<'a>(
+        &'a self,
+        overrides: &super::RunOverrides<'a>,
+    ) -> Option<&'a dyn FlatTrajectory> {
+        match (overrides.reference, self.reference.as_deref()) {
+            (Some(r), Some(_)) => Some(r),
+            (_, own) => own,
+        }
+    }
+}
+
 impl Scenario {
     pub(super) fn key_error(&self, key: &str, message: impl Into<String>) -> ScenarioError {
         ScenarioError::at_key(key, message, self.source.as_deref())

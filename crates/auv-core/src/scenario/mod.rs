@@ -38,6 +38,7 @@ pub mod mission;
 mod run;
 mod run_guided;
 pub mod schema;
+mod states;
 mod tasks;
 
 pub use builtin::BUILTIN;
@@ -66,6 +67,19 @@ impl Scenario {
     #[must_use]
     pub fn name(&self) -> &str {
         &self.spec.name
+    }
+
+    /// Whether the controller tracks a reference trajectory (chapter 4's approximate and
+    /// dynamic feedback linearizations, with or without their chapter-6 redesign); a point
+    /// stabilizer, backstepping and line-of-sight guidance do not, and their samples have no
+    /// reference point.
+    #[must_use]
+    pub const fn tracks_reference(&self) -> bool {
+        use schema::ControllerSpec as C;
+        matches!(
+            self.spec.controller,
+            C::ApproximateLinearization { .. } | C::DynamicFeedbackLinearization { .. }
+        )
     }
 
     /// The initial configuration `q₀`, whichever coordinates the file gives it in.

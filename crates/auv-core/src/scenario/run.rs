@@ -4,10 +4,10 @@ use std::ops::{Deref, DerefMut};
 
 use nalgebra::{SVector, Vector6};
 
-use super::Scenario;
 use super::build::{Built, BuiltController};
 use super::build_remus100::Remus100Plant;
 use super::schema::ControllerSpec;
+use super::{Scenario, ScenarioError};
 use crate::controllers::Controller;
 use crate::disturbance::UncertainInputs;
 use crate::integrate::OutputTimes;
@@ -156,7 +156,7 @@ impl std::fmt::Debug for RunOverrides<'_> {
     }
 }
 
-fn pad<const NC: usize>(s: &Sample<NC>) -> ScenarioSample {
+pub(super) fn pad<const NC: usize>(s: &Sample<NC>) -> ScenarioSample {
     ScenarioSample {
         base: Sample {
             t: s.t,
@@ -212,7 +212,7 @@ impl Scenario {
     ///
     /// # Errors
     /// A singularity or integrator failure, with the partial summary (every sample up to the
-    /// failure has been delivered); a [`ScenarioError`](super::ScenarioError) cannot occur here,
+    /// failure has been delivered); a [`ScenarioError`] cannot occur here,
     /// as the scenario was validated when it was made.
     #[allow(clippy::result_large_err)]
     pub fn run_streaming(
@@ -234,29 +234,13 @@ impl Scenario {
         overrides: &RunOverrides<'_>,
         mut on_sample: impl FnMut(&ScenarioSample),
     ) -> Result<RunSummary, Failed<RunSummary>> {
-        let mut built = match self.build() {
+        let built = match self.build_with(overrides) {
             Ok(b) => b,
             Err(e) => {
                 return failed(RunSummary::start(self.spec.time.start), Error::Scenario(e));
             }
         };
-        let solve = &mut built.options.solve;
-        if let Some(rtol) = overrides.rtol {
-            solve.rtol = rtol.into();
-        }
-        if let Some(atol) = overrides.atol {
-            solve.atol = atol.into();
-        }
-        if let Some(t_eval) = overrides.t_eval {
-            solve.t_eval = Some(t_eval.into());
-        }
-        if let Some(interrupt) = overrides.interrupt {
-            built.options.interrupt = Some(interrupt.clone());
-        }
-        let reference = match (overrides.reference, built.reference.as_deref()) {
-            (Some(r), Some(_)) => Some(r),
-            (_, own) => own,
-        };
+        let reference = built.reference_with(overrides);
         let (b, f) = (&built, &mut on_sample);
         // The const parameters: kinematic state [q; ζ], 6-DOF state [η; ν; ζ], actuated
         // state [η; ν; n; δ; ζ], compensator.
@@ -277,6 +261,25 @@ impl Scenario {
                 run_uncertain::<_, 10, 16, 21, 4>(*c, b, reference, f)
             }
         }
+    }
+
+    /// The run's parts with the settings of `overrides` in its options.
+    pub(super) fn build_with(&self, overrides: &RunOverrides<'_>) -> Result<Built, ScenarioError> {
+        let mut built = self.build()?;
+        let solve = &mut built.options.solve;
+        if let Some(rtol) = overrides.rtol {
+            solve.rtol = rtol.into();
+        }
+        if let Some(atol) = overrides.atol {
+            solve.atol = atol.into();
+        }
+        if let Some(t_eval) = overrides.t_eval {
+            solve.t_eval = Some(t_eval.into());
+        }
+        if let Some(interrupt) = overrides.interrupt {
+            built.options.interrupt = Some(interrupt.clone());
+        }
+        Ok(built)
     }
 
     /// Runs the scenario and collects every sample.

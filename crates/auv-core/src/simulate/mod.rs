@@ -25,6 +25,7 @@
 //! | `driver.rs` | the one driver of both loops: integrate, sample, turn the end into a summary |
 //! | `points_ahead.rs` | reference points computed a few output times ahead of the samples |
 //! | `start.rs` | the reference point and the start compensator, for both loops |
+//! | `states.rs` | [`ClosedLoop::run_states`]: a run delivering its states, samples derived later |
 //! | `errors.rs` | how errors met during a run are reported |
 //!
 //! The 6-DOF loop, its sibling, is [`crate::simulate_dynamic`].
@@ -38,6 +39,7 @@ mod options;
 mod output;
 mod points_ahead;
 mod start;
+mod states;
 
 pub use closed_loop::ClosedLoop;
 pub use interrupt::Interrupt;
