@@ -47,6 +47,9 @@ cargo bench -p auv-core --bench integrate --bench kinematics --bench closed_loop
 step "the headline: book-4.3 cold and warm against the scipy loop, quiet and under two busy processes"
 "$PYTHON" bench/headline.py --load 2 | tee "$out/headline.txt"
 
+step "a call after a pause: ours and json.dumps after spinning or sleeping 0.2-20 ms (bench/cold.py)"
+"$PYTHON" bench/cold.py | tee "$out/cold.txt"
+
 step "bench/bench.py $*"
 plot=()
 if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
