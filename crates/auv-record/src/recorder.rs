@@ -389,9 +389,12 @@ impl<W: Write + Seek> Recorder<W> {
         // its length (capped, so a long wait cannot buy a burst).
         self.path_credit = (self.path_credit + PATH_POSES_PER_SAMPLE)
             .min(2.0 * self.settings.path_max_poses as f64);
+        // With a relative slack, as the scene's: an output step that divides the period
+        // publishes every period though `t − t0` may fall a rounding short of it.
+        let period = self.settings.path_period * (1.0 - 1e-9);
         let due = self
             .last_path_t
-            .is_none_or(|t0| s.t - t0 >= self.settings.path_period && self.path_credit >= len);
+            .is_none_or(|t0| s.t - t0 >= period && self.path_credit >= len);
         if due {
             self.path_credit -= len;
             self.publish_paths(ns)?;

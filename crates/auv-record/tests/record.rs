@@ -152,6 +152,32 @@ fn paths_stay_bounded_on_long_runs() {
     assert_eq!(last["position"]["x"].as_f64(), Some((n - 1) as f64 * 0.01));
 }
 
+/// An output step that divides the path period publishes the paths every period, though
+/// `t_{k+n} − t_k` can fall a rounding short of it (0.8 − 0.6 < 0.2): at 0, 0.2, 0.4, … s.
+#[test]
+fn paths_are_published_every_period_on_a_grid_that_divides_it() {
+    let scenario = Scenario::builtin("book-4.3").unwrap();
+    let template = scenario.run().unwrap().samples[0];
+    let settings = RecordSettings {
+        path_period: 0.2,
+        ..RecordSettings::default()
+    };
+    let mut rec = Recorder::new(Cursor::new(Vec::new()), &scenario, settings).unwrap();
+    for k in 0..=10 {
+        let mut s = synthetic(0, &template);
+        s.t = k as f64 * 0.1;
+        rec.sample(&s).unwrap();
+    }
+    let (_, out) = rec.finish_into_inner(&Outcome::Interrupted).unwrap();
+    let times: Vec<u64> = messages(out.get_ref())
+        .iter()
+        .filter(|m| m.0 == topics::PATH)
+        .map(|m| m.2)
+        .collect();
+    let expected: Vec<u64> = (0..=5).map(|k| k * 200_000_000).collect();
+    assert_eq!(times, expected);
+}
+
 #[test]
 fn compression_settings_change_the_chunks_not_the_messages() {
     let scenario = Scenario::builtin("book-4.4").unwrap();

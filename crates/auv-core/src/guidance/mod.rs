@@ -30,6 +30,7 @@ pub use follow::{FollowerCommand, FollowerGains, PathFollower, Switching};
 pub use los::{LineOfSight, LosLaw};
 pub use path::{Path, PathErrors, Segment};
 pub use seabed::Seabed;
+pub(crate) use seabed::grounded;
 pub use survey::{Level, Survey};
 pub use timing::{PathReference, SpeedLimits};
 pub use waypoints::PathLimits;

@@ -83,3 +83,15 @@ impl Seabed {
         self.depth_at(&p.xy()) - p.z
     }
 }
+
+/// The error of a vehicle at `altitude` (≤ 0) above the seabed: a run or a step that reaches
+/// it ends there.
+pub(crate) fn grounded(altitude: f64) -> crate::Error {
+    crate::DomainError {
+        map: "the seabed",
+        condition: "altitude > 0 (the vehicle above the seabed)",
+        quantity: "altitude",
+        value: altitude,
+    }
+    .into()
+}

@@ -15,7 +15,7 @@ use super::actuated::{ActuatorSample, actuator_sample, initial_actuated_state};
 use super::command::check_feedforward;
 use super::{CommandFeedforward, DynamicSimulationOptions};
 use crate::controllers::{Allocation, Allocator, VelocityLoopGains};
-use crate::guidance::{FollowerCommand, PathErrors, PathFollower, Seabed, Switching};
+use crate::guidance::{FollowerCommand, PathErrors, PathFollower, Seabed, Switching, grounded};
 use crate::integrate::{Direction, Event, IntegrationError, Stats, Status, solve_ivp_streaming};
 use crate::models::{ACTUATED_STATE, ActuatedCraft, ActuatorCommand, SHAFT};
 use crate::simulate::{Interrupt, RunSummary, failed, sample_failed, unwrap_rhs};
@@ -66,17 +66,6 @@ pub struct GuidedRun {
     pub status: Status,
     /// Why.
     pub message: String,
-}
-
-/// The error of a vehicle at `altitude` (≤ 0) above the seabed.
-fn grounded(altitude: f64) -> Error {
-    crate::DomainError {
-        map: "the seabed",
-        condition: "altitude > 0 (the vehicle above the seabed)",
-        quantity: "altitude",
-        value: altitude,
-    }
-    .into()
 }
 
 /// The work counters of two phases of one run.

@@ -191,13 +191,7 @@ impl PathTask {
         if let Some(b) = self.seabed {
             let altitude = b.altitude(&Vector3::new(state[0], state[1], state[2]));
             if altitude <= 0.0 {
-                return Err(crate::DomainError {
-                    map: "the seabed",
-                    condition: "altitude > 0 (the vehicle above the seabed)",
-                    quantity: "altitude",
-                    value: altitude,
-                }
-                .into());
+                return Err(crate::guidance::grounded(altitude));
             }
         }
         let leg = cl.enter_leg(leg, &mut state);
