@@ -9,7 +9,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         env!("CARGO_MANIFEST_DIR"),
         "/../../examples/scenarios/book-4.4-dynamic-feedback.toml"
     );
-    let scenario = Scenario::from_path(path)?;
+    let text = std::fs::read_to_string(path)?;
+    let scenario = Scenario::from_toml_str(&text).map_err(|e| e.in_file(path))?;
     println!("{}: {}\n", scenario.name(), scenario.spec().description);
     let run = scenario.run().map_err(|failed| failed.error)?;
     print!("{}", run.error_table(&[0.0, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0]));

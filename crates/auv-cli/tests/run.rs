@@ -209,7 +209,7 @@ fn a_singularity_exits_1_with_a_valid_file_up_to_it() {
     check_channels(&rec);
     check_messages(&rec);
     let states = rec.on("/auv/state");
-    let scenario = Scenario::from_path(&fixture).unwrap();
+    let scenario = Scenario::from_toml_str(&std::fs::read_to_string(&fixture).unwrap()).unwrap();
     assert!(!states.is_empty() && states.len() < grid_size(&scenario));
     let events = rec.on("/auv/events");
     let last = events.last().unwrap();

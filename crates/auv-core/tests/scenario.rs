@@ -8,6 +8,13 @@ use auv_core::{Error, SingularityKind};
 use nalgebra::Vector6;
 use std::path::PathBuf;
 
+/// A scenario file read as a front end reads one: the text, its errors naming the file.
+fn from_file(path: impl AsRef<std::path::Path>) -> Result<Scenario, ScenarioError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::unreadable(path, &e))?;
+    Scenario::from_toml_str(&text).map_err(|e| e.in_file(path))
+}
+
 fn scenario_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenarios")
 }
@@ -24,7 +31,7 @@ fn builtin_scenarios_are_the_example_files() {
     names.sort();
     assert_eq!(files, names);
     for (name, text) in BUILTIN {
-        let from_file = Scenario::from_path(scenario_dir().join(format!("{name}.toml"))).unwrap();
+        let from_file = from_file(scenario_dir().join(format!("{name}.toml"))).unwrap();
         assert_eq!(from_file.to_toml(), *text);
         assert_eq!(from_file.name(), *name);
     }
@@ -224,7 +231,7 @@ fn invalid_values_name_the_key_and_line() {
     assert_eq!(e.key.as_deref(), Some("initial.q"), "{e}");
 
     let path = scenario_dir().join("does-not-exist.toml");
-    let e = Scenario::from_path(&path).unwrap_err();
+    let e = from_file(&path).unwrap_err();
     assert!(
         e.to_string().starts_with(&path.display().to_string()),
         "{e}"
@@ -282,7 +289,7 @@ fn specs_round_trip_through_toml() {
 fn dynamic_feedback_started_ahead_of_the_reference_stops_at_zeta1_zero() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../tests/scenarios/singular-compensator.toml");
-    let failed = Scenario::from_path(path).unwrap().run().unwrap_err();
+    let failed = from_file(path).unwrap().run().unwrap_err();
     match &failed.error {
         Error::Singularity(e) => {
             assert_eq!(e.kind, SingularityKind::Zeta1Zero, "{e}");

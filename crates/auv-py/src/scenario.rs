@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use std::sync::Arc;
 
-use auv_core::scenario::{BUILTIN, Scenario as CoreScenario};
+use auv_core::scenario::{BUILTIN, Scenario as CoreScenario, ScenarioError};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -24,7 +24,7 @@ pub struct Scenario {
     pub(crate) inner: Arc<CoreScenario>,
 }
 
-fn scenario_err(py: Python<'_>, e: auv_core::scenario::ScenarioError) -> PyErr {
+fn scenario_err(py: Python<'_>, e: ScenarioError) -> PyErr {
     to_pyerr(py, e.into(), None)
 }
 
@@ -34,7 +34,11 @@ impl Scenario {
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let inner = py
-            .detach(|| CoreScenario::from_path(&path))
+            .detach(|| {
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| ScenarioError::unreadable(&path, &e))?;
+                CoreScenario::from_toml_str(&text).map_err(|e| e.in_file(&path))
+            })
             .map_err(|e| scenario_err(py, e))?;
         Ok(Self {
             inner: Arc::new(inner),

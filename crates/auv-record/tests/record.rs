@@ -57,7 +57,7 @@ fn failed_runs_record_the_error_event() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/scenarios/singular-compensator.toml"
     );
-    let scenario = Scenario::from_path(path).unwrap();
+    let scenario = Scenario::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let failed = scenario.run().unwrap_err();
     let (_, out) = auv_record::write_run_to(
         Cursor::new(Vec::new()),

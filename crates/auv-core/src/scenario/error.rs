@@ -18,6 +18,27 @@ pub struct ScenarioError {
     pub message: String,
 }
 
+impl ScenarioError {
+    /// The error of a scenario read from the file `path` (its text given to
+    /// [`Scenario::from_toml_str`](super::Scenario::from_toml_str)), which it names.
+    #[must_use]
+    pub fn in_file(mut self, path: impl Into<PathBuf>) -> Self {
+        self.path = Some(path.into());
+        self
+    }
+
+    /// The error of a scenario file that could not be read (`error`, the I/O error's text).
+    #[must_use]
+    pub fn unreadable(path: impl Into<PathBuf>, error: &impl fmt::Display) -> Self {
+        Self {
+            path: Some(path.into()),
+            line: None,
+            key: None,
+            message: format!("cannot read the scenario: {error}"),
+        }
+    }
+}
+
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match (&self.path, self.line) {

@@ -1,6 +1,6 @@
-//! Reading scenarios: TOML text, files and specs, validated; errors that name the line and key.
-
-use std::path::Path;
+//! Reading scenarios: TOML text and specs, validated; errors that name the line and key. The
+//! core reads no file: a front end reads one and attaches its path to an error
+//! ([`ScenarioError::in_file`]).
 
 use super::Scenario;
 use super::error::{ScenarioError, find_key_line, table_at_line};
@@ -20,27 +20,6 @@ impl Scenario {
         };
         scenario.build()?;
         Ok(scenario)
-    }
-
-    /// Reads, parses and validates a scenario file.
-    ///
-    /// # Errors
-    /// As [`from_toml_str`](Self::from_toml_str), with the path; or an I/O error.
-    pub fn from_path(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
-        let path = path.as_ref();
-        let with_path = |mut e: ScenarioError| {
-            e.path = Some(path.to_owned());
-            e
-        };
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            with_path(ScenarioError {
-                path: None,
-                line: None,
-                key: None,
-                message: format!("cannot read the scenario: {e}"),
-            })
-        })?;
-        Self::from_toml_str(&text).map_err(with_path)
     }
 
     /// A validated scenario from its spec (for programs that build scenarios in code).
