@@ -4,7 +4,8 @@ loop stepped through ``auv.simulate`` calls.
 * ``PathFollowEnv.step`` with the baseline policy's actions (each step a Rust call);
 * ``PathFollowVectorEnv(n).step`` for n = 16 and 256, vehicle-steps per second (one Rust call
   per step of all n);
-* ``TrackEnv.step`` on book-4.3 with its §4.3 law (the kinematic vehicle, ``dt = 0.01 s``);
+* ``TrackEnv.step`` on book-4.3 with its §4.3 law (the kinematic vehicle, ``dt = 0.01 s``),
+  and ``TrackVectorEnv(16).step``;
 * the loop a user without the environment writes: one ``auv.simulate`` of the line-of-sight
   scenario over ``dt`` from the vehicle's pose per step (the scenario's own guidance flies it;
   the step cannot take an outside action, so it bounds what such a loop costs from below).
@@ -30,7 +31,13 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import auv  # noqa: E402
-from auv.gym import BaselinePolicy, PathFollowEnv, PathFollowVectorEnv, TrackEnv  # noqa: E402
+from auv.gym import (  # noqa: E402
+    BaselinePolicy,
+    PathFollowEnv,
+    PathFollowVectorEnv,
+    TrackEnv,
+    TrackVectorEnv,
+)
 from common import machine, table  # noqa: E402
 
 SCENARIO = "remus100-waypoints-ilos"
@@ -49,8 +56,8 @@ def looped(env: PathFollowEnv | TrackEnv, steps: int) -> float:
     return steps / (time.perf_counter() - start)
 
 
-def vector(n: int, steps: int) -> float:
-    env = PathFollowVectorEnv(n, SCENARIO, dt=DT)
+def vector(n: int, steps: int, kinematic: bool = False) -> float:
+    env = TrackVectorEnv(n) if kinematic else PathFollowVectorEnv(n, SCENARIO, dt=DT)
     obs, _ = env.reset(seed=0)
     policy = BaselinePolicy(env)
     start = time.perf_counter()
@@ -84,6 +91,7 @@ def main() -> None:
         "PathFollowVectorEnv(256).step": lambda: vector(256, max(steps // 40, 5)),
         "auv.simulate over dt, per step": lambda: simulate_loop(steps // 4),
         "TrackEnv.step (book-4.3, body inputs, dt = 0.01 s)": lambda: looped(TrackEnv(), steps),
+        "TrackVectorEnv(16).step (the same)": lambda: vector(16, steps // 4, kinematic=True),
     }
     for run in runs.values():
         run()  # warm-up

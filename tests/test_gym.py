@@ -175,3 +175,56 @@ def test_the_kinematic_environment_ends_at_a_singularity() -> None:
         TrackEnv(inputs="thrust")
     with pytest.raises(auv.ScenarioError, match="model"):
         TrackEnv("remus100-4.3")
+
+
+def test_the_kinematic_vector_environment_equals_the_single_ones_step_for_step() -> None:
+    from auv.gym import TrackEnv, TrackVectorEnv
+
+    seeds = [1, 2, 3, 4]
+    # A small box ends episodes under random actions, so the autoreset is exercised too.
+    kw = {"box": 0.4, "obs_noise": 0.01, "inputs": "chained"}
+    vec = TrackVectorEnv(4, **kw)
+    singles = [TrackEnv(**kw) for _ in seeds]
+    obs_v, _ = vec.reset(seed=seeds)
+    obs_s = [env.reset(seed=s)[0] for env, s in zip(singles, seeds, strict=True)]
+    np.testing.assert_array_equal(obs_v, np.stack(obs_s))
+    rng = np.random.default_rng(1)
+    done = [False] * 4
+    ended = 0
+    for _ in range(200):
+        actions = rng.uniform(-0.5, 0.5, (4, 4)).astype(np.float32)
+        obs_v, rew_v, term_v, trunc_v, info_v = vec.step(actions)
+        for i, env in enumerate(singles):
+            if done[i]:
+                obs, _ = env.reset()
+                reward, term, trunc, info = 0.0, False, False, {}
+            else:
+                obs, reward, term, trunc, info = env.step(actions[i])
+            np.testing.assert_array_equal(obs_v[i], obs)
+            assert rew_v[i] == reward and term_v[i] == term and trunc_v[i] == trunc
+            if term:
+                assert info_v["_reason"][i] and info_v["reason"][i] == info["reason"]
+            done[i] = term or trunc
+            ended += int(done[i])
+    assert ended > 0
+    vec = gymnasium.make_vec("auv/Track-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    assert isinstance(vec.unwrapped, TrackVectorEnv)
+
+
+def test_the_baseline_tracks_on_every_vehicle_of_the_vector_environment() -> None:
+    from auv.gym import TrackVectorEnv
+
+    vec = TrackVectorEnv(3)
+    policy = BaselinePolicy(vec)
+    obs, _ = vec.reset(seed=0)
+    steps = int(round((vec._env.tf - vec._env.t0) / vec._env.dt))
+    for _ in range(steps):
+        obs, _, terminated, truncated, _ = vec.step(policy(obs))
+        assert not terminated.any()
+    assert truncated.all()
+    # At the end every vehicle is on the reference: the position part of the observation.
+    assert np.abs(obs[:, :3]).max() < 0.05
+    with pytest.raises(ValueError, match="num_envs"):
+        TrackVectorEnv(0)
+    with pytest.raises(ValueError, match="finite"):
+        vec.step(np.full((3, 4), np.nan))

@@ -8,10 +8,12 @@ environment                         task
 :class:`PathFollowVectorEnv`        the same for many vehicles, stepped in one Rust call
 :class:`TrackEnv`                   the book's kinematic vehicle (body or chained inputs)
                                     tracking a scenario's reference, or stabilizing (§4.5)
+:class:`TrackVectorEnv`             the same for many vehicles, stepped in one Rust call
 ==================================  ==========================================================
 
 The environments are registered with Gymnasium as ``auv/PathFollow-v0`` (also for
-``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``) and ``auv/Track-v0``.
+``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``) and ``auv/Track-v0``
+(likewise).
 :class:`BaselinePolicy` is the scenario's own controller as a policy: the score a learned
 policy is compared with.
 """
@@ -25,7 +27,7 @@ except ImportError as e:  # pragma: no cover - exercised without the extra
         "auv.gym needs Gymnasium: pip install 'auv[gym]' (or pip install gymnasium)"
     ) from e
 
-from auv.gym.kinematic import TrackEnv
+from auv.gym.kinematic import TrackEnv, TrackVectorEnv
 from auv.gym.path_following import (
     OBSERVATION_NAMES,
     BaselinePolicy,
@@ -39,6 +41,7 @@ __all__ = [
     "PathFollowEnv",
     "PathFollowVectorEnv",
     "TrackEnv",
+    "TrackVectorEnv",
 ]
 
 if "auv/PathFollow-v0" not in gymnasium.registry:
@@ -48,4 +51,8 @@ if "auv/PathFollow-v0" not in gymnasium.registry:
         vector_entry_point="auv.gym.path_following:PathFollowVectorEnv",
     )
 if "auv/Track-v0" not in gymnasium.registry:
-    gymnasium.register(id="auv/Track-v0", entry_point="auv.gym.kinematic:TrackEnv")
+    gymnasium.register(
+        id="auv/Track-v0",
+        entry_point="auv.gym.kinematic:TrackEnv",
+        vector_entry_point="auv.gym.kinematic:TrackVectorEnv",
+    )

@@ -1,4 +1,5 @@
-"""The book's kinematic vehicle: :class:`TrackEnv`, tracking a reference or stabilizing.
+"""The book's kinematic vehicle: :class:`TrackEnv`, tracking a reference or stabilizing, and
+:class:`TrackVectorEnv`, many of them stepped in one Rust call.
 
 The vehicle of a kinematic scenario (``[model] kind = "kinematic"``, e.g. ``book-4.3`` or
 ``book-4.5-point-stabilization``) moves by ``q̇ = G(q) v`` (eqs. 3.6-3.13) under the action,
@@ -33,16 +34,53 @@ import gymnasium
 import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
 
 from auv import _auv
 from auv.gym.path_following import _scenario
 from auv.simulation import Scenario
 
-__all__ = ["TrackEnv"]
+__all__ = ["TrackEnv", "TrackVectorEnv"]
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
     return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def _error(task: Any, q: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """``q − q_d`` (angles wrapped) and ``v_d`` at ``t``."""
+    q_d, v_d = task.reference(t)
+    e = q - np.asarray(q_d)
+    e[3:] = _wrap(e[3:])
+    return e, np.asarray(v_d)
+
+
+def _observation(
+    task: Any, q: np.ndarray, t: float, noise: np.ndarray, rng: np.random.Generator
+) -> np.ndarray:
+    e, v_d = _error(task, q, t)
+    obs = np.concatenate([e, v_d, [t]])
+    if np.any(noise > 0):
+        obs = obs + rng.normal(0.0, noise)
+    return obs.astype(np.float32)
+
+
+def _outcome(
+    env: TrackEnv, q: np.ndarray, t: float, error: BaseException | None
+) -> tuple[float, dict[str, Any]]:
+    """The reward of arriving at ``(t, q)`` and the info (``reason`` when the episode ends)."""
+    info: dict[str, Any] = {}
+    if error is not None:
+        kind = "singularity" if isinstance(error, _auv.SingularityError) else "domain"
+        info["error"], info["reason"] = error, kind
+    e, _ = _error(env._task, q, t)
+    reward = -(e[:3] @ e[:3] + 0.1 * (e[3:] @ e[3:])) * env.dt
+    if "reason" not in info and np.linalg.norm(e[:3]) > env.box:
+        info["reason"] = "box"
+    info["t"] = t
+    return float(reward), info
 
 
 class TrackEnv(gymnasium.Env[np.ndarray, np.ndarray]):
@@ -104,28 +142,20 @@ class TrackEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self._q = np.array(self._task.q0, dtype=float)
         self._t = self.t0
 
-    def _error(self) -> tuple[np.ndarray, np.ndarray]:
-        q_d, v_d = self._task.reference(self._t)
-        e = self._q - np.asarray(q_d)
-        e[3:] = _wrap(e[3:])
-        return e, np.asarray(v_d)
-
     def _obs(self) -> np.ndarray:
-        e, v_d = self._error()
-        obs = np.concatenate([e, v_d, [self._t]])
-        if np.any(self._noise > 0):
-            obs = obs + self.np_random.normal(0.0, self._noise)
-        return obs.astype(np.float32)
+        return _observation(self._task, self._q, self._t, self._noise, self.np_random)
+
+    def _start(self, rng: np.random.Generator, options: dict[str, Any] | None) -> np.ndarray:
+        if options is not None and "q0" in options:
+            return np.asarray(options["q0"], dtype=float).copy()
+        noise = rng.uniform(-self.start_noise, self.start_noise, 6)
+        return np.asarray(self._task.q0, dtype=float) + noise
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        if options is not None and "q0" in options:
-            self._q = np.asarray(options["q0"], dtype=float).copy()
-        else:
-            noise = self.np_random.uniform(-self.start_noise, self.start_noise, 6)
-            self._q = np.asarray(self._task.q0, dtype=float) + noise
+        self._q = self._start(self.np_random, options)
         self._t = self.t0
         return self._obs(), {"t": self._t}
 
@@ -136,19 +166,11 @@ class TrackEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         q, errors = self._task.step(
             self._q[np.newaxis], np.clip(a, -1.0, 1.0) * self.action_limit, self.dt
         )
-        info: dict[str, Any] = {}
-        if errors[0] is not None:
-            kind = "singularity" if isinstance(errors[0], _auv.SingularityError) else "domain"
-            info["error"], info["reason"] = errors[0], kind
         self._q = np.array(q[0])
         self._t += self.dt
-        e, _ = self._error()
-        reward = -(e[:3] @ e[:3] + 0.1 * (e[3:] @ e[3:])) * self.dt
-        if "reason" not in info and np.linalg.norm(e[:3]) > self.box:
-            info["reason"] = "box"
-        info["t"] = self._t
+        reward, info = _outcome(self, self._q, self._t, errors[0])
         truncated = "reason" not in info and self._t >= self.tf - 1e-9
-        return self._obs(), float(reward), "reason" in info, bool(truncated), info
+        return self._obs(), reward, "reason" in info, bool(truncated), info
 
     @property
     def state(self) -> np.ndarray:
@@ -159,3 +181,112 @@ class TrackEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         """The scenario's static chapter-4 law at the current state, as an action."""
         a = np.asarray(self._task.baseline(self._t, self._q)) / self.action_limit
         return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+
+class TrackVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
+    """``num_envs`` :class:`TrackEnv` vehicles stepped in one Rust call.
+
+    Takes :class:`TrackEnv`'s parameters after ``num_envs``. Sub-environment ``i`` draws from
+    its own generator, seeded with ``seed + i`` (or the ``i``-th of a list of seeds), so it
+    equals a :class:`TrackEnv` reset with that seed. Episodes restart in the step after they
+    end (Gymnasium's ``AutoresetMode.NEXT_STEP``): that step ignores the vehicle's action and
+    returns its first observation, a zero reward and no termination. ``info`` holds ``t``, and
+    where an episode ended ``reason`` (and ``error``) with their ``_reason`` mask.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}  # noqa: RUF012
+
+    def __init__(
+        self,
+        num_envs: int,
+        scenario: str | Scenario | dict[str, Any] = "book-4.3-approximate-linearization",
+        inputs: str = "body",
+        dt: float = 0.01,
+        action_limit: float = 20.0,
+        box: float = 10.0,
+        start_noise: float = 0.1,
+        obs_noise: npt.ArrayLike | None = None,
+    ) -> None:
+        if int(num_envs) < 1:
+            raise ValueError(f"num_envs must be at least 1, got {num_envs}")
+        self.num_envs = int(num_envs)
+        # One environment holds the task and the checked settings; the vehicles are arrays.
+        self._env = TrackEnv(scenario, inputs, dt, action_limit, box, start_noise, obs_noise)
+        self.single_observation_space = self._env.observation_space
+        self.single_action_space = self._env.action_space
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._rngs = [seeding.np_random()[0] for _ in range(self.num_envs)]
+        self._q = np.tile(np.asarray(self._env._task.q0, dtype=float), (self.num_envs, 1))
+        self._t = np.full(self.num_envs, self._env.t0)
+        self._done = np.zeros(self.num_envs, dtype=bool)
+
+    def _observe(self) -> np.ndarray:
+        env = self._env
+        return np.stack(
+            [
+                _observation(env._task, self._q[i], self._t[i], env._noise, self._rngs[i])
+                for i in range(self.num_envs)
+            ]
+        )
+
+    def _reset_one(self, i: int, options: dict[str, Any] | None) -> None:
+        self._q[i] = self._env._start(self._rngs[i], options)
+        self._t[i] = self._env.t0
+
+    def reset(
+        self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        if seed is not None:
+            seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, int) else seed
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
+            self._rngs = [seeding.np_random(s)[0] for s in seeds]
+        for i in range(self.num_envs):
+            self._reset_one(i, options)
+        self._done[:] = False
+        return self._observe(), {"t": self._t.copy()}
+
+    def step(
+        self, actions: npt.ArrayLike
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        env = self._env
+        a = np.asarray(actions, dtype=float).reshape(self.num_envs, 4)
+        if not np.all(np.isfinite(a)):
+            raise ValueError("actions must be finite")
+        restart = self._done.copy()
+        q, errors = env._task.step(self._q, np.clip(a, -1.0, 1.0) * env.action_limit, env.dt)
+        rewards = np.zeros(self.num_envs)
+        terminated = np.zeros(self.num_envs, dtype=bool)
+        truncated = np.zeros(self.num_envs, dtype=bool)
+        reasons = np.full(self.num_envs, "", dtype=object)
+        failures = np.full(self.num_envs, None, dtype=object)
+        for i in range(self.num_envs):
+            if restart[i]:
+                self._reset_one(i, None)
+                continue
+            self._q[i] = q[i]
+            self._t[i] += env.dt
+            rewards[i], info = _outcome(env, self._q[i], self._t[i], errors[i])
+            reasons[i] = info.get("reason", "")
+            failures[i] = info.get("error")
+            terminated[i] = reasons[i] != ""
+            truncated[i] = not terminated[i] and self._t[i] >= env.tf - 1e-9
+        self._done = terminated | truncated
+        info_v: dict[str, Any] = {"t": self._t.copy()}
+        if np.any(reasons != ""):
+            info_v["reason"], info_v["_reason"] = reasons, reasons != ""
+            info_v["error"] = failures
+            info_v["_error"] = np.array([f is not None for f in failures])
+        return self._observe(), rewards, terminated, truncated, info_v
+
+    @property
+    def states(self) -> np.ndarray:
+        """The configurations ``q``, shape (num_envs, 6) (a copy)."""
+        return self._q.copy()
+
+    def baseline_actions(self) -> np.ndarray:
+        """The scenario's static chapter-4 law at each current state, as actions."""
+        env = self._env
+        a = np.stack([env._task.baseline(t, q) for t, q in zip(self._t, self._q, strict=True)])
+        return np.clip(a / env.action_limit, -1.0, 1.0).astype(np.float32)

@@ -345,16 +345,18 @@ class BaselinePolicy:
     It reads the environment's full state (a privileged policy): ``policy(obs)`` returns the
     action the scenario's closed loop would command now. For :class:`PathFollowEnv` (shape (5,))
     and :class:`PathFollowVectorEnv` (shape (n, 5)), the mission's line-of-sight guidance,
-    velocity loop and allocation; for :class:`auv.gym.TrackEnv`, the scenario's static
-    chapter-4 law (approximate linearization or the time-varying point stabilizer).
+    velocity loop and allocation; for :class:`auv.gym.TrackEnv` and
+    :class:`auv.gym.TrackVectorEnv`, the scenario's static chapter-4 law (approximate
+    linearization or the time-varying point stabilizer).
     """
 
     def __init__(self, env: gymnasium.Env[Any, Any] | VectorEnv[Any, Any, Any]) -> None:
         self.env = env.unwrapped if isinstance(env, gymnasium.Env) else env
 
     def __call__(self, obs: npt.ArrayLike) -> np.ndarray:
-        if isinstance(self.env, PathFollowVectorEnv):
-            return self.env.baseline_actions()
+        actions = getattr(self.env, "baseline_actions", None)
+        if actions is not None:
+            return actions()
         action = getattr(self.env, "baseline_action", None)
         if action is None:
             raise TypeError(f"BaselinePolicy needs an auv.gym environment, got {self.env!r}")
