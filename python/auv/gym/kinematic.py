@@ -39,7 +39,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from auv import _auv
-from auv.gym.path_following import _scenario
+from auv.gym.path_following import _generators, _scenario
 from auv.simulation import Scenario
 
 __all__ = ["TrackEnv", "TrackVectorEnv"]
@@ -238,10 +238,7 @@ class TrackVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         if seed is not None:
-            seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, int) else seed
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
-            self._rngs = [seeding.np_random(s)[0] for s in seeds]
+            self._rngs = _generators(seed, self.num_envs)
         for i in range(self.num_envs):
             self._reset_one(i, options)
         self._done[:] = False

@@ -262,6 +262,14 @@ class PathFollowEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         return self._fleet.baseline()[0].astype(np.float32)
 
 
+def _generators(seed: int | list[int], n: int) -> list[np.random.Generator]:
+    """The generators of ``n`` sub-environments: seeded ``seed + i``, or the ``i``-th seed."""
+    seeds = [seed + i for i in range(n)] if isinstance(seed, int) else list(seed)
+    if len(seeds) != n:
+        raise ValueError(f"seed: {len(seeds)} seeds for {n} environments")
+    return [seeding.np_random(s)[0] for s in seeds]
+
+
 class PathFollowVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     """``num_envs`` :class:`PathFollowEnv` vehicles stepped in one Rust call.
 
@@ -300,10 +308,7 @@ class PathFollowVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         if seed is not None:
-            seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, int) else seed
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
-            self._rngs = [seeding.np_random(s)[0] for s in seeds]
+            self._rngs = _generators(seed, self.num_envs)
         for i in range(self.num_envs):
             self._fleet.reset_one(i, self._rngs[i], options)
         self._done[:] = False
