@@ -238,8 +238,10 @@ def simulate(
         ``u``, the references and the errors follow from them and are computed when one of
         them is first read (all ten at once, with the GIL released): the same numbers, bit
         for bit, that a run computing them at every sample gives, so a call that reads only
-        the states does not pay for the rest. (With a Python `reference` callable, every
-        column is computed during the run, where the callable is called.)
+        the states does not pay for the rest. A sample that cannot be computed (a state or
+        reference singular exactly at an output time, between the integrator's checks)
+        raises its typed error when they are read. (With a Python `reference` callable,
+        every column is computed during the run, where the callable is called.)
 
     Raises
     ------
