@@ -299,11 +299,6 @@ impl Columns {
         ])
     }
 
-    /// [`take_chained`](Self::take_chained) of the columns of samples derived afterwards.
-    pub(crate) fn into_chained(mut self, py: Python<'_>) -> PyResult<[Option<Py<PyAny>>; 10]> {
-        self.take_chained(py)
-    }
-
     /// The `Result` holding these columns as numpy arrays (moved, not copied).
     pub(crate) fn into_result(
         mut self,

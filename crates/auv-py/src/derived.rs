@@ -107,7 +107,7 @@ impl Lazy {
                     .samples_from_states(None, &s.t, &s.states, |x| columns.push(x))
             });
             end.map_err(|e| to_pyerr(py, e, None))?;
-            let c = columns.into_chained(py)?;
+            let c = columns.take_chained(py)?;
             let [
                 v,
                 x,

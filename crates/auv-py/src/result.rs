@@ -503,37 +503,16 @@ impl SimResult {
     /// derived if they were not yet.
     fn chained_arrays(&self, py: Python<'_>) -> PyResult<[NamedColumn; 10]> {
         Ok([
-            ("v", self.derived_column(py, |r| &r.v, |d| &d.v)?),
-            ("x", self.derived_column(py, |r| &r.x, |d| &d.x)?),
-            ("u", self.derived_column(py, |r| &r.u, |d| &d.u)?),
-            (
-                "q_ref",
-                self.derived_column(py, |r| &r.q_ref, |d| &d.q_ref)?,
-            ),
-            (
-                "v_ref",
-                self.derived_column(py, |r| &r.v_ref, |d| &d.v_ref)?,
-            ),
-            (
-                "x_ref",
-                self.derived_column(py, |r| &r.x_ref, |d| &d.x_ref)?,
-            ),
-            (
-                "u_ref",
-                self.derived_column(py, |r| &r.u_ref, |d| &d.u_ref)?,
-            ),
-            (
-                "q_error",
-                self.derived_column(py, |r| &r.q_error, |d| &d.q_error)?,
-            ),
-            (
-                "x_error",
-                self.derived_column(py, |r| &r.x_error, |d| &d.x_error)?,
-            ),
-            (
-                "u_error",
-                self.derived_column(py, |r| &r.u_error, |d| &d.u_error)?,
-            ),
+            ("v", Some(self.v(py)?)),
+            ("x", self.x(py)?),
+            ("u", self.u(py)?),
+            ("q_ref", self.q_ref(py)?),
+            ("v_ref", self.v_ref(py)?),
+            ("x_ref", self.x_ref(py)?),
+            ("u_ref", self.u_ref(py)?),
+            ("q_error", self.q_error(py)?),
+            ("x_error", self.x_error(py)?),
+            ("u_error", self.u_error(py)?),
         ])
     }
 

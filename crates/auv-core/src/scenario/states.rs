@@ -216,12 +216,14 @@ mod tests {
             };
             assert_eq!(summary(end), summary(end_states), "{name}");
             assert_eq!(states.len(), t.len() * (6 + s.compensator_dim()), "{name}");
-            let mut derived = Vec::new();
-            s.samples_from_states(None, &t, &states, |x| derived.push(format!("{x:?}")))
-                .unwrap();
+            let (mut derived, mut with_reference) = (Vec::new(), Vec::new());
+            s.samples_from_states(None, &t, &states, |x| {
+                derived.push(format!("{x:?}"));
+                with_reference.push(x.reference.is_some());
+            })
+            .unwrap();
             assert!(derived == full, "{name}");
-            let first = s.run().map_or_else(|f| f.partial.samples, |r| r.samples);
-            assert_eq!(s.tracks_reference(), first[0].reference.is_some(), "{name}");
+            assert_eq!(s.tracks_reference(), with_reference[0], "{name}");
             checked += 1;
         }
         assert!(checked >= 6, "{checked} kinematic built-ins");
