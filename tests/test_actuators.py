@@ -1,6 +1,6 @@
 """The actuator arrays of `Result` (`[model.actuators]`: the REMUS 100 driven by its propeller
 and fins): shapes, limits, saturation flags and time, the achieved force against the wanted one,
-pickling, and None for runs without actuators."""
+pickling, None for runs without actuators, and the compensator's speed bounds."""
 
 from __future__ import annotations
 
@@ -185,3 +185,26 @@ def test_a_bad_actuator_limit_raises_naming_its_key(key: str, value: float) -> N
     d["model"]["actuators"][key] = value
     with pytest.raises(auv.ScenarioError, match=f"model\\.actuators\\.{key}"):
         auv.simulate(auv.Scenario.from_dict(d))
+
+
+def test_speed_bounds_hold_the_compensator_of_a_vehicle_behind() -> None:
+    # 30 m behind: held at the top speed (1.57 m/s at 1525 rpm) on the actuated vehicle;
+    # the book's unbounded law winds it up to several times that.
+    d = auv.Scenario.builtin("remus100-actuated-4.4-turn").to_dict()
+    d["initial"]["q"][0] -= 30.0
+    d["time"]["end"] = 30.0
+    held = auv.simulate(auv.Scenario.from_dict(d))
+    d["controller"]["speed_bounds"] = [0.0, 1000.0]
+    wound = auv.simulate(auv.Scenario.from_dict(d))
+    zeta1 = held.zeta[:, 0]
+    assert 1.5 < zeta1.max() < 1.6
+    assert np.mean(np.abs(zeta1 - zeta1.max()) < 1e-3) > 0.5  # held for most of the run
+    assert wound.zeta[:, 0].max() > 3 * zeta1.max()
+
+
+def test_bad_speed_bounds_raise_naming_the_parameter() -> None:
+    c = auv.controllers.DynamicFeedbackLinearization(0.9, 0.2, speed_bounds=(0.5, 1.5))
+    assert c.to_dict()["speed_bounds"] == [0.5, 1.5]
+    for bounds in [(1.0, 0.5), (-0.1, 1.0), (0.5, float("nan")), (0.5,)]:
+        with pytest.raises(ValueError, match="speed_bounds"):
+            auv.controllers.DynamicFeedbackLinearization(0.9, 0.2, speed_bounds=bounds)

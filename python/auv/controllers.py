@@ -122,11 +122,17 @@ class DynamicFeedbackLinearization(_Controller):
     redesign : Redesign, optional
         Lyapunov redesign for an error on the chained inputs u2, u3 (the error dynamics are
         exactly linear, so the ultimate bound ``sqrt(lmax * 0.3003 eps / lmin)`` is proved).
+    speed_bounds : (float, float), optional
+        ``(min, max)`` in m/s at which the compensator ζ₁, the commanded speed along x, stops
+        integrating (anti-windup; the lateral chains stay exactly linear). By default the
+        book's unbounded law, except on the actuated REMUS 100, where the bounds are half the
+        reference's slowest speed along x and the vehicle's top speed (docs/remus100.md).
 
     Raises
     ------
     ValueError
-        Naming the parameter, for gains that do not give a stable error system.
+        Naming the parameter, for gains that do not give a stable error system or bounds
+        that are not ``0 <= min < max``, both finite.
 
     Examples
     --------
@@ -137,16 +143,27 @@ class DynamicFeedbackLinearization(_Controller):
 
     _kind = "dynamic-feedback-linearization"
 
-    def __init__(self, kv: Gains, kp: Gains, redesign: Redesign | None = None) -> None:
+    def __init__(
+        self,
+        kv: Gains,
+        kp: Gains,
+        redesign: Redesign | None = None,
+        speed_bounds: npt.ArrayLike | None = None,
+    ) -> None:
         self.kv = _gains(kv, "kv")
         self.kp = _gains(kp, "kp")
         self.redesign = _redesign(redesign, "redesign")
+        self.speed_bounds = (
+            None if speed_bounds is None else floats(np.ravel(speed_bounds), 2, "speed_bounds")
+        )
         self._check()
 
     def _fields(self) -> dict[str, Any]:
         out: dict[str, Any] = {"kv": self.kv, "kp": self.kp}
         if self.redesign is not None:
             out["redesign"] = self.redesign.to_dict()
+        if self.speed_bounds is not None:
+            out["speed_bounds"] = self.speed_bounds
         return out
 
 

@@ -4,7 +4,7 @@ mod common;
 
 use auv_core::controllers::{
     ApproxLinearization, ApproxLinearizationGains, DynamicLinearization, PdGains, Saturation,
-    StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams,
+    SpeedBounds, StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams,
 };
 use auv_core::integrate::{IntegrationError, KEEP_GOING_EVERY, SolveOptions, Status};
 use auv_core::reference::{FlatFn, FlatOutputs, FlatTrajectory, Sinusoid};
@@ -99,6 +99,56 @@ fn dynamic_feedback_linearization_gives_exact_double_integrator_errors() {
     }
     let e_end = run.samples[100].x_error().unwrap();
     assert!(e_end.norm() < 1e-5, "{e_end}");
+}
+
+/// With `ζ₁` held at a bound (the vehicle starting ahead of its reference, or behind it) the
+/// along-track chain is cut, and the lateral chains keep their exact double-integrator errors:
+/// the held rate enters their inputs as it enters `ζ̇₁`.
+#[test]
+fn held_speed_leaves_the_lateral_chains_exact() {
+    let bounds = SpeedBounds::new(0.8, 1.2).unwrap();
+    let ctrl = DynamicLinearization::new(PdGains::uniform(4.0, 4.0).unwrap())
+        .with_speed_bounds(Some(bounds));
+    let reference = Sinusoid::book();
+    let cl = ClosedLoop::<_, 8, 2>::new(&ctrl, Some(&reference)).unwrap();
+    let z = |x: &Vector6<f64>| Vector4::new(x[0], x[2], x[4], x[5]);
+    let zdot = |x: &Vector6<f64>, zeta: &nalgebra::Vector2<f64>| {
+        Vector4::new(zeta[0], x[1] * zeta[0], x[3] * zeta[0], zeta[1])
+    };
+    // x₁ = ±1: ahead (ζ₁ falls to the floor) and behind (it rises to the ceiling).
+    for (x1, bound) in [(1.0, bounds.min()), (-1.0, bounds.max())] {
+        let q0 = from_chained(&Vector6::new(x1, PI, 2.0, 0.0, 3.0, 0.0)).unwrap();
+        let run = cl.run((0.0, 10.0), &q0, &options(10.0, 1000)).unwrap();
+        assert_eq!(run.status, Status::Finished);
+        let held = run
+            .samples
+            .iter()
+            .filter(|s| (s.zeta[0] - bound).abs() < 1e-3)
+            .count();
+        assert!(held > 50, "x₁ = {x1}: held for {held} samples");
+        assert!(
+            run.samples
+                .iter()
+                .all(|s| { (bounds.min() - 1e-6..=bounds.max() + 1e-6).contains(&s.zeta[0]) })
+        );
+        let s0 = &run.samples[0];
+        let r0 = s0.reference.unwrap();
+        let e0 = z(&s0.x) - r0.flat.value;
+        let edot0 = zdot(&s0.x, &s0.zeta) - r0.flat.rate;
+        for s in &run.samples {
+            let r = s.reference.unwrap();
+            let e = z(&s.x) - r.flat.value;
+            let exact = (e0 + (edot0 + e0 * 2.0) * s.t) * (-2.0 * s.t).exp();
+            let lateral = (e - exact).remove_row(0);
+            assert!(
+                lateral.norm() < 1e-6,
+                "x₁ = {x1}, t = {}: {e} vs {exact}",
+                s.t
+            );
+        }
+        // The along-track chain catches up once released.
+        assert!(run.samples[1000].x_error().unwrap().norm() < 1e-4);
+    }
 }
 
 fn stabilizer(form: StabilizerForm) -> TimeVaryingStabilizer {

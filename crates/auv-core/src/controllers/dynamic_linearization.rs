@@ -2,6 +2,7 @@
 
 use nalgebra::{SVector, Vector2, Vector4, Vector6};
 
+use super::SpeedBounds;
 use super::{Controller, SingularSet, require_reference};
 use crate::error::{SINGULARITY_TOL, SingularityError, SingularityKind};
 use crate::reference::ReferencePoint;
@@ -70,22 +71,42 @@ impl PdGains {
 ///
 /// The compensator starts at `ζ(t₀) = (ż_d1(t₀), ż_d4(t₀))` (eq. 4.32). It is singular where
 /// `ζ₁ = 0` ([`SingularityKind::Zeta1Zero`]).
+///
+/// With [`with_speed_bounds`](Self::with_speed_bounds), `ζ₁` (the commanded speed along x) stops
+/// integrating at the bounds: conditional integration against windup, see [`SpeedBounds`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DynamicLinearization {
     gains: PdGains,
+    speed_bounds: Option<SpeedBounds>,
 }
 
 impl DynamicLinearization {
-    /// The controller with the given PD gains.
+    /// The controller with the given PD gains: the book's law, `ζ₁` unbounded.
     #[must_use]
     pub const fn new(gains: PdGains) -> Self {
-        Self { gains }
+        Self {
+            gains,
+            speed_bounds: None,
+        }
+    }
+
+    /// The same law with `ζ₁` held within `bounds` (or unbounded, with `None`).
+    #[must_use]
+    pub const fn with_speed_bounds(mut self, bounds: Option<SpeedBounds>) -> Self {
+        self.speed_bounds = bounds;
+        self
     }
 
     /// The gains.
     #[must_use]
     pub const fn gains(&self) -> &PdGains {
         &self.gains
+    }
+
+    /// The bounds on `ζ₁`, if any.
+    #[must_use]
+    pub const fn speed_bounds(&self) -> Option<&SpeedBounds> {
+        self.speed_bounds.as_ref()
     }
 }
 
@@ -117,7 +138,7 @@ impl Controller<2> for DynamicLinearization {
     ) -> Result<(Vector4<f64>, SVector<f64, 2>)> {
         let r = require_reference(r)?;
         check_zeta1(t, x, zeta)?;
-        let rr = self.linearizing_input(x, zeta, r);
+        let rr = self.hold(zeta[0], self.linearizing_input(x, zeta, r));
         Ok(Self::inputs(x, zeta, &rr))
     }
 }
@@ -150,6 +171,17 @@ impl DynamicLinearization {
         Vector4::from_fn(|i, _| {
             f.accel[i] + kv[i] * (f.rate[i] - zdot[i]) + kp[i] * (f.value[i] - z[i])
         })
+    }
+
+    /// `rr` with `r₁` replaced by the held rate of [`SpeedBounds::held_rate`] (unchanged without
+    /// bounds).
+    #[must_use]
+    #[inline]
+    pub fn hold(&self, zeta1: f64, mut rr: Vector4<f64>) -> Vector4<f64> {
+        if let Some(b) = &self.speed_bounds {
+            rr[0] = b.held_rate(zeta1, rr[0]);
+        }
+        rr
     }
 
     /// The chained inputs and compensator rates that realize `z̈ = rr`:

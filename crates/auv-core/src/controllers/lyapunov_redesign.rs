@@ -341,6 +341,7 @@ impl Controller<2> for TrackingRedesign {
         check_zeta1(t, x, zeta)?;
         let xi = Self::error(x, zeta, reference);
         let rr = self.nominal.linearizing_input(x, zeta, reference) + self.redesign(&xi, zeta[0]);
+        let rr = self.nominal.hold(zeta[0], rr);
         Ok(DynamicLinearization::inputs(x, zeta, &rr))
     }
 }

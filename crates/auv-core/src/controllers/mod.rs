@@ -12,6 +12,7 @@ mod dynamic_linearization;
 mod lyapunov_redesign;
 mod place;
 mod saturation;
+mod speed_bounds;
 mod time_varying;
 mod velocity_loop;
 
@@ -24,6 +25,7 @@ pub use lyapunov_redesign::{
 };
 pub use place::{Pole, place_chained};
 pub use saturation::Saturation;
+pub use speed_bounds::SpeedBounds;
 pub use time_varying::{StabilizerForm, TimeVaryingStabilizer, TimeVaryingStabilizerParams};
 pub use velocity_loop::{ACTUATED, UNACTUATED, VelocityLoop, VelocityLoopGains};
 

@@ -101,6 +101,48 @@ impl ActuatedCraft {
         Ok(self)
     }
 
+    /// The speed `U` (m/s) of a straight, level run through still water at the shaft limit with
+    /// the fins centred: the root of the surge force `X_hull(U) + X_prop(n_max, U) + X_fins(U)`.
+    /// The along-track speed no command can exceed for long (in a current the speed over the
+    /// ground differs by the current's component).
+    ///
+    /// # Example
+    /// ```
+    /// use auv_core::models::{ActuatedCraft, MarineCraft, Remus100Set, remus100_actuated,
+    ///     remus100_actuator_limits};
+    /// let (hull, propeller, fins) = remus100_actuated(Remus100Set::FieldAdjusted)?;
+    /// let craft = ActuatedCraft::new(MarineCraft::new(hull)?, propeller, fins,
+    ///     remus100_actuator_limits()?)?;
+    /// // 1525 rpm; Prestero's 1.51–1.54 m/s are at 1500 rpm.
+    /// assert!((1.52..1.58).contains(&craft.top_speed()));
+    /// # Ok::<(), auv_core::Error>(())
+    /// ```
+    #[must_use]
+    pub fn top_speed(&self) -> f64 {
+        let level = Vector6::zeros();
+        // ν with ν_r = (U, 0, …) at η = 0: the current is added back.
+        let water = -self.hull.relative_velocity(&level, &Vector6::zeros());
+        let n_max = self.limits.shaft_speed;
+        let surge = |u: f64| {
+            let nu = water + Vector6::new(u, 0.0, 0.0, 0.0, 0.0, 0.0);
+            self.hull.generalized_forces(&level, &nu)[0]
+                + self.actuator_force(&level, &nu, n_max, &[0.0; 4])[0]
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        while surge(hi) > 0.0 && hi < 1e3 {
+            (lo, hi) = (hi, 2.0 * hi);
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if surge(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
     /// The fin angles applied in state `s` (each within `±δ_max`).
     #[must_use]
     pub fn applied_fins(&self, s: &SVector<f64, ACTUATED_STATE>) -> [f64; 4] {

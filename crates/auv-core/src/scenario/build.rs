@@ -227,6 +227,12 @@ impl Scenario {
                 format!("{margin} is invalid: must be in (0, 0.5)"),
             ));
         }
+        let controller = self.default_speed_bounds(
+            controller,
+            remus100.as_ref(),
+            reference.as_deref(),
+            (t.start, t.end),
+        )?;
         let disturbance = s
             .disturbance
             .as_ref()
@@ -355,9 +361,15 @@ impl Scenario {
                 })?;
                 BuiltController::Approx(ApproxLinearization::new(gains))
             }
-            ControllerSpec::DynamicFeedbackLinearization { kv, kp, redesign } => {
+            ControllerSpec::DynamicFeedbackLinearization {
+                kv,
+                kp,
+                redesign,
+                speed_bounds,
+            } => {
                 let gains = PdGains::new(kv.expand(), kp.expand()).map_err(err)?;
-                let nominal = DynamicLinearization::new(gains);
+                let nominal = DynamicLinearization::new(gains)
+                    .with_speed_bounds(self.build_speed_bounds(*speed_bounds)?);
                 match redesign {
                     None => BuiltController::Dynamic(nominal),
                     Some(r) => {

@@ -38,6 +38,7 @@ pub mod mission;
 mod run;
 mod run_guided;
 pub mod schema;
+mod speed_bounds;
 mod states;
 mod tasks;
 

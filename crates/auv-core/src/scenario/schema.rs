@@ -310,6 +310,12 @@ pub enum ControllerSpec {
         /// Lyapunov redesign for an error on u₂, u₃ (`[controller.redesign]`, §6.1.2).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         redesign: Option<RedesignSpec>,
+        /// Bounds `[min, max]` (m/s) at which the compensator ζ₁ (the commanded speed along x)
+        /// stops integrating ([`crate::controllers::SpeedBounds`]). Unbounded by default (the
+        /// book's law); with `[model.actuators]`, [`crate::controllers::SpeedBounds::for_vehicle`]
+        /// by default: the vehicle's top speed and half the reference's slowest speed along x.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        speed_bounds: Option<[f64; 2]>,
     },
     /// Time-varying point stabilization (§4.5).
     TimeVaryingPointStabilization {

@@ -136,7 +136,9 @@ pub(super) fn actuator_sample(
 /// The allocator holds its own design model, which may differ from the plant (model error).
 /// There is no integrator in the velocity loop or the allocation, so saturation winds nothing
 /// up there; the kinematic controller's compensator `ζ` (if any) is integrated as its law
-/// says, whatever the actuators achieve.
+/// says. For dynamic feedback linearization, bound it with
+/// [`DynamicLinearization::with_speed_bounds`](crate::controllers::DynamicLinearization::with_speed_bounds)
+/// (scenarios on the actuated REMUS 100 do so by default, [`crate::controllers::SpeedBounds`]).
 ///
 /// # Example
 /// ```
