@@ -8,7 +8,7 @@ use auv_core::controllers::{
 };
 use auv_core::integrate::{IntegrationError, KEEP_GOING_EVERY, SolveOptions, Status};
 use auv_core::reference::{FlatFn, FlatOutputs, FlatTrajectory, Sinusoid};
-use auv_core::simulate::{ClosedLoop, Interrupt, SimulationOptions};
+use auv_core::simulate::{ClosedLoop, Interrupt, Run, SimulationOptions};
 use auv_core::transforms::{from_chained, to_power};
 use auv_core::{Error, SingularityKind};
 use nalgebra::{Vector4, Vector6};
@@ -74,6 +74,28 @@ fn approximate_linearization_tracks_the_book_sinusoid() {
     assert!(qe.norm() < 1e-4, "{qe}");
 }
 
+/// The errors `e = z − z_d` of the outputs `z = (x₁, x₃, x₅, x₆)` of a run of dynamic feedback
+/// linearization at `k_v = k_p = 4`, with the solution `(e₀ + (ė₀ + 2e₀)t)e^{−2t}` of
+/// `ë + 4ė + 4e = 0` from the first sample: `(t, e, exact)` at each sample.
+fn chain_errors(run: &Run<2>) -> Vec<(f64, Vector4<f64>, Vector4<f64>)> {
+    let z = |x: &Vector6<f64>| Vector4::new(x[0], x[2], x[4], x[5]);
+    let zdot = |x: &Vector6<f64>, zeta: &nalgebra::Vector2<f64>| {
+        Vector4::new(zeta[0], x[1] * zeta[0], x[3] * zeta[0], zeta[1])
+    };
+    let s0 = &run.samples[0];
+    let r0 = s0.reference.unwrap();
+    let e0 = z(&s0.x) - r0.flat.value;
+    let edot0 = zdot(&s0.x, &s0.zeta) - r0.flat.rate;
+    run.samples
+        .iter()
+        .map(|s| {
+            let e = z(&s.x) - s.reference.unwrap().flat.value;
+            let exact = (e0 + (edot0 + e0 * 2.0) * s.t) * (-2.0 * s.t).exp();
+            (s.t, e, exact)
+        })
+        .collect()
+}
+
 #[test]
 fn dynamic_feedback_linearization_gives_exact_double_integrator_errors() {
     let ctrl = DynamicLinearization::new(PdGains::uniform(4.0, 4.0).unwrap());
@@ -82,20 +104,8 @@ fn dynamic_feedback_linearization_gives_exact_double_integrator_errors() {
     let q0 = book_start();
     let run = cl.run((0.0, 10.0), &q0, &options(10.0, 100)).unwrap();
     assert_eq!(run.status, Status::Finished);
-    // z = (x₁, x₃, x₅, x₆) obeys ë + 4ė + 4e = 0 exactly: e(t) = (e₀ + (ė₀ + 2e₀)t)e^{−2t}.
-    let s0 = &run.samples[0];
-    let r0 = s0.reference.unwrap();
-    let z = |x: &Vector6<f64>| Vector4::new(x[0], x[2], x[4], x[5]);
-    let zdot = |x: &Vector6<f64>, zeta: &nalgebra::Vector2<f64>| {
-        Vector4::new(zeta[0], x[1] * zeta[0], x[3] * zeta[0], zeta[1])
-    };
-    let e0 = z(&s0.x) - r0.flat.value;
-    let edot0 = zdot(&s0.x, &s0.zeta) - r0.flat.rate;
-    for s in &run.samples {
-        let r = s.reference.unwrap();
-        let e = z(&s.x) - r.flat.value;
-        let exact = (e0 + (edot0 + e0 * 2.0) * s.t) * (-2.0 * s.t).exp();
-        assert!((e - exact).norm() < 1e-7, "t = {}: {e} vs {exact}", s.t);
+    for (t, e, exact) in chain_errors(&run) {
+        assert!((e - exact).norm() < 1e-7, "t = {t}: {e} vs {exact}");
     }
     let e_end = run.samples[100].x_error().unwrap();
     assert!(e_end.norm() < 1e-5, "{e_end}");
@@ -111,10 +121,6 @@ fn held_speed_leaves_the_lateral_chains_exact() {
         .with_speed_bounds(Some(bounds));
     let reference = Sinusoid::book();
     let cl = ClosedLoop::<_, 8, 2>::new(&ctrl, Some(&reference)).unwrap();
-    let z = |x: &Vector6<f64>| Vector4::new(x[0], x[2], x[4], x[5]);
-    let zdot = |x: &Vector6<f64>, zeta: &nalgebra::Vector2<f64>| {
-        Vector4::new(zeta[0], x[1] * zeta[0], x[3] * zeta[0], zeta[1])
-    };
     // x₁ = ±1: ahead (ζ₁ falls to the floor) and behind (it rises to the ceiling).
     for (x1, bound) in [(1.0, bounds.min()), (-1.0, bounds.max())] {
         let q0 = from_chained(&Vector6::new(x1, PI, 2.0, 0.0, 3.0, 0.0)).unwrap();
@@ -131,20 +137,9 @@ fn held_speed_leaves_the_lateral_chains_exact() {
                 .iter()
                 .all(|s| { (bounds.min() - 1e-6..=bounds.max() + 1e-6).contains(&s.zeta[0]) })
         );
-        let s0 = &run.samples[0];
-        let r0 = s0.reference.unwrap();
-        let e0 = z(&s0.x) - r0.flat.value;
-        let edot0 = zdot(&s0.x, &s0.zeta) - r0.flat.rate;
-        for s in &run.samples {
-            let r = s.reference.unwrap();
-            let e = z(&s.x) - r.flat.value;
-            let exact = (e0 + (edot0 + e0 * 2.0) * s.t) * (-2.0 * s.t).exp();
+        for (t, e, exact) in chain_errors(&run) {
             let lateral = (e - exact).remove_row(0);
-            assert!(
-                lateral.norm() < 1e-6,
-                "x₁ = {x1}, t = {}: {e} vs {exact}",
-                s.t
-            );
+            assert!(lateral.norm() < 1e-6, "x₁ = {x1}, t = {t}: {e} vs {exact}");
         }
         // The along-track chain catches up once released.
         assert!(run.samples[1000].x_error().unwrap().norm() < 1e-4);
