@@ -2,15 +2,14 @@
 //! along runs, the applied and achieved force when saturated, the validation of every limit,
 //! and the built-in scenarios' tracking error against a bound derived from their gains.
 
+mod common;
+
 use auv_core::controllers::{AllocationWeights, Allocator, RollControl};
-use auv_core::models::{
-    ActuatedCraft, ActuatorCommand, MarineCraft, Remus100Set, remus100_actuated,
-    remus100_actuator_limits,
-};
+use auv_core::models::{ActuatorCommand, Remus100Set, remus100_actuated};
 use auv_core::monte_carlo::{MonteCarlo, Perturbation, summarize};
 use auv_core::scenario::schema::{ControllerSpec, Gains4, ModelSpec};
 use auv_core::scenario::{BUILTIN, Scenario, ScenarioRun};
-use nalgebra::Vector3;
+use common::actuated::{design, late_error};
 use proptest::prelude::*;
 
 const WEAVE: &str = include_str!("../../../examples/scenarios/remus100-actuated-4.3-weave.toml");
@@ -33,17 +32,6 @@ fn with(text: &str, actuators: &str, initial: [f64; 6], end: f64) -> Scenario {
     let mut spec = Scenario::from_toml_str(&text).unwrap().spec().clone();
     spec.time.end = end;
     Scenario::from_spec(spec).unwrap()
-}
-
-/// The design craft of a built-in actuated scenario: trimmed, in its current, default limits.
-fn design(current: [f64; 3]) -> ActuatedCraft {
-    let (mut hull, propeller, fins) = remus100_actuated(Remus100Set::FieldAdjusted).unwrap();
-    hull.buoyancy = hull.weight;
-    let hull = MarineCraft::new(hull)
-        .unwrap()
-        .with_current(Vector3::from(current))
-        .unwrap();
-    ActuatedCraft::new(hull, propeller, fins, remus100_actuator_limits().unwrap()).unwrap()
 }
 
 proptest! {
@@ -322,15 +310,6 @@ fn saturated_samples(run: &ScenarioRun, t0: f64) -> usize {
         .iter()
         .filter(|x| x.t >= t0 && x.dynamics.unwrap().actuators.unwrap().saturation.any())
         .count()
-}
-
-/// The largest position error from `t0` s on.
-fn late_error(run: &ScenarioRun, t0: f64) -> f64 {
-    run.samples
-        .iter()
-        .filter(|s| s.t >= t0)
-        .map(|s| s.position_error())
-        .fold(0.0, f64::max)
 }
 
 /// In still water the redesign's boundary layer (`ε = 2`) keeps its term smooth where its

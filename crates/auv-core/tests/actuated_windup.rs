@@ -3,23 +3,15 @@
 //! ([`auv_core::controllers::SpeedBounds`]) instead of winding up while the propeller is at its
 //! limit, or falling to the singular set `ζ₁ = 0` while the vehicle waits for its reference.
 
+mod common;
+
 use auv_core::SingularityKind;
-use auv_core::models::{
-    ActuatedCraft, MarineCraft, Remus100Set, remus100_actuated, remus100_actuator_limits,
-};
 use auv_core::scenario::{Scenario, ScenarioRun};
+use common::actuated::{design, late_error};
 
 /// The still-water speed at the shaft limit of the built-in flights' design craft.
 fn top_speed() -> f64 {
-    let (hull, propeller, fins) = remus100_actuated(Remus100Set::FieldAdjusted).unwrap();
-    let craft = ActuatedCraft::new(
-        MarineCraft::new(hull).unwrap(),
-        propeller,
-        fins,
-        remus100_actuator_limits().unwrap(),
-    )
-    .unwrap();
-    craft.top_speed()
+    design([0.0; 3]).top_speed()
 }
 
 /// The built-in `name` started `ahead` metres along x from its own start; `unbounded` gives
@@ -106,12 +98,7 @@ fn the_floor_lets_a_vehicle_ahead_wait_for_its_reference() {
     let lowest = zeta1(&run).fold(f64::INFINITY, f64::min);
     assert!((lowest - floor).abs() < 1e-3, "{lowest} vs floor {floor}");
     let back = 30.0 / floor + 3.0 * 0.9 / 0.2;
-    let late = run
-        .samples
-        .iter()
-        .filter(|s| s.t >= back)
-        .map(|s| s.position_error())
-        .fold(0.0, f64::max);
+    let late = late_error(&run, back);
     assert!(back < 100.0 && late < 0.2, "{late} m after {back} s");
 }
 

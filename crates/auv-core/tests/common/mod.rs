@@ -1,6 +1,7 @@
 //! Shared proptest strategies and helpers for the integration tests.
 #![allow(dead_code)]
 
+pub mod actuated;
 pub mod geometry;
 pub mod ode;
 
