@@ -30,6 +30,7 @@
 //! the file, line and key.
 
 mod build;
+mod build_reference;
 mod build_remus100;
 mod builtin;
 mod error;
