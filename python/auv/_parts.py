@@ -46,7 +46,7 @@ def floats(values: Any, n: int, name: str) -> list[float]:
     """`values` as a list of `n` floats, or ValueError naming `name`."""
     try:
         out = [float(v) for v in values]
-    except TypeError:
+    except (TypeError, ValueError):
         raise ValueError(f"{name}: expected {n} numbers, got {values!r}") from None
     if len(out) != n:
         raise ValueError(f"{name}: expected {n} numbers, got {len(out)}")
