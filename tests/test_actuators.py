@@ -193,11 +193,17 @@ def test_speed_bounds_hold_the_compensator_of_a_vehicle_behind() -> None:
     d = auv.Scenario.builtin("remus100-actuated-4.4-turn").to_dict()
     d["initial"]["q"][0] -= 30.0
     d["time"]["end"] = 30.0
-    held = auv.simulate(auv.Scenario.from_dict(d))
+    scenario = auv.Scenario.from_dict(d)
+    bounds = scenario.speed_bounds
+    assert bounds is not None and 1.5 < bounds[1] < 1.6
+    held = auv.simulate(scenario)
     d["controller"]["speed_bounds"] = [0.0, 1000.0]
-    wound = auv.simulate(auv.Scenario.from_dict(d))
+    unbounded = auv.Scenario.from_dict(d)
+    assert unbounded.speed_bounds == (0.0, 1000.0)
+    assert auv.Scenario.builtin("book-4.4").speed_bounds is None
+    wound = auv.simulate(unbounded)
     zeta1 = held.zeta[:, 0]
-    assert 1.5 < zeta1.max() < 1.6
+    assert abs(zeta1.max() - bounds[1]) < 1e-3
     assert np.mean(np.abs(zeta1 - zeta1.max()) < 1e-3) > 0.5  # held for most of the run
     assert wound.zeta[:, 0].max() > 3 * zeta1.max()
 
@@ -205,6 +211,6 @@ def test_speed_bounds_hold_the_compensator_of_a_vehicle_behind() -> None:
 def test_bad_speed_bounds_raise_naming_the_parameter() -> None:
     c = auv.controllers.DynamicFeedbackLinearization(0.9, 0.2, speed_bounds=(0.5, 1.5))
     assert c.to_dict()["speed_bounds"] == [0.5, 1.5]
-    for bounds in [(1.0, 0.5), (-0.1, 1.0), (0.5, float("nan")), (0.5,)]:
+    for bounds in [(1.0, 0.5), (-0.1, 1.0), (0.5, float("nan")), (0.5,), ("a", 1.0)]:
         with pytest.raises(ValueError, match="speed_bounds"):
             auv.controllers.DynamicFeedbackLinearization(0.9, 0.2, speed_bounds=bounds)

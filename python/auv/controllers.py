@@ -126,7 +126,8 @@ class DynamicFeedbackLinearization(_Controller):
         ``(min, max)`` in m/s at which the compensator ζ₁, the commanded speed along x, stops
         integrating (anti-windup; the lateral chains stay exactly linear). By default the
         book's unbounded law, except on the actuated REMUS 100, where the bounds are half the
-        reference's slowest speed along x and the vehicle's top speed (docs/remus100.md).
+        reference's slowest speed along x and the vehicle's top speed plus the current along
+        x (docs/remus100.md); ``Scenario.speed_bounds`` gives those a run applies.
 
     Raises
     ------

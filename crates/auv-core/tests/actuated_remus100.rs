@@ -9,7 +9,8 @@ use auv_core::models::{ActuatorCommand, Remus100Set, remus100_actuated};
 use auv_core::monte_carlo::{MonteCarlo, Perturbation, summarize};
 use auv_core::scenario::schema::{ControllerSpec, Gains4, ModelSpec};
 use auv_core::scenario::{BUILTIN, Scenario, ScenarioRun};
-use common::actuated::{design, late_error};
+use common::actuated::design;
+use common::actuated::speed_bounds::late_error;
 use proptest::prelude::*;
 
 const WEAVE: &str = include_str!("../../../examples/scenarios/remus100-actuated-4.3-weave.toml");

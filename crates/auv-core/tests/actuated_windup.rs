@@ -1,55 +1,22 @@
 //! The compensator of dynamic feedback linearization on the actuated REMUS 100: `ζ₁`, the
 //! commanded speed along x, held within the vehicle's speed bounds
 //! ([`auv_core::controllers::SpeedBounds`]) instead of winding up while the propeller is at its
-//! limit, or falling to the singular set `ζ₁ = 0` while the vehicle waits for its reference.
+//! limit, or falling to the singular set `ζ₁ = 0` while the vehicle waits for its reference;
+//! through `examples/remus100_speed_bounds.rs` (the code of `docs/remus100.md`'s table).
 
 mod common;
 
 use auv_core::SingularityKind;
-use auv_core::scenario::{Scenario, ScenarioRun};
-use common::actuated::{design, late_error};
+use auv_core::scenario::Scenario;
+use auv_core::scenario::schema::{ModelSpec, ReferenceSpec};
+use common::actuated::design;
+use common::actuated::speed_bounds::{
+    FLIGHTS, MOVED, closing_time, flight, late_error, lateral_error, zeta1_range,
+};
 
-/// The still-water speed at the shaft limit of the built-in flights' design craft.
-fn top_speed() -> f64 {
-    design([0.0; 3]).top_speed()
-}
-
-/// The built-in `name` started `ahead` metres along x from its own start; `unbounded` gives
-/// the book's law (no floor, a ceiling far out of reach).
-fn flight(name: &str, ahead: f64, unbounded: bool) -> Scenario {
-    let mut spec = Scenario::builtin(name).unwrap().spec().clone();
-    spec.initial.q.as_mut().unwrap()[0] += ahead;
-    let mut text = Scenario::from_spec(spec).unwrap().to_toml();
-    if unbounded {
-        text = text.replacen("\nkp = ", "\nspeed_bounds = [0.0, 1000.0]\nkp = ", 1);
-    }
-    Scenario::from_toml_str(&text).unwrap()
-}
-
-fn zeta1(run: &ScenarioRun) -> impl Iterator<Item = f64> + '_ {
-    run.samples.iter().map(|s| s.zeta[0])
-}
-
-/// The largest error of the lateral chains `(x₃, x₅)` from `t0` s on.
-fn lateral_error(run: &ScenarioRun, t0: f64) -> f64 {
-    run.samples
-        .iter()
-        .filter(|s| s.t >= t0)
-        .map(|s| {
-            let e = s.x_error().unwrap();
-            e[2].abs().max(e[4].abs())
-        })
-        .fold(0.0, f64::max)
-}
-
-/// Half the slowest along-x speed of the reference: the default floor.
-fn floor(run: &ScenarioRun) -> f64 {
-    let slowest = run
-        .samples
-        .iter()
-        .map(|s| s.reference.unwrap().flat.rate[0])
-        .fold(f64::INFINITY, f64::min);
-    0.5 * slowest.min(top_speed())
+/// The bounds a scenario's run applies.
+fn bounds(scenario: &Scenario) -> auv_core::controllers::SpeedBounds {
+    scenario.speed_bounds().unwrap().unwrap()
 }
 
 /// 30 m behind its reference, the vehicle runs at full shaft speed for a minute. The book's law
@@ -59,17 +26,15 @@ fn floor(run: &ScenarioRun) -> f64 {
 /// that error to the vehicle's own shortfall: sub-metre.
 #[test]
 fn the_compensator_holds_at_the_top_speed_while_the_vehicle_catches_up() {
-    let top = top_speed();
-    for name in ["remus100-actuated-4.4-turn", "remus100-actuated-6.1-turn"] {
-        let held = flight(name, -30.0, false).run().unwrap();
-        let wound = flight(name, -30.0, true).run().unwrap();
-        let held_max = zeta1(&held).fold(0.0, f64::max);
-        let wound_max = zeta1(&wound).fold(0.0, f64::max);
+    for name in MOVED {
+        let scenario = flight(name, -30.0, false).unwrap();
+        let top = bounds(&scenario).max();
+        let held = scenario.run().unwrap();
+        let wound = flight(name, -30.0, true).unwrap().run().unwrap();
+        let (_, held_max) = zeta1_range(&held.samples);
+        let (_, wound_max) = zeta1_range(&wound.samples);
         // At the ceiling within one integrator step's overshoot.
-        assert!(
-            held_max <= top + 1e-3 && held_max >= top - 1e-3,
-            "{name}: {held_max}"
-        );
+        assert!((held_max - top).abs() < 1e-3, "{name}: {held_max} vs {top}");
         assert!(wound_max > 3.0 * top, "{name}: {wound_max}");
         let (eh, ew) = (lateral_error(&held, 40.0), lateral_error(&wound, 40.0));
         assert!(
@@ -80,47 +45,50 @@ fn the_compensator_holds_at_the_top_speed_while_the_vehicle_catches_up() {
 }
 
 /// 30 m ahead of its reference, the book's law drives `ζ₁` to 0 within a second, where the
-/// chained inputs are undefined; the floor holds the vehicle at half the reference's slowest
-/// speed along x, so the reference closes at least that fast: the flight is back on it within
-/// `30 m / ζ_min` and the law's memory `3k_v/k_p`, and then as close as in its own flight.
+/// chained inputs are undefined; the floor, half the reference's slowest speed along x, holds
+/// the vehicle back, so the reference closes at least that fast: the flight is back on it
+/// within `30 m / ζ_min` and the law's memory `3k_v/k_p`, and then as close as in its own
+/// flight.
 #[test]
 fn the_floor_lets_a_vehicle_ahead_wait_for_its_reference() {
-    let name = "remus100-actuated-4.4-turn";
-    let failed = flight(name, 30.0, true).run().unwrap_err();
-    let auv_core::Error::Singularity(e) = &failed.error else {
-        panic!("{}", failed.error);
-    };
-    assert_eq!(e.kind, SingularityKind::Zeta1Zero);
-    assert!(failed.partial.samples.last().unwrap().t < 1.0);
+    for name in MOVED {
+        let failed = flight(name, 30.0, true).unwrap().run().unwrap_err();
+        let auv_core::Error::Singularity(e) = &failed.error else {
+            panic!("{name}: {}", failed.error);
+        };
+        assert_eq!(e.kind, SingularityKind::Zeta1Zero, "{name}");
+        assert!(e.t.unwrap() < 1.0, "{name}: {:?}", e.t);
 
-    let run = flight(name, 30.0, false).run().unwrap();
-    let floor = floor(&run);
-    let lowest = zeta1(&run).fold(f64::INFINITY, f64::min);
-    assert!((lowest - floor).abs() < 1e-3, "{lowest} vs floor {floor}");
-    let back = 30.0 / floor + 3.0 * 0.9 / 0.2;
-    let late = late_error(&run, back);
-    assert!(back < 100.0 && late < 0.2, "{late} m after {back} s");
+        let scenario = flight(name, 30.0, false).unwrap();
+        let run = scenario.run().unwrap();
+        let slowest = run
+            .samples
+            .iter()
+            .map(|s| s.reference.unwrap().flat.rate[0])
+            .fold(f64::INFINITY, f64::min);
+        let floor = bounds(&scenario).min();
+        assert!((floor - 0.5 * slowest).abs() < 1e-9, "{name}: {floor}");
+        let (lowest, _) = zeta1_range(&run.samples);
+        assert!((lowest - floor).abs() < 1e-3, "{name}: {lowest} vs {floor}");
+        let back = closing_time(&scenario, 30.0).unwrap();
+        let late = late_error(&run, back);
+        assert!(
+            back < 100.0 && late < 0.2,
+            "{name}: {late} m after {back} s"
+        );
+    }
 }
 
 /// In the built-in flights `ζ₁` never reaches its bounds: they fly the book's law.
 #[test]
 fn the_built_in_flights_stay_inside_the_speed_bounds() {
-    let top = top_speed();
-    for name in [
-        "remus100-actuated-4.4-turn",
-        "remus100-actuated-4.4-turn-current",
-        "remus100-actuated-4.4-waypoints",
-        "remus100-actuated-6.1-turn",
-        "remus100-actuated-6.1-turn-current",
-    ] {
-        let run = Scenario::builtin(name).unwrap().run().unwrap();
-        let floor = floor(&run);
-        let (lo, hi) = zeta1(&run).fold((f64::INFINITY, 0.0_f64), |(lo, hi), z| {
-            (lo.min(z), hi.max(z))
-        });
+    for name in FLIGHTS {
+        let scenario = Scenario::builtin(name).unwrap();
+        let b = bounds(&scenario);
+        let (lo, hi) = zeta1_range(&scenario.run().unwrap().samples);
         assert!(
-            floor < lo && hi < top,
-            "{name}: ζ₁ in [{lo}, {hi}], bounds [{floor}, {top}]"
+            b.min() < lo && hi < b.max(),
+            "{name}: ζ₁ in [{lo}, {hi}], bounds {b:?}"
         );
     }
 }
@@ -144,4 +112,76 @@ fn bad_speed_bounds_name_their_key() {
             "{bounds}: {e}"
         );
     }
+}
+
+/// The default ceiling is the fastest speed along x over the ground: the top speed through the
+/// water plus the current's x component (0.2 m/s on the built-in current flights).
+#[test]
+fn a_following_current_raises_the_ceiling() {
+    let name = "remus100-actuated-4.4-turn-current";
+    let ModelSpec::Remus100 { current, .. } = Scenario::builtin(name).unwrap().spec().model else {
+        unreachable!("{name} is a REMUS 100 scenario")
+    };
+    let ceiling = design(current).top_speed() + current[0];
+    let held = flight(name, -30.0, false).unwrap();
+    assert!((bounds(&held).max() - ceiling).abs() < 1e-12);
+    let (_, held_max) = zeta1_range(&held.run().unwrap().samples);
+    assert!(
+        (held_max - ceiling).abs() < 1e-3,
+        "{held_max} vs ceiling {ceiling}"
+    );
+}
+
+/// A reference faster along x at its start than the ceiling starts `ζ₁` at the ceiling, not
+/// at `ż_d1(t₀)` (eq. 4.32), and it never rises past it.
+#[test]
+fn the_compensator_starts_within_its_bounds() {
+    let text = Scenario::builtin("remus100-actuated-4.4-turn")
+        .unwrap()
+        .to_toml();
+    let slow = text.replacen("\nkp = ", "\nspeed_bounds = [0.5, 0.9]\nkp = ", 1);
+    let run = Scenario::from_toml_str(&slow).unwrap().run().unwrap();
+    let start = run.samples[0].reference.unwrap().flat.rate[0];
+    assert!(start > 1.0, "the reference starts at {start} m/s along x");
+    assert_eq!(run.samples[0].zeta[0], 0.9);
+    let (_, highest) = zeta1_range(&run.samples);
+    assert!(highest <= 0.9 + 1e-3, "{highest}");
+}
+
+/// No default bounds where they cannot be formed. A reference that runs back along x keeps the
+/// book's law: a floor would hold `ζ₁ < 0` from moving further from the singular set `ζ₁ = 0`.
+/// (Reversing, the REMUS 100 loses the path, its fins in reverse flow; the test reads the
+/// partial run.) A current along x stronger than the top speed is an error naming the key to set.
+#[test]
+fn the_default_bounds_need_a_reference_moving_forward_and_headway() {
+    let turn = Scenario::builtin("remus100-actuated-4.4-turn").unwrap();
+    let mut back = turn.spec().clone();
+    back.reference = Some(ReferenceSpec::Line {
+        start: [0.0, 0.0, 5.0],
+        velocity: [-1.2, 0.0, 0.0],
+    });
+    back.initial.q.as_mut().unwrap()[5] = 0.0;
+    let back = Scenario::from_spec(back).unwrap();
+    assert_eq!(back.speed_bounds().unwrap(), None);
+    let samples = match back.run() {
+        Ok(run) => run.samples,
+        Err(failed) => failed.partial.samples,
+    };
+    let lowest = samples.iter().map(|s| s.zeta[0]).fold(0.0, f64::min);
+    assert!(
+        samples[0].zeta[0] == -1.2 && lowest < -1.3,
+        "ζ₁ from {} down to {lowest}",
+        samples[0].zeta[0]
+    );
+
+    let mut against = turn.spec().clone();
+    let ModelSpec::Remus100 { current, .. } = &mut against.model else {
+        unreachable!("a REMUS 100 scenario")
+    };
+    *current = [-2.0, 0.0, 0.0];
+    let e = Scenario::from_spec(against).unwrap_err().to_string();
+    assert!(
+        e.contains("controller.speed_bounds") && e.contains("-2"),
+        "{e}"
+    );
 }

@@ -88,6 +88,18 @@ impl Scenario {
         &self.inner.spec().description
     }
 
+    /// The bounds ``(min, max)`` (m/s) on the compensator ζ₁ of dynamic feedback linearization
+    /// that a run applies: ``[controller] speed_bounds``, or on the actuated REMUS 100 the
+    /// vehicle's by default; ``None`` for the book's unbounded law or another controller.
+    #[getter]
+    fn speed_bounds(&self, py: Python<'_>) -> PyResult<Option<(f64, f64)>> {
+        let bounds = self
+            .inner
+            .speed_bounds()
+            .map_err(|e| to_pyerr(py, e, None))?;
+        Ok(bounds.map(|b| (b.min(), b.max())))
+    }
+
     /// The scenario as a dict (the tables of the TOML format, with defaults filled in).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let value = toml::Value::try_from(self.inner.spec())

@@ -72,8 +72,9 @@ impl PdGains {
 /// The compensator starts at `ζ(t₀) = (ż_d1(t₀), ż_d4(t₀))` (eq. 4.32). It is singular where
 /// `ζ₁ = 0` ([`SingularityKind::Zeta1Zero`]).
 ///
-/// With [`with_speed_bounds`](Self::with_speed_bounds), `ζ₁` (the commanded speed along x) stops
-/// integrating at the bounds: conditional integration against windup, see [`SpeedBounds`].
+/// With [`with_speed_bounds`](Self::with_speed_bounds), `ζ₁` (the commanded speed along x) starts
+/// within the bounds ([`SpeedBounds::clamp`]) and stops integrating at them: conditional
+/// integration against windup, see [`SpeedBounds`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DynamicLinearization {
     gains: PdGains,
@@ -122,7 +123,10 @@ impl Controller<2> for DynamicLinearization {
         r0: Option<&ReferencePoint>,
     ) -> Result<SVector<f64, 2>> {
         let r0 = require_reference(r0)?;
-        let zeta = Vector2::new(r0.flat.rate[0], r0.flat.rate[3]);
+        let mut zeta = Vector2::new(r0.flat.rate[0], r0.flat.rate[3]);
+        if let Some(bounds) = &self.speed_bounds {
+            zeta[0] = bounds.clamp(zeta[0]);
+        }
         check_zeta1(t0, x0, &zeta)?;
         Ok(zeta)
     }

@@ -63,17 +63,20 @@ impl SpeedBounds {
         Ok(Self { min, max })
     }
 
-    /// The bounds for a vehicle whose top speed is `top` (m/s) flying `reference` over
-    /// `t_span`: the ceiling `top`, the floor half the slowest along-x speed `ż_d1` of the
-    /// reference (sampled every 0.1 s, at most 10⁶ times), and at most `top/2`.
+    /// The bounds for a vehicle whose fastest speed along x over the ground is `ceiling` (m/s)
+    /// flying `reference` over `t_span`: that ceiling, and the floor half the slowest along-x
+    /// speed `ż_d1` of the reference (sampled every 0.1 s, at most 10⁶ times), at most
+    /// `ceiling/2`. For a craft in a current the ceiling is its top speed through the water plus
+    /// the current's x component.
     ///
     /// A floor above the reference's along-x speed would keep the vehicle ahead of it; at half
     /// that speed the law can still slow the vehicle to wait for its reference, and `ζ₁` stays
-    /// away from 0. A reference that stops or turns back (`ż_d1 ≤ 0`) gets the floor 0: it
-    /// crosses the law's singular set itself.
+    /// away from 0. A reference that stops or turns back somewhere (`ż_d1 ≤ 0`) gets no bounds
+    /// (`None`): it crosses the law's singular set `ζ₁ = 0` itself, and a floor would hold `ζ₁`
+    /// on the wrong side of it.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] (`speed_bounds.max`) unless `top` is finite and positive;
+    /// [`Error::InvalidParameter`] (`speed_bounds.max`) unless `ceiling` is finite and positive;
     /// the reference's own errors.
     ///
     /// # Example
@@ -85,15 +88,25 @@ impl SpeedBounds {
     /// let heading = 60_f64.to_radians();
     /// let velocity = Vector3::new(1.2 * heading.cos(), 1.2 * heading.sin(), 0.0);
     /// let line = StraightLine::new(Vector3::zeros(), velocity)?;
-    /// let bounds = SpeedBounds::for_vehicle(1.57, &line, (0.0, 100.0))?;
+    /// let bounds = SpeedBounds::for_vehicle(1.57, &line, (0.0, 100.0))?.unwrap();
     /// assert!((bounds.min() - 0.3).abs() < 1e-12 && bounds.max() == 1.57);
+    /// // Flown backwards along x: no bounds.
+    /// let back = StraightLine::new(Vector3::zeros(), -velocity)?;
+    /// assert!(SpeedBounds::for_vehicle(1.57, &back, (0.0, 100.0))?.is_none());
     /// # Ok::<(), auv_core::Error>(())
     /// ```
     pub fn for_vehicle(
-        top: f64,
+        ceiling: f64,
         reference: &dyn FlatTrajectory,
         t_span: (f64, f64),
-    ) -> Result<Self> {
+    ) -> Result<Option<Self>> {
+        if !(ceiling.is_finite() && ceiling > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "speed_bounds.max",
+                value: ceiling,
+                reason: "the vehicle's fastest speed along x must be finite and positive",
+            });
+        }
         let (t0, t1) = t_span;
         let samples = ((t1 - t0) / 0.1).ceil().clamp(1.0, 1e6);
         let mut slowest = f64::INFINITY;
@@ -101,7 +114,17 @@ impl SpeedBounds {
             let t = t0 + (t1 - t0) * (i as f64 / samples);
             slowest = slowest.min(reference.forward_speed(t)?);
         }
-        Self::new((0.5 * slowest.min(top)).max(0.0), top)
+        if slowest <= 0.0 {
+            return Ok(None);
+        }
+        Self::new(0.5 * slowest.min(ceiling), ceiling).map(Some)
+    }
+
+    /// `ζ₁` brought within the bounds: where the compensator starts when the reference's
+    /// along-x speed at `t₀` (eq. 4.32) lies outside them.
+    #[must_use]
+    pub fn clamp(&self, zeta1: f64) -> f64 {
+        zeta1.clamp(self.min, self.max)
     }
 
     /// The floor `ζ_min` (m/s).

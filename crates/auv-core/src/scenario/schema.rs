@@ -313,7 +313,8 @@ pub enum ControllerSpec {
         /// Bounds `[min, max]` (m/s) at which the compensator ζ₁ (the commanded speed along x)
         /// stops integrating ([`crate::controllers::SpeedBounds`]). Unbounded by default (the
         /// book's law); with `[model.actuators]`, [`crate::controllers::SpeedBounds::for_vehicle`]
-        /// by default: the vehicle's top speed and half the reference's slowest speed along x.
+        /// by default: the vehicle's top speed plus the current along x, and half the
+        /// reference's slowest speed along x (none if the reference stops or turns back along x).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         speed_bounds: Option<[f64; 2]>,
     },

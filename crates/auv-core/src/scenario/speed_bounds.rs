@@ -10,6 +10,34 @@ use crate::controllers::{SpeedBounds, TrackingRedesign};
 use crate::reference::FlatTrajectory;
 
 impl Scenario {
+    /// The bounds on the compensator `ζ₁` of dynamic feedback linearization that a run applies:
+    /// `[controller] speed_bounds`, or on the actuated REMUS 100 the vehicle's by default;
+    /// `None` for the book's unbounded law or another controller.
+    ///
+    /// # Example
+    /// ```
+    /// use auv_core::scenario::Scenario;
+    /// let turn = Scenario::builtin("remus100-actuated-4.4-turn")?;
+    /// let bounds = turn.speed_bounds()?.unwrap();
+    /// // The top speed at the shaft limit, and half the reference's slowest speed along x: at
+    /// // 1.2 m/s, turning by at most 60°, between 0.3 and 0.6 m/s.
+    /// assert!((1.5..1.6).contains(&bounds.max()));
+    /// assert!((0.3..=0.6).contains(&bounds.min()));
+    /// assert!(Scenario::builtin("book-4.4")?.speed_bounds()?.is_none());
+    /// # Ok::<(), auv_core::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Cannot occur for a validated scenario (kept typed for scenarios built in code).
+    pub fn speed_bounds(&self) -> crate::Result<Option<SpeedBounds>> {
+        let built = self.build().map_err(Error::Scenario)?;
+        Ok(match &built.controller {
+            BuiltController::Dynamic(c) => c.speed_bounds().copied(),
+            BuiltController::TrackingRedesign(c) => c.nominal().speed_bounds().copied(),
+            _ => None,
+        })
+    }
+
     /// `[controller] speed_bounds`, validated; an error names the key and the value.
     pub(super) fn build_speed_bounds(
         &self,
@@ -28,9 +56,11 @@ impl Scenario {
             .transpose()
     }
 
-    /// `controller` with the actuated vehicle's speed bounds ([`SpeedBounds::for_vehicle`],
-    /// on the allocation's design craft) when it is dynamic feedback linearization without
-    /// `speed_bounds` of its own; any other controller or plant as it is.
+    /// `controller` with the actuated vehicle's speed bounds ([`SpeedBounds::for_vehicle`]) when
+    /// it is dynamic feedback linearization without `speed_bounds` of its own: the ceiling the
+    /// allocation's design craft's top speed plus the current's x component, none for a
+    /// reference that does not keep moving forward along x. Any other controller or plant as it
+    /// is.
     pub(super) fn default_speed_bounds(
         &self,
         controller: BuiltController,
@@ -43,9 +73,20 @@ impl Scenario {
             return Ok(controller);
         };
         let bounds = || {
-            SpeedBounds::for_vehicle(allocator.design().top_speed(), reference, t_span)
-                .map(Some)
-                .map_err(|e| self.core_error("controller", e))
+            let design = allocator.design();
+            let (top, current) = (design.top_speed(), design.hull().current()[0]);
+            if top + current <= 0.0 {
+                return Err(self.key_error(
+                    "controller.speed_bounds",
+                    format!(
+                        "has no default: the vehicle's top speed, {top:.3} m/s through the \
+                         water, and the current's {current} m/s along x make no headway; give \
+                         the bounds"
+                    ),
+                ));
+            }
+            SpeedBounds::for_vehicle(top + current, reference, t_span)
+                .map_err(|e| self.core_error("reference", e))
         };
         Ok(match controller {
             BuiltController::Dynamic(c) if c.speed_bounds().is_none() => {

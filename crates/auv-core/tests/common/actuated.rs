@@ -3,7 +3,6 @@
 use auv_core::models::{
     ActuatedCraft, MarineCraft, Remus100Set, remus100_actuated, remus100_actuator_limits,
 };
-use auv_core::scenario::ScenarioRun;
 use nalgebra::Vector3;
 
 /// The design craft of a built-in actuated scenario: trimmed, in its current, default limits.
@@ -17,11 +16,6 @@ pub fn design(current: [f64; 3]) -> ActuatedCraft {
     ActuatedCraft::new(hull, propeller, fins, remus100_actuator_limits().unwrap()).unwrap()
 }
 
-/// The largest position error from `t0` s on.
-pub fn late_error(run: &ScenarioRun, t0: f64) -> f64 {
-    run.samples
-        .iter()
-        .filter(|s| s.t >= t0)
-        .map(|s| s.position_error())
-        .fold(0.0, f64::max)
-}
+/// `examples/remus100_speed_bounds.rs`, the code of docs/remus100.md's speed-bounds tables.
+#[path = "../../../../examples/remus100_speed_bounds.rs"]
+pub mod speed_bounds;
