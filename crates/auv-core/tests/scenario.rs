@@ -171,6 +171,24 @@ fn unknown_and_missing_keys_are_located() {
 
     let e = err("name = \"x\"\n[controller\n");
     assert_eq!(e.line, Some(2), "{e}");
+
+    // Inside a tagged table (parsed whole, so serde names no field) a wrong type or length is
+    // found by its value.
+    for (bad, key) in [
+        ("poles = [-2.0, -2.0]", "controller.poles"),
+        ("poles = \"fast\"", "controller.poles"),
+    ] {
+        let text = GOOD.replace("poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]", bad);
+        let e = err(&text);
+        assert_eq!(e.key.as_deref(), Some(key), "{e}");
+        let line = text.lines().position(|l| l == bad).unwrap() + 1;
+        assert_eq!(e.line, Some(line), "{e}");
+    }
+    let text = GOOD.replace("amplitude = 1.0", "amplitude = true");
+    assert_eq!(err(&text).key.as_deref(), Some("reference.amplitude"));
+    // A value in backticks is not a field.
+    let text = GOOD.replace("end = 10.0", "end = true");
+    assert_eq!(err(&text).key.as_deref(), Some("time.end"));
 }
 
 #[test]

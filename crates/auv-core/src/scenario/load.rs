@@ -55,7 +55,21 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
         .and_then(|l| l.split_once('='))
         .map(|(k, _)| k.trim().to_owned())
         .filter(|k| !k.is_empty() && !k.starts_with('[') && !k.starts_with('#'));
-    let field = message.split('`').nth(1).map(str::to_owned).or(key_on_line);
+    // (Backticks in `invalid type: integer `3`` quote the value, not a field.)
+    let names_field = [
+        "unknown field",
+        "missing field",
+        "duplicate field",
+        "unknown variant",
+    ]
+    .iter()
+    .any(|p| message.starts_with(p));
+    let field = message
+        .split('`')
+        .nth(1)
+        .filter(|_| names_field)
+        .map(str::to_owned)
+        .or(key_on_line);
     let table = line.and_then(|l| table_at_line(text, l)).map(str::to_owned);
     let key = match (table, field) {
         (Some(t), Some(f)) if !message.starts_with("unknown variant") => Some(format!("{t}.{f}")),
@@ -66,7 +80,10 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
                 .filter(|k| k != "kind")
                 .map_or_else(|| t.clone(), |k| format!("{t}.{k}")),
         ),
-        (Some(t), None) => Some(t),
+        // A wrong type or length inside a tagged table names no field: find it by its value.
+        (Some(t), None) => Some(
+            key_by_unexpected(text, &t, &message).map_or_else(|| t.clone(), |k| format!("{t}.{k}")),
+        ),
         (None, f) => f,
     };
     // Tagged tables are parsed as a whole, so the span points at the table; find the key's own
@@ -96,4 +113,150 @@ fn key_with_value(text: &str, table: &str, value: &str) -> Option<String> {
             quoted.iter().any(|q| v == q)
         })
         .map(|(k, _)| k.trim().to_owned())
+}
+
+/// The value a serde type or length error describes: `invalid length 1, expected …`,
+/// `invalid type: string "fast", expected …`, `invalid value: integer `-1`, expected …`.
+#[derive(Debug, PartialEq)]
+enum Unexpected {
+    Length(usize),
+    Str(String),
+    Integer(i64),
+    Float(f64),
+    Boolean(bool),
+    Sequence,
+    Map,
+}
+
+impl Unexpected {
+    fn parse(message: &str) -> Option<Self> {
+        if let Some(rest) = message.strip_prefix("invalid length ") {
+            return rest
+                .split(',')
+                .next()?
+                .trim()
+                .parse()
+                .ok()
+                .map(Self::Length);
+        }
+        let rest = message
+            .strip_prefix("invalid type: ")
+            .or_else(|| message.strip_prefix("invalid value: "))?;
+        let (what, _) = rest.rsplit_once(", expected")?;
+        let ticked = |prefix: &str| {
+            what.strip_prefix(prefix)
+                .and_then(|v| v.strip_prefix('`')?.strip_suffix('`'))
+                .map(str::to_owned)
+        };
+        if let Some(v) = what.strip_prefix("string ") {
+            return unquote(v).map(Self::Str);
+        }
+        if let Some(v) = ticked("integer ") {
+            return v.parse().ok().map(Self::Integer);
+        }
+        if let Some(v) = ticked("floating point ") {
+            return v.parse().ok().map(Self::Float);
+        }
+        if let Some(v) = ticked("boolean ") {
+            return v.parse().ok().map(Self::Boolean);
+        }
+        match what {
+            "sequence" => Some(Self::Sequence),
+            "map" => Some(Self::Map),
+            _ => None,
+        }
+    }
+
+    fn fits(&self, value: &toml::Value) -> bool {
+        use toml::Value as V;
+        match (self, value) {
+            (Self::Length(n), V::Array(a)) => a.len() == *n,
+            (Self::Str(s), V::String(v)) => s == v,
+            (Self::Integer(i), V::Integer(v)) => i == v,
+            (Self::Float(f), V::Float(v)) => f == v || (f.is_nan() && v.is_nan()),
+            (Self::Boolean(b), V::Boolean(v)) => b == v,
+            (Self::Sequence, V::Array(_)) | (Self::Map, V::Table(_)) => true,
+            _ => false,
+        }
+    }
+}
+
+/// `"text"` without its quotes (serde writes the string with Rust's escapes; a string with
+/// escapes is left unmatched).
+fn unquote(quoted: &str) -> Option<String> {
+    let inner = quoted.strip_prefix('"')?.strip_suffix('"')?;
+    (!inner.contains('\\')).then(|| inner.to_owned())
+}
+
+/// The key of `table` whose value is the one a type or length error describes: a tagged table
+/// is parsed as a whole, and the error names no field. `None` unless exactly one key fits.
+fn key_by_unexpected(text: &str, table: &str, message: &str) -> Option<String> {
+    let unexpected = Unexpected::parse(message)?;
+    let doc: toml::Table = text.parse().ok()?;
+    let entries = table
+        .split('.')
+        .try_fold(&doc, |t, k| t.get(k)?.as_table())?;
+    let mut fitting = entries
+        .iter()
+        .filter(|(k, v)| k.as_str() != "kind" && unexpected.fits(v));
+    let (key, _) = fitting.next()?;
+    fitting.next().is_none().then(|| key.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_the_value_of_a_type_or_length_error() {
+        let cases = [
+            (
+                "invalid length 1, expected an array of length 2",
+                Unexpected::Length(1),
+            ),
+            (
+                "invalid type: string \"fast\", expected an array of length 2",
+                Unexpected::Str("fast".into()),
+            ),
+            (
+                "invalid type: integer `3`, expected a string",
+                Unexpected::Integer(3),
+            ),
+            (
+                "invalid type: floating point `1.5`, expected a string",
+                Unexpected::Float(1.5),
+            ),
+            (
+                "invalid type: boolean `true`, expected f64",
+                Unexpected::Boolean(true),
+            ),
+            ("invalid type: sequence, expected f64", Unexpected::Sequence),
+            (
+                "invalid value: integer `-1`, expected u32",
+                Unexpected::Integer(-1),
+            ),
+        ];
+        for (message, value) in cases {
+            assert_eq!(Unexpected::parse(message), Some(value), "{message}");
+        }
+        assert_eq!(Unexpected::parse("missing field `kp`"), None);
+    }
+
+    #[test]
+    fn names_the_one_key_that_fits() {
+        let text = "[controller]\nkind = \"x\"\nkv = [1.0, 2.0]\nkp = [1.0]\nname = \"fast\"\n";
+        let key = |m| key_by_unexpected(text, "controller", m);
+        assert_eq!(
+            key("invalid length 1, expected an array of length 2").as_deref(),
+            Some("kp")
+        );
+        assert_eq!(
+            key("invalid type: string \"fast\", expected f64").as_deref(),
+            Some("name")
+        );
+        // Two arrays: no single key.
+        assert_eq!(key("invalid type: sequence, expected f64"), None);
+        // The tag is never the culprit of a field's error.
+        assert_eq!(key("invalid type: string \"x\", expected f64"), None);
+    }
 }
