@@ -186,6 +186,17 @@ fn unknown_and_missing_keys_are_located() {
     }
     let text = GOOD.replace("amplitude = 1.0", "amplitude = true");
     assert_eq!(err(&text).key.as_deref(), Some("reference.amplitude"));
+    // Sub-tables are parsed with their table, and searched with it: named when one key fits,
+    // the table alone when several do (here `current` and `weights`, both of length 3).
+    let actuated =
+        include_str!("../../../examples/scenarios/remus100-actuated-4.4-turn-current.toml");
+    for (bad, key) in [
+        ("fin_angle_deg = \"20\"", "model.actuators.fin_angle_deg"),
+        ("weights = [1.0, 1.0, 1.0]", "model"),
+    ] {
+        let text = actuated.replace("roll = \"passive\"", &format!("roll = \"passive\"\n{bad}"));
+        assert_eq!(err(&text).key.as_deref(), Some(key), "{bad}");
+    }
     // A value in backticks is not a field.
     let text = GOOD.replace("end = 10.0", "end = true");
     assert_eq!(err(&text).key.as_deref(), Some("time.end"));

@@ -188,19 +188,34 @@ fn unquote(quoted: &str) -> Option<String> {
     (!inner.contains('\\')).then(|| inner.to_owned())
 }
 
-/// The key of `table` whose value is the one a type or length error describes: a tagged table
-/// is parsed as a whole, and the error names no field. `None` unless exactly one key fits.
+/// The key under `table` (its sub-tables included, as a dotted path) whose value is the one a
+/// type or length error describes: a tagged table is parsed as a whole, its sub-tables with it,
+/// and the error names no field. `None` unless exactly one key fits.
 fn key_by_unexpected(text: &str, table: &str, message: &str) -> Option<String> {
+    fn fitting(t: &toml::Table, prefix: &str, u: &Unexpected, out: &mut Vec<String>) {
+        for (k, v) in t.iter().filter(|(k, _)| k.as_str() != "kind") {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            if u.fits(v) {
+                out.push(path.clone());
+            }
+            if let toml::Value::Table(sub) = v {
+                fitting(sub, &path, u, out);
+            }
+        }
+    }
     let unexpected = Unexpected::parse(message)?;
     let doc: toml::Table = text.parse().ok()?;
     let entries = table
         .split('.')
         .try_fold(&doc, |t, k| t.get(k)?.as_table())?;
-    let mut fitting = entries
-        .iter()
-        .filter(|(k, v)| k.as_str() != "kind" && unexpected.fits(v));
-    let (key, _) = fitting.next()?;
-    fitting.next().is_none().then(|| key.clone())
+    let mut keys = Vec::new();
+    fitting(entries, "", &unexpected, &mut keys);
+    let key = keys.pop()?;
+    keys.is_empty().then_some(key)
 }
 
 #[cfg(test)]
@@ -258,5 +273,16 @@ mod tests {
         assert_eq!(key("invalid type: sequence, expected f64"), None);
         // The tag is never the culprit of a field's error.
         assert_eq!(key("invalid type: string \"x\", expected f64"), None);
+        // Sub-tables are parsed with their table: searched too, named by their path.
+        let text = "[model]\nkind = \"m\"\ncurrent = [0.2, 0.2, 0.0]\n[model.actuators]\nweights = [1.0, 1.0, 1.0]\nroll = \"active\"\n";
+        let key = |m| key_by_unexpected(text, "model", m);
+        assert_eq!(
+            key("invalid length 3, expected 4 elements in sequence"),
+            None
+        );
+        assert_eq!(
+            key("invalid type: string \"active\", expected f64").as_deref(),
+            Some("actuators.roll")
+        );
     }
 }
