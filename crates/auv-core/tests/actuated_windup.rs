@@ -151,7 +151,8 @@ fn the_compensator_starts_within_its_bounds() {
 /// No default bounds where they cannot be formed. A reference that runs back along x keeps the
 /// book's law: a floor would hold `ζ₁ < 0` from moving further from the singular set `ζ₁ = 0`.
 /// (Reversing, the REMUS 100 loses the path, its fins in reverse flow; the test reads the
-/// partial run.) A current along x stronger than the top speed is an error naming the key to set.
+/// partial run.) A current against x stronger than the top speed is an error naming the key to
+/// set, for a reference moving forward.
 #[test]
 fn the_default_bounds_need_a_reference_moving_forward_and_headway() {
     let turn = Scenario::builtin("remus100-actuated-4.4-turn").unwrap();
@@ -161,6 +162,16 @@ fn the_default_bounds_need_a_reference_moving_forward_and_headway() {
         velocity: [-1.2, 0.0, 0.0],
     });
     back.initial.q.as_mut().unwrap()[5] = 0.0;
+    let mut swept = back.clone();
+    let ModelSpec::Remus100 { current, .. } = &mut swept.model else {
+        unreachable!("a REMUS 100 scenario")
+    };
+    *current = [-2.0, 0.0, 0.0];
+    // No headway along x is no error for a reference that does not move forward along x.
+    assert_eq!(
+        Scenario::from_spec(swept).unwrap().speed_bounds().unwrap(),
+        None
+    );
     let back = Scenario::from_spec(back).unwrap();
     assert_eq!(back.speed_bounds().unwrap(), None);
     let samples = match back.run() {

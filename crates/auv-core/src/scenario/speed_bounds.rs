@@ -75,18 +75,26 @@ impl Scenario {
         let bounds = || {
             let design = allocator.design();
             let (top, current) = (design.top_speed(), design.hull().current()[0]);
-            if top + current <= 0.0 {
-                return Err(self.key_error(
-                    "controller.speed_bounds",
-                    format!(
-                        "has no default: the vehicle's top speed, {top:.3} m/s through the \
-                         water, and the current's {current} m/s along x make no headway; give \
-                         the bounds"
-                    ),
-                ));
+            let sized = |ceiling| {
+                SpeedBounds::for_vehicle(ceiling, reference, t_span)
+                    .map_err(|e| self.core_error("reference", e))
+            };
+            if top + current > 0.0 {
+                return sized(top + current);
             }
-            SpeedBounds::for_vehicle(top + current, reference, t_span)
-                .map_err(|e| self.core_error("reference", e))
+            // No headway along x: an error only for a reference that moves forward along x
+            // (the ceiling given here only lets `for_vehicle` tell).
+            if sized(top)?.is_none() {
+                return Ok(None);
+            }
+            Err(self.key_error(
+                "controller.speed_bounds",
+                format!(
+                    "has no default: the vehicle's top speed, {top:.3} m/s through the \
+                     water, and the current's {current} m/s along x make no headway; give \
+                     the bounds"
+                ),
+            ))
         };
         Ok(match controller {
             BuiltController::Dynamic(c) if c.speed_bounds().is_none() => {
