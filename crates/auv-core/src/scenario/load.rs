@@ -76,13 +76,14 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
         // An unknown variant of the table's `kind` names the table; of another key (`set`),
         // that key, found by its value.
         (Some(t), Some(variant)) => Some(
-            key_with_value(text, &t, &variant)
-                .filter(|k| k != "kind")
+            key_fitting(text, &t, &Unexpected::Str(variant))
                 .map_or_else(|| t.clone(), |k| format!("{t}.{k}")),
         ),
         // A wrong type or length inside a tagged table names no field: find it by its value.
         (Some(t), None) => Some(
-            key_by_unexpected(text, &t, &message).map_or_else(|| t.clone(), |k| format!("{t}.{k}")),
+            Unexpected::parse(&message)
+                .and_then(|u| key_fitting(text, &t, &u))
+                .map_or_else(|| t.clone(), |k| format!("{t}.{k}")),
         ),
         (None, f) => f,
     };
@@ -99,20 +100,6 @@ fn toml_error(e: &toml::de::Error, text: &str) -> ScenarioError {
         key,
         message,
     }
-}
-
-/// The key of `table` in `text` whose value is the string `value` (`key = "value"`).
-fn key_with_value(text: &str, table: &str, value: &str) -> Option<String> {
-    let quoted = [format!("\"{value}\""), format!("'{value}'")];
-    text.lines()
-        .enumerate()
-        .filter(|(i, _)| table_at_line(text, i + 1) == Some(table))
-        .filter_map(|(_, l)| l.split_once('='))
-        .find(|(_, v)| {
-            let v = v.split('#').next().unwrap_or_default().trim();
-            quoted.iter().any(|q| v == q)
-        })
-        .map(|(k, _)| k.trim().to_owned())
 }
 
 /// The value a serde type or length error describes: `invalid length 1, expected …`,
@@ -148,8 +135,10 @@ impl Unexpected {
                 .and_then(|v| v.strip_prefix('`')?.strip_suffix('`'))
                 .map(str::to_owned)
         };
+        // Serde writes a string with Rust's escapes; one with escapes is left unmatched.
         if let Some(v) = what.strip_prefix("string ") {
-            return unquote(v).map(Self::Str);
+            let inner = v.strip_prefix('"')?.strip_suffix('"')?;
+            return (!inner.contains('\\')).then(|| Self::Str(inner.to_owned()));
         }
         if let Some(v) = ticked("integer ") {
             return v.parse().ok().map(Self::Integer);
@@ -181,17 +170,10 @@ impl Unexpected {
     }
 }
 
-/// `"text"` without its quotes (serde writes the string with Rust's escapes; a string with
-/// escapes is left unmatched).
-fn unquote(quoted: &str) -> Option<String> {
-    let inner = quoted.strip_prefix('"')?.strip_suffix('"')?;
-    (!inner.contains('\\')).then(|| inner.to_owned())
-}
-
-/// The key under `table` (its sub-tables included, as a dotted path) whose value is the one a
-/// type or length error describes: a tagged table is parsed as a whole, its sub-tables with it,
+/// The key under `table` (its sub-tables included, as a dotted path; never `kind`) whose value
+/// is the one an error describes: a tagged table is parsed as a whole, its sub-tables with it,
 /// and the error names no field. `None` unless exactly one key fits.
-fn key_by_unexpected(text: &str, table: &str, message: &str) -> Option<String> {
+fn key_fitting(text: &str, table: &str, unexpected: &Unexpected) -> Option<String> {
     fn fitting(t: &toml::Table, prefix: &str, u: &Unexpected, out: &mut Vec<String>) {
         for (k, v) in t.iter().filter(|(k, _)| k.as_str() != "kind") {
             let path = if prefix.is_empty() {
@@ -207,13 +189,12 @@ fn key_by_unexpected(text: &str, table: &str, message: &str) -> Option<String> {
             }
         }
     }
-    let unexpected = Unexpected::parse(message)?;
     let doc: toml::Table = text.parse().ok()?;
     let entries = table
         .split('.')
         .try_fold(&doc, |t, k| t.get(k)?.as_table())?;
     let mut keys = Vec::new();
-    fitting(entries, "", &unexpected, &mut keys);
+    fitting(entries, "", unexpected, &mut keys);
     let key = keys.pop()?;
     keys.is_empty().then_some(key)
 }
@@ -260,7 +241,7 @@ mod tests {
     #[test]
     fn names_the_one_key_that_fits() {
         let text = "[controller]\nkind = \"x\"\nkv = [1.0, 2.0]\nkp = [1.0]\nname = \"fast\"\n";
-        let key = |m| key_by_unexpected(text, "controller", m);
+        let key = |m| key_fitting(text, "controller", &Unexpected::parse(m)?);
         assert_eq!(
             key("invalid length 1, expected an array of length 2").as_deref(),
             Some("kp")
@@ -275,7 +256,7 @@ mod tests {
         assert_eq!(key("invalid type: string \"x\", expected f64"), None);
         // Sub-tables are parsed with their table: searched too, named by their path.
         let text = "[model]\nkind = \"m\"\ncurrent = [0.2, 0.2, 0.0]\n[model.actuators]\nweights = [1.0, 1.0, 1.0]\nroll = \"active\"\n";
-        let key = |m| key_by_unexpected(text, "model", m);
+        let key = |m| key_fitting(text, "model", &Unexpected::parse(m)?);
         assert_eq!(
             key("invalid length 3, expected 4 elements in sequence"),
             None
